@@ -47,6 +47,9 @@ void add_core_schema(Schema& s) {
       .choices({"janssen", "en1991_4", "slice"})
       .help("closed-form Janssen (vertical section), EN 1991-4 characteristic values (walls and "
             "hopper), differential slice method over the whole wall polyline (CVODE)");
+  s.string("analytic.material_file", std::string(""))
+      .help("macro material (TOML [material] table, as silo calibrate writes; relative to the scene) "
+            "replacing solid.density, phi_i, phi_w, phi_r and, when measured, k (k_janssen, else 1.1 k0)");
   s.integer("analytic.points", 201).min(3).max(1e6).help("points of each profile over the height");
   s.boolean("analytic.discharge", true).help("also write discharge pressures (EN factors, hopper F_e)");
   s.boolean("analytic.plot", true).help("write a PNG of the profiles beside the result file");

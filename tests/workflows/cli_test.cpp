@@ -4,7 +4,9 @@
 
 #include <array>
 #include <cstdio>
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <regex>
 
 #include <gtest/gtest.h>
@@ -188,6 +190,30 @@ TEST(Cli, FemReadsACalibratedMaterialUnchanged) {
   const Outcome missing = run_silo("run " + fem + " --set fem.material_file=nowhere.toml -o " + (dir / "x.h5").string());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.output.find("fem.material_file"), std::string::npos) << missing.output;
+}
+
+TEST(Cli, AnalyticReadsACalibratedMaterialUnchanged) {
+  const fs::path dir = scratch("analytic_material");
+  fs::create_directories(dir);
+  // A measured K0 and no Janssen K: EN 1991-4's K = 1.1 K0 must be used, with the file's
+  // unit weight and wall friction in the Janssen asymptote gamma R / mu (R = W/2 in plane strain).
+  std::ofstream(dir / "material.toml") << "[material]\nname = \"hand\"\ndensity = 1600.0\nphi_i = 30.0\n"
+                                          "phi_w = 20.0\nphi_r = 30.0\nk0 = 0.5\n";
+  const std::string scene = (source_dir() / "data/exercises/ex2_analytic.toml").string() + " --no-plot";
+  const Outcome with = run_silo("run " + scene + " --set analytic.material_file=" + (dir / "material.toml").string() +
+                                " -o " + (dir / "with.h5").string());
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  const auto j = nlohmann::json::parse(run_silo("show --json " + (dir / "with.h5").string()).output);
+  const double gamma = 1600.0 * 9.81, mu = std::tan(20.0 * std::numbers::pi / 180.0);
+  EXPECT_NEAR(j["scalars"]["k"].get<double>(), 0.55, 1e-12);
+  EXPECT_NEAR(j["scalars"]["mu"].get<double>(), mu, 1e-12);
+  EXPECT_NEAR(j["scalars"]["unit_weight"].get<double>(), gamma, 1e-9);
+  EXPECT_NEAR(j["scalars"]["janssen_p_asymptote"].get<double>(), gamma * 2.5 / mu, 1e-6 * gamma);
+  const Outcome missing = run_silo("run " + scene + " --set analytic.material_file=nowhere.toml -o " +
+                                   (dir / "x.h5").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("analytic.material_file"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
 }
 
 TEST(Cli, ShowRefusesCorruptAndForeignFiles) {

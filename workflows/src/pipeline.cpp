@@ -38,7 +38,7 @@ struct StageSpec {
 const std::vector<StageSpec>& stage_specs() {
   static const std::vector<StageSpec> specs = {
       {"calibration", "DEM virtual lab and calibration of the macro material", {}},
-      {"analytic", "closed-form reference: Janssen, EN 1991-4, slice method", {}},
+      {"analytic", "closed-form reference: Janssen, EN 1991-4, slice method", {"calibration"}},
       {"fem_fill", "FEM filling with the (calibrated) material", {"calibration"}},
       {"fem_discharge", "FEM discharge (flow initiation)", {"calibration", "fem_fill"}},
       {"dem_fill", "full-scale DEM filling (ensemble)", {}},
@@ -281,7 +281,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     st.cached = out / "cache" / fmt::format("{}-{}.h5", st.name, st.key);
     st.result = out / (st.name + ".h5");
     // The chain: the calibration writes its macro material under a name of its own key, and the
-    // FEM stages read it unchanged (their keys include the calibration's, so they rerun with it).
+    // analytic and FEM stages read it unchanged (their keys include the calibration's, so they rerun with it).
     // Added after validation, since the file exists only once the calibration has run.
     if (st.name == "calibration") {
       calibrated_material = fs::absolute(out / "cache" / fmt::format("calibration-{}.material.toml", st.key));
@@ -289,6 +289,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     }
     if (st.name.rfind("fem_", 0) == 0 && !calibrated_material.empty())
       st.overrides.push_back("fem.material_file=" + calibrated_material.string());
+    if (st.name == "analytic" && !calibrated_material.empty())
+      st.overrides.push_back("analytic.material_file=" + calibrated_material.string());
     stages.push_back(std::move(st));
   }
   if (stages.empty())

@@ -2,6 +2,7 @@
 // over the scene's geometry, written as wall-pressure profiles with a vertical-equilibrium check.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <ostream>
 
@@ -11,6 +12,7 @@
 #include "runners.hpp"
 #include "silo/core/en1991_4.hpp"
 #include "silo/core/hopper.hpp"
+#include "silo/core/macro_material_io.hpp"
 #include "silo/core/janssen.hpp"
 #include "silo/core/provenance.hpp"
 #include "silo/core/result_store.hpp"
@@ -92,6 +94,31 @@ double slice_equilibrium_error(const AnalyticOptions& o, const SliceResult& r, d
 
 }  // namespace
 
+namespace {
+
+// A calibrated macro material replaces the scene's solid, so that the analytic reference of a
+// pipeline describes the same material as its FEM stages (fem.material_file does the same there).
+void apply_material_file(const Scene& s, const std::string& file, AnalyticOptions& o) {
+  std::filesystem::path p(file);
+  if (p.is_relative()) p = std::filesystem::path(s.origin()).parent_path() / p;
+  if (!std::filesystem::exists(p))
+    throw s.error("analytic.material_file", "no such material file (" + p.string() +
+                                                "); allowed: a TOML file with a [material] table, as silo calibrate writes");
+  const MacroMaterial m = read_macro_material_toml(p);
+  o.unit_weight = m.density * kGravity;
+  o.phi_i_deg = m.phi_deg;
+  o.phi_w_deg = m.phi_wall_deg;
+  o.phi_r_deg = m.phi_repose_deg;
+  o.mu = std::tan(o.phi_w_deg * kDeg);
+  // A measured ratio wins over the EN estimate: the Janssen K measured with wall friction as it
+  // is, else EN 1991-4's allowance K = 1.1 K0 for wall friction over a measured K0 (REFERENCES.md
+  // section on EN 1991-4 K_m), else 1.1 (1 - sin phi_i) of the calibrated angle.
+  o.k_from_phi = m.k_janssen <= 0.0 && m.k0 <= 0.0;
+  o.k = m.k_janssen > 0.0 ? m.k_janssen : m.k0 > 0.0 ? 1.1 * m.k0 : 1.1 * (1.0 - std::sin(o.phi_i_deg * kDeg));
+}
+
+}  // namespace
+
 AnalyticOptions analytic_options(const Scene& s) {
   AnalyticOptions o;
   o.axisymmetric = s.string("geometry.shape") == "axisymmetric";
@@ -130,6 +157,7 @@ AnalyticOptions analytic_options(const Scene& s) {
     throw s.error("solid.fill_height", fmt::format("the fill must reach above the hopper transition "
                                                    "(allowed: {} m < fill_height <= {} m)",
                                                    o.transition_height(), o.wall_height));
+  if (const std::string& file = s.string("analytic.material_file"); !file.empty()) apply_material_file(s, file, o);
   o.surcharge = s.number("solid.surcharge");
   o.theories = s.string_list("analytic.theories");
   o.points = static_cast<int>(s.integer("analytic.points"));
@@ -174,7 +202,7 @@ int run_analytic_scene(const Scene& scene, const RunContext& ctx) {
   const double z_trans = o.transition_height();
   const auto zs = heights(z_top, z_trans, o.points);
   out.write_scalar("unit_weight", {o.unit_weight, "N/m^3", "bulk unit weight gamma used by every theory"});
-  out.write_scalar("k", {o.k, "", o.k_from_phi ? "lateral pressure ratio, EN 1.1 (1 - sin phi_i)" : "lateral pressure ratio (scene)"});
+  out.write_scalar("k", {o.k, "", o.k_from_phi ? "lateral pressure ratio, EN 1.1 (1 - sin phi_i)" : "lateral pressure ratio (scene or material file)"});
   out.write_scalar("mu", {o.mu, "", "wall friction coefficient tan(phi_w)"});
 
   if (wants(o, "janssen")) {
