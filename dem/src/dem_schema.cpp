@@ -121,7 +121,8 @@ void add_dem_schema(Schema& s) {
       "write <result>.checkpoint at the end: a run with dem.fill.source = \"checkpoint\" resumes "
       "from it exactly");
   s.string("dem.fill.checkpoint_file", std::string("")).help(
-      "checkpoint to resume from (source = \"checkpoint\"), relative to the scene file");
+      "checkpoint to resume from (source = \"checkpoint\"), relative to the scene file; {seed} "
+      "stands for the run's seed (an ensemble keeps <result>.seed-<seed>.checkpoint of each member)");
 
   add_discharge_schema(s);
   s.add_kind({"dem", {"scene", "geometry", "dem"},

@@ -143,10 +143,51 @@ TEST(Cli, PipelineWritesAReportWithNumbersAndRerunsFromCache) {
   for (const char* stage : {"calibration", "analytic", "fem_fill", "fem_discharge", "dem_fill", "dem_discharge"})
     EXPECT_NE(summary.find(std::string("| ") + stage + " |"), std::string::npos) << stage << " missing:\n" << summary;
   EXPECT_NE(summary.find("Consistency"), std::string::npos) << summary;
+  // ci.toml's discharge differs from its filling only in discharge keys: it must not fill again.
+  EXPECT_NE(first.output.find("dem_discharge: resumes the settled packings of dem_fill"), std::string::npos)
+      << first.output;
   const Outcome second = run_silo("pipeline " + pipeline + " -o " + dir.string());
   ASSERT_EQ(second.exit_code, 0) << second.output;
   EXPECT_NE(second.output.find("cached"), std::string::npos) << second.output;
   EXPECT_EQ(second.output.find("done in"), std::string::npos) << "nothing changed, nothing reruns:\n" << second.output;
+}
+
+TEST(Cli, DischargeResumingAnEnsembleMembersFillEqualsFillingAgain) {
+  const fs::path dir = scratch("resume_fill");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string base = (source_dir() / "data/extremes/dem_base.toml").string() +
+                           " --no-plot --set dem.output.checkpoint=true --set geometry.outlet_width=0.05";
+  // Each member of a 2-seed ensemble on 2 threads runs on 1: the resumed runs must too.
+  const std::string discharge = " --threads 1 --set dem.discharge.enabled=true --set dem.discharge.max_time=0.3"
+                                " --set dem.discharge.instants=[0.1] --set dem.discharge.cell=0.02"
+                                " --set dem.discharge.removal_depth=0.02";
+  // Two filled members (seeds 5 and 6) keep their final states as <result>.seed-<seed>.checkpoint.
+  const Outcome fill = run_silo("run " + base + " --seeds 2 --threads 2 -o " + (dir / "fill.h5").string());
+  ASSERT_EQ(fill.exit_code, 0) << fill.output;
+  for (const char* seed : {"5", "6"})
+    ASSERT_TRUE(fs::exists(dir / (std::string("fill.h5.seed-") + seed + ".checkpoint"))) << fill.output;
+  // Member 2 (seed 6) discharged from its checkpoint through the {seed} pattern, and the same
+  // seed filled again and discharged: the discharge must be the same to the last bit.
+  const Outcome resumed = run_silo("run " + base + discharge + " --seed 6 --set dem.fill.source=checkpoint" +
+                                   " --set dem.fill.checkpoint_file=" + (dir / "fill.h5.seed-{seed}.checkpoint").string() +
+                                   " -o " + (dir / "resumed.h5").string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resumed from"), std::string::npos) << resumed.output;
+  const Outcome again = run_silo("run " + base + discharge + " --seed 6 -o " + (dir / "again.h5").string());
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  const auto jr = nlohmann::json::parse(run_silo("show --json " + (dir / "resumed.h5").string()).output);
+  const auto ja = nlohmann::json::parse(run_silo("show --json " + (dir / "again.h5").string()).output);
+  ASSERT_TRUE(ja["scalars"].contains("discharge_removed_mass")) << ja.dump();
+  EXPECT_GT(ja["scalars"]["discharge_removed_mass"].get<double>(), 0.0);
+  for (const char* key : {"discharge_removed_mass", "discharge_remaining_particles"})
+    EXPECT_EQ(jr["scalars"][key].get<double>(), ja["scalars"][key].get<double>()) << key;
+  // A missing member is named with its seed resolved.
+  const Outcome missing = run_silo("run " + base + discharge + " --seed 9 --set dem.fill.source=checkpoint" +
+                                   " --set dem.fill.checkpoint_file=" + (dir / "fill.h5.seed-{seed}.checkpoint").string() +
+                                   " -o " + (dir / "x.h5").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("fill.h5.seed-9.checkpoint"), std::string::npos) << missing.output;
 }
 
 TEST(Cli, StudyWritesTableAndPlotWithAParetoFront) {

@@ -286,6 +286,16 @@ int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContex
   out.write_scalar("ensemble_wall_time_s", {prov.wall_time_s, "s", "wall time of the whole ensemble"});
   out.commit();
   log << "wrote " << ctx.output.string() << "\n";
+  // Each member's final state, so that another run (a discharge after this filling) can resume
+  // the same packings: <result>.seed-<seed>.checkpoint. Moved only once the result exists.
+  for (int i = 0; i < n; ++i) {
+    const fs::path ck = member_files[static_cast<std::size_t>(i)].string() + ".checkpoint";
+    if (!fs::exists(ck)) continue;
+    const fs::path kept = ctx.output.string() + fmt::format(".seed-{}.checkpoint", base_seed + static_cast<std::uint64_t>(i));
+    std::error_code ec;
+    fs::rename(ck, kept, ec);
+    if (ec) fs::copy_file(ck, kept, fs::copy_options::overwrite_existing);
+  }
   return 0;
 }
 

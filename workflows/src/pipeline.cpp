@@ -122,6 +122,7 @@ struct Stage {
   fs::path scene_file;  // copy in output_dir/scenes
   std::vector<std::string> overrides;
   int seeds = 1;
+  int threads = 0;      // 0: the pipeline's --threads
   std::string key;
   fs::path cached;      // output_dir/cache/<name>-<key>.h5
   fs::path result;      // output_dir/<name>.h5
@@ -170,7 +171,8 @@ std::string bar(double fraction, int width = 24) {
 void run_stage(const Stage& st, std::size_t index, std::size_t count, int threads, double previous_s,
                const fs::path& log_file, std::ostream& log) {
   std::vector<std::string> args = {"run", st.scene_file.string(), "-o", st.cached.string(), "--threads",
-                                   std::to_string(threads), "--seeds", std::to_string(st.seeds), "--no-plot"};
+                                   std::to_string(st.threads > 0 ? st.threads : threads), "--seeds",
+                                   std::to_string(st.seeds), "--no-plot"};
   for (const auto& o : st.overrides) args.insert(args.end(), {"--set", o});
   const pid_t pid = spawn_silo(args, log_file, "pipeline stage " + st.name);
   const bool tty = isatty(STDERR_FILENO) && &log == &std::cerr;
@@ -199,6 +201,29 @@ void run_stage(const Stage& st, std::size_t index, std::size_t count, int thread
     if (code == 2) throw InputError(msg);
     throw RunError(msg);
   }
+}
+
+// The first key that shapes a DEM filled state and differs between two scenes ("" if none):
+// everything but the scene's name and description, the discharge, the probes (computed after the
+// checkpoint of the settled state) and the outputs.
+std::string filled_state_difference(const std::map<std::string, SceneEntry>& fill,
+                                    const std::map<std::string, SceneEntry>& discharge) {
+  const auto ignored = [](const std::string& k) {
+    for (const char* prefix : {"dem.discharge.", "dem.probes.", "dem.output.", "dem.fill.checkpoint_file"})
+      if (k.rfind(prefix, 0) == 0) return true;
+    return k == "scene.name" || k == "scene.description";
+  };
+  if (const auto it = fill.find("dem.output.checkpoint"); it != fill.end() && it->second.value == Value(false))
+    return "dem.output.checkpoint (dem_fill keeps no checkpoint)";
+  for (const auto* side : {&fill, &discharge}) {
+    const auto& other = side == &fill ? discharge : fill;
+    for (const auto& [key, entry] : *side) {
+      if (ignored(key)) continue;
+      const auto it = other.find(key);
+      if (it == other.end() || !(it->second.value == entry.value)) return key;
+    }
+  }
+  return "";
 }
 
 void publish(const fs::path& cached, const fs::path& result) {
@@ -244,6 +269,9 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   std::vector<Stage> stages;
   std::map<std::string, std::string> keys;
   fs::path calibrated_material;
+  std::map<std::string, SceneEntry> fill_entries;
+  fs::path fill_cached;
+  int fill_seeds = 0;
   for (const auto& spec : stage_specs()) {
     const std::string ref = pipe.string(fmt::format("pipeline.{}.{}", profile, spec.name));
     if (ref.empty()) continue;
@@ -269,6 +297,28 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     st.seeds = static_cast<int>(pipe.integer(fmt::format("pipeline.{}.{}_seeds", profile, spec.name)));
     std::string key_text = scene.effective_toml() + fmt::format("\nseeds={}\nversion={}\ncommit={}\n", st.seeds,
                                                                 silo_version(), silo_git_commit());
+    // A DEM run's numbers depend on its engine threads (the order of the force sums), so they
+    // belong to its key; an ensemble gives each member threads / members of them (ensemble.cpp).
+    const int total_threads = std::max(1, opt.threads);
+    const auto threads_per_member = [&](int seeds) { return std::max(1, total_threads / std::min(seeds, total_threads)); };
+    // The DEM discharge resumes the settled packings of the DEM filling instead of filling again,
+    // when nothing that shapes the filled state differs (the discharge then equals a refill).
+    const std::string fill_differs = st.name == "dem_discharge" && !fill_cached.empty()
+                                         ? filled_state_difference(fill_entries, scene.entries()) : "";
+    const bool resumes_fill = st.name == "dem_discharge" && !fill_cached.empty() && fill_differs.empty() &&
+                              st.seeds <= fill_seeds;
+    if (scene.kind() == "dem") {
+      int each = threads_per_member(st.seeds);
+      if (resumes_fill) {
+        // Resuming a checkpoint needs the thread count that wrote it: with d <= f members and
+        // e threads each for the filling, e * min(d, threads / e) threads give each of the d
+        // members e threads again.
+        const int fe = threads_per_member(fill_seeds);
+        st.threads = fe * std::min(st.seeds, std::max(1, total_threads / fe));
+        each = fe;
+      }
+      key_text += fmt::format("threads_each={}\n", each);
+    }
     for (const auto& dep : spec.depends_on)
       if (keys.count(dep)) key_text += dep + "=" + keys[dep] + "\n";
     st.key = content_hash(key_text);
@@ -291,6 +341,24 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
       st.overrides.push_back("fem.material_file=" + calibrated_material.string());
     if (st.name == "analytic" && !calibrated_material.empty())
       st.overrides.push_back("analytic.material_file=" + calibrated_material.string());
+    if (st.name == "dem_fill") {
+      fill_entries = scene.entries();
+      fill_cached = fs::absolute(st.cached);
+      fill_seeds = st.seeds;
+    }
+    if (st.name == "dem_discharge" && !fill_cached.empty()) {
+      if (resumes_fill) {
+        const std::string ck = fill_seeds == 1 ? fill_cached.string() + ".checkpoint"
+                                               : fill_cached.string() + ".seed-{seed}.checkpoint";
+        st.overrides.push_back("dem.fill.source=checkpoint");
+        st.overrides.push_back("dem.fill.checkpoint_file=" + ck);
+        log << "dem_discharge: resumes the settled packings of dem_fill\n";
+      } else {
+        log << fmt::format("dem_discharge: fills again ({})\n",
+                           fill_differs.empty() ? fmt::format("{} seeds, dem_fill has {}", st.seeds, fill_seeds)
+                                                : "its filling differs from dem_fill's in " + fill_differs);
+      }
+    }
     stages.push_back(std::move(st));
   }
   if (stages.empty())

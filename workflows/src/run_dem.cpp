@@ -81,13 +81,21 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   dem::DemOptions o = dem::dem_options(scene);
   std::vector<PackedDisc> packing;
   if (o.source == dem::FillSource::kPacking) packing = read_packing(o.packing_file);
-  if (o.source == dem::FillSource::kCheckpoint && !std::filesystem::exists(o.checkpoint_file))
-    throw scene.error("dem.fill.checkpoint_file", "an existing checkpoint file (" + o.checkpoint_file.string() +
-                                                      " does not exist)");
+  const std::uint64_t seed = ctx.seed.value_or(static_cast<std::uint64_t>(scene.integer("scene.seed")));
+  if (o.source == dem::FillSource::kCheckpoint) {
+    // One pattern serves every member of an ensemble that resumes the members of another.
+    std::string f = o.checkpoint_file.string();
+    for (auto at = f.find("{seed}"); at != std::string::npos; at = f.find("{seed}"))
+      f.replace(at, 6, std::to_string(seed));
+    o.checkpoint_file = f;
+    if (!std::filesystem::exists(o.checkpoint_file))
+      throw scene.error("dem.fill.checkpoint_file", "an existing checkpoint file (" + o.checkpoint_file.string() +
+                                                        " does not exist)");
+  }
   if (ctx.check_only) return 0;
 
   Provenance prov = Provenance::start();
-  prov.seed = ctx.seed.value_or(static_cast<std::uint64_t>(scene.integer("scene.seed")));
+  prov.seed = seed;
   prov.threads = std::max(1, ctx.threads);
   prov.command = ctx.command;
   o.engine.threads = prov.threads;
