@@ -146,6 +146,154 @@ def consistency(results):
     return rms, band
 
 
+def instant_name(names, t_want=1.0):
+    """The group name t_<t> closest to t_want among names like t_0.2, t_1."""
+    best = None
+    for n in names:
+        try:
+            t = float(n[2:])
+        except ValueError:
+            continue
+        if best is None or abs(t - t_want) < abs(best[0] - t_want):
+            best = (t, n)
+    return best
+
+
+def discharge_figure(results):
+    """Speed field of the DEM discharge near t = 1 s with its flow channel, and the flowing
+    zone of the FEM discharge with its channel boundary; effective transitions dashed."""
+    panels = []
+    for r in results:
+        with h5py.File(r.path, "r") as f:
+            root = f["fields"] if "fields/velocity" in f else (f["members/0/fields"] if "members/0/fields/velocity" in f else None)
+            if root is not None and "velocity" in root:
+                pick = instant_name(list(root["velocity"].keys()))
+                if pick:
+                    t, n = pick
+                    v = root["velocity"][n]
+                    ch = root["flow_channel"][n] if "flow_channel" in root and n in root["flow_channel"] else None
+                    panels.append(("dem", r.stage, t, {k: v[k][()] for k in ("x", "z", "speed")},
+                                   {k: ch[k][()] for k in ("x_left", "x_right", "z")} if ch is not None else None,
+                                   float(ch.attrs.get("transition_height_m", float("nan"))) if ch is not None else float("nan"),
+                                   float(v.attrs.get("silo_width_m", float("nan")))))
+            elif "fields/flowing" in f and "fields/mesh/nodes" in f:
+                nodes = f["fields/mesh/nodes"][()]
+                elems = f["fields/mesh/elements"][()].reshape(-1, 4)
+                value = f["fields/flow_ratio"][()] if "fields/flow_ratio" in f else f["fields/flowing"][()]
+                cb = f["profiles/discharge/channel_boundary"] if "profiles/discharge/channel_boundary" in f else None
+                panels.append(("fem", r.stage, None, {"nodes": nodes, "elems": elems, "value": value},
+                               {"x": cb["x"][()], "z": cb["z"][()]} if cb is not None else None,
+                               r.scalars.get("effective_transition_height", float("nan")), float("nan")))
+    if not panels:
+        return None
+    from matplotlib.collections import PolyCollection
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 8), squeeze=False)
+    for ax, (kind, stage, t, field, ch, z_eff, width) in zip(axes[0], panels):
+        if kind == "dem":
+            x, z, sp = field["x"], field["z"], np.ma.masked_invalid(field["speed"])
+            m = ax.pcolormesh(x, z, sp, shading="nearest", cmap="viridis")
+            fig.colorbar(m, ax=ax, label="mean disc speed (m/s)")
+            if ch is not None:
+                ok = np.isfinite(ch["x_left"])
+                ax.plot(ch["x_left"][ok], ch["z"][ok], "r-", lw=2, label="flow-channel boundary")
+                ax.plot(ch["x_right"][ok], ch["z"][ok], "r-", lw=2)
+            ax.set_title(f"{stage}: DEM speed at t = {t:g} s")
+        else:
+            polys = field["nodes"][field["elems"]]
+            # The outlet cells move several times the mean: clip so that the channel stays visible.
+            pc = PolyCollection(polys, array=np.asarray(field["value"], dtype=float), cmap="viridis", edgecolors="face",
+                                linewidths=0.2, clim=(0.0, 2.0))
+            ax.add_collection(pc)
+            ax.autoscale_view()
+            fig.colorbar(pc, ax=ax, label="downward speed / continuity mean speed (clipped at 2)")
+            if ch is not None and len(ch["x"]):
+                ax.plot(ch["x"], ch["z"], "r-", lw=2, label="flow-channel boundary")
+            ax.set_title(f"{stage}: FEM at flow initiation (half model)")
+        if np.isfinite(z_eff):
+            ax.axhline(z_eff, color="w", ls="--", lw=1.5, label=f"effective transition {z_eff:.2f} m")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("z (m)")
+        ax.set_aspect("equal", adjustable="box")
+        ax.legend(fontsize=7, loc="lower right", framealpha=0.9)
+    fig.tight_layout()
+    return png(fig)
+
+
+def discharge_rows(results):
+    """Flow rate, effective transition and pressure change at t = 1 s (DEM: ensemble mean with
+    its 5-95% band), the FEM's flow-initiation figures, and how each discharge ended."""
+    rows = []
+
+    def val(r, k, unit=""):
+        if k not in r.scalars:
+            return None
+        v = fmt(r.scalars[k], unit)
+        if k + "_p05" in r.scalars and k + "_p95" in r.scalars:
+            v += f" (5-95%: {fmt(r.scalars[k + '_p05'])} to {fmt(r.scalars[k + '_p95'])})"
+        return v
+
+    for r in results:
+        if "flow_rate_mass" in r.scalars:
+            for label, k, unit in (("flow rate at t = 1 s", "flow_rate_mass_t1", "kg/s/m"),
+                                   ("steady flow rate", "flow_rate_mass", "kg/s/m"),
+                                   ("effective transition at t = 1 s", "transition_height_t1", "m"),
+                                   ("mean wall pressure change at t = 1 s", "mean_pressure_change_t1", "Pa"),
+                                   ("p_discharge / p_filled at t = 1 s", "pressure_ratio_t1", ""),
+                                   ("flowing fraction at t = 1 s", "flowing_fraction_t1", ""),
+                                   ("jammed (1 = an arch stopped the flow)", "jammed", ""),
+                                   ("drained (1 = emptied)", "drained", "")):
+                v = val(r, k, unit)
+                if v is not None:
+                    rows.append((r.stage, label, v))
+        if "gate_reaction_filled" in r.scalars:
+            for label, k, unit in (("outlet reaction, filled", "gate_reaction_filled", "N/m"),
+                                   ("outlet reaction, residual", "gate_reaction_residual", "N/m"),
+                                   ("flow initiated", "flow_initiated", ""),
+                                   ("effective transition", "effective_transition_height", "m"),
+                                   ("mass flow (1) or funnel flow (0)", "mass_flow", ""),
+                                   ("largest wall pressure rise", "discharge_pressure_change_max", "Pa"),
+                                   ("at z", "discharge_pressure_change_max_z", "m")):
+                v = val(r, k, unit)
+                if v is not None:
+                    rows.append((r.stage, label, v))
+    return rows
+
+
+def calibration_rows(results):
+    """Targets against the reached values (mean and standard deviation over seeds) for an
+    inverse calibration; the measured macro parameters for a forward one."""
+    import tomllib
+    r = next((r for r in results if r.stage == "calibration"), None)
+    if r is None:
+        return None
+    with h5py.File(r.path, "r") as f:
+        attrs = {k: text(v) for k, v in f["calibration"].attrs.items()} if "calibration" in f else {}
+        sc = f["scene"]
+        effective = ""
+        if isinstance(sc, h5py.Dataset):
+            effective = text(sc[()])
+        elif "effective" in sc:
+            effective = text(sc["effective"][()])
+    try:
+        cfg = tomllib.loads(effective) if effective else {}
+    except tomllib.TOMLDecodeError:
+        cfg = {}
+    targets = cfg.get("targets", {})
+    rows = []
+    for name in ("phi_i", "phi_w", "phi_r", "k0"):
+        if "point_" + name not in r.scalars and "material_" + name not in r.scalars:
+            continue
+        got = r.scalars.get("point_" + name, r.scalars.get("material_" + name))
+        sd = r.scalars.get("point_" + name + "_sd")
+        want = targets.get(name)
+        tol = targets.get("k_tolerance" if name == "k0" else "angle_tolerance", 0.02 if name == "k0" else 1.0)
+        rows.append((name, fmt(got), fmt(sd) if sd is not None else "", fmt(want) if want is not None else "not a target",
+                     fmt(abs(got - want)) if want is not None else "", fmt(tol) if want is not None else "",
+                     ("yes" if abs(got - want) <= tol else "NO") if want is not None else ""))
+    material = [(k[len("material_"):], fmt(v, r.units.get(k, ""))) for k, v in sorted(r.scalars.items()) if k.startswith("material_")]
+    return attrs, rows, material
+
+
 def fmt(v, unit=""):
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "n/a"
@@ -248,6 +396,35 @@ def main():
         sections.append(("Time series (flow rate, solver steps, ...)",
                          f'<img src="data:image/png;base64,{base64.b64encode(img).decode()}">' + table,
                          ["![time series](report/series.png)", ""] + md))
+
+    cal = calibration_rows(results)
+    if cal:
+        attrs, rows, material = cal
+        head = (f"<p>Method: {html.escape(attrs.get('method', 'forward measurement'))}; model "
+                f"{html.escape(attrs.get('model', ''))}; stopped: {html.escape(attrs.get('stop_reason', ''))}.</p>")
+        cols = ["quantity", "reached (mean)", "sd over seeds", "target", "|error|", "tolerance", "reached"]
+        table = ("<table><tr>" + "".join(f"<th>{c}</th>" for c in cols) + "</tr>"
+                 + "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows) + "</table>")
+        mat = ("<p>Macro material handed to the FEM and analytic stages:</p><table><tr><th>key</th><th>value</th></tr>"
+               + "".join(f"<tr><td>{k}</td><td>{html.escape(v)}</td></tr>" for k, v in material) + "</table>")
+        md = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)] + ["| " + " | ".join(row) + " |" for row in rows]
+        md += ["", "Material: " + ", ".join(f"{k} = {v}" for k, v in material)]
+        sections.append(("Calibration against its targets", head + table + mat, md))
+
+    img = discharge_figure(results)
+    rows = discharge_rows(results)
+    if img or rows:
+        body, md = "", []
+        if img:
+            with open(os.path.join(figs_dir, "discharge_flow.png"), "wb") as f:
+                f.write(img)
+            body += f'<img src="data:image/png;base64,{base64.b64encode(img).decode()}">'
+            md += ["![flow channels](report/discharge_flow.png)", ""]
+        body += ("<table><tr><th>stage</th><th>quantity</th><th>value</th></tr>"
+                 + "".join(f"<tr><td>{a}</td><td>{html.escape(b)}</td><td>{html.escape(c)}</td></tr>" for a, b, c in rows)
+                 + "</table>")
+        md += ["| stage | quantity | value |", "|---|---|---|"] + [f"| {a} | {b} | {c} |" for a, b, c in rows]
+        sections.append(("Discharge: flow rate, flow channel and effective transition", body, md))
 
     c = consistency(results)
     if c:
