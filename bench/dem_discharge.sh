@@ -4,7 +4,8 @@
 #  2. an ensemble of 8 members (different packings) of exercise 2, reduced to COUNT discs
 #     (default 1000) and 2 s of discharge, 2 cores (the ensemble runner places the members);
 #  3. the Beverloo study (bench/beverloo_bench: 7 widths x 2 packings, 1 thread);
-# and the discharge plots of each result (workflows/plots/plot_discharge.py).
+# `silo run` draws the discharge plots of each result beside it (<result>_velocity.png,
+# <result>_pressure.png, <result>_flow_rate.png; workflows/plots/plot_discharge.py, embedded).
 #
 #   bench/dem_discharge.sh [build-dir]        everything
 #   SKIP_FULL=1 bench/dem_discharge.sh        without the full exercise 2
@@ -19,7 +20,6 @@ out="$build/bench-results/dem_discharge"
 mkdir -p "$out"
 report="$out/dem_discharge.txt"
 count="${COUNT:-1000}"
-py=/usr/bin/python3
 [ -x "$silo" ] || { echo "build silo first: cmake --build $build --target silo beverloo_bench" >&2; exit 2; }
 export OMP_WAIT_POLICY=passive
 {
@@ -36,14 +36,12 @@ timed() {  # name, then the command
 }
 if [ -z "${SKIP_FULL:-}" ]; then
   timed ex2_fill_and_discharge "$silo" run "$here/data/exercises/ex2_discharge_dem.toml" -o "$out/ex2_discharge.h5" \
-    --no-plot --threads 2
+    --threads 2
   grep -E "dem: t = |steady flow rate|drained|JAMMED|stopped at" "$out/ex2_fill_and_discharge.log" >> "$report" || true
-  "$py" "$here/workflows/plots/plot_discharge.py" "$out/ex2_discharge.h5" "$out/ex2" >> "$report" 2>&1 || true
 fi
 timed "ex2_ensemble_8_members_${count}_discs" "$silo" run "$here/data/exercises/ex2_discharge_dem.toml" \
-  -o "$out/ex2_ensemble.h5" --no-plot --threads 2 --seeds 8 --set dem.particles.count="$count" \
+  -o "$out/ex2_ensemble.h5" --threads 2 --seeds 8 --set dem.particles.count="$count" \
   --set dem.discharge.max_time=2.0
-"$py" "$here/workflows/plots/plot_discharge.py" "$out/ex2_ensemble.h5" "$out/ex2_ensemble" >> "$report" 2>&1 || true
 if [ -x "$build/bench/beverloo_bench" ]; then
   timed beverloo_study "$build/bench/beverloo_bench" "$out/beverloo.md"
   grep "Fit Q" "$out/beverloo.md" >> "$report" || true

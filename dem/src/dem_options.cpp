@@ -166,6 +166,15 @@ DemOptions dem_options(const Scene& s) {
   f.band_height = s.number("dem.fill.band_height");
   f.inlet_speed = s.number("dem.fill.inlet_speed");
   f.feed_rate = s.number("dem.fill.feed_rate");
+  if (s.boolean("dem.fill.feed_hopper")) {
+    f.hopper_height = s.has("dem.fill.feed_hopper_height") ? s.number("dem.fill.feed_hopper_height")
+                                                           : 2.0 * f.band_height;
+    if (f.hopper_height < f.band_height)
+      throw s.error("dem.fill.feed_hopper_height", "at least dem.fill.band_height = " +
+                                                       std::to_string(f.band_height) +
+                                                       " m (the batches are placed inside the feed hopper)");
+    f.hopper_angle_deg = s.number("dem.fill.feed_hopper_angle");
+  }
   f.density = o.density;
   f.ke_fraction = s.number("dem.settle.ke_fraction");
   f.check_interval = s.number("dem.settle.check_interval");

@@ -80,6 +80,13 @@ void add_dem_schema(Schema& s) {
       "downward speed of the particles leaving the slot");
   s.number("dem.fill.feed_rate", 0.0).unit(D::kMassRate).non_negative().help(
       "feed rate; 0 = as fast as the slot passes them at the inlet speed");
+  s.boolean("dem.fill.feed_hopper", true).help(
+      "model the feed hopper's walls: two straight walls rising outward from the slot edges (the stream "
+      "leaves through the slot); false: the slot alone, without walls");
+  s.number("dem.fill.feed_hopper_height", std::nullopt).unit(D::kLength).positive().optional().help(
+      "height of the feed hopper's walls above the slot; default 2 band heights; at least the band height");
+  s.number("dem.fill.feed_hopper_angle", 30.0).non_negative().max(75).help(
+      "angle of the feed hopper's walls from the vertical, degrees (0: a vertical chute)");
   s.number("dem.settle.ke_fraction", 1e-4).positive().max(1).help(
       "settled when kinetic energy per particle < ke_fraction * m_mean g d_mean");
   s.number("dem.settle.check_interval", 0.02).unit(D::kTime).positive().help(

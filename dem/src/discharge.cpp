@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <string>
 
 #include "silo/core/error.hpp"
 
@@ -19,6 +20,74 @@ std::int64_t particles_above_outlet(const Particles& p, double outlet_width) {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::abs(p.x[i]) < 0.5 * outlet_width && p.y[i] > 0.0 && p.y[i] < 2.0 * outlet_width) ++c;
   return c;
+}
+
+Arch find_arch(const Particles& p, const std::vector<WallSegment>& walls, double outlet_width) {
+  Arch arch;
+  const double b = outlet_width;
+  double rmax = 0.0;
+  for (double r : p.r) rmax = std::max(rmax, r);
+  std::vector<std::size_t> near;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::abs(p.x[i]) < b && p.y[i] > -p.r[i] && p.y[i] < 1.5 * b + 4.0 * rmax) near.push_back(i);
+  const std::size_t n = near.size();
+  if (n == 0) return arch;
+  // Walls each disc touches: bit 1 left of the centre, bit 2 right of it.
+  std::vector<int> side(n, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::size_t i = near[a];
+    const double reach = 1.01 * p.r[i];
+    for (const auto& w : walls) {
+      if (!w.active) continue;
+      double nx, ny, ov, cx, cy;
+      if (!wall_contact(w, p.x[i], p.y[i], reach, nx, ny, ov, cx, cy)) continue;
+      side[a] |= cx < 0.0 ? 1 : 2;
+    }
+  }
+  auto finish = [&](Arch& a) {
+    a.x_left = p.x[a.discs.front()];
+    a.x_right = p.x[a.discs.back()];
+    a.apex = -1e300;
+    for (std::size_t i : a.discs) a.apex = std::max(a.apex, p.y[i]);
+  };
+  // A disc wider than the opening can close it alone.
+  for (std::size_t a = 0; a < n; ++a)
+    if (side[a] == 3 && (arch.discs.empty() || p.y[near[a]] < p.y[arch.discs[0]])) arch.discs = {near[a]};
+  if (!arch.discs.empty()) {
+    finish(arch);
+    return arch;
+  }
+  // Breadth-first search from every left-anchored disc; parents chosen lowest first.
+  std::vector<int> depth(n, -1);
+  std::vector<std::size_t> parent(n, n), frontier, next;
+  for (std::size_t a = 0; a < n; ++a)
+    if (side[a] == 1) { depth[a] = 0; frontier.push_back(a); }
+  auto touch = [&](std::size_t a, std::size_t c) {
+    const std::size_t i = near[a], j = near[c];
+    const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+    const double lim = p.r[i] + p.r[j] + 0.01 * std::min(p.r[i], p.r[j]);
+    return dx * dx + dy * dy < lim * lim;
+  };
+  std::size_t end = n;
+  while (!frontier.empty() && end == n) {
+    std::sort(frontier.begin(), frontier.end(), [&](std::size_t a, std::size_t c) { return p.y[near[a]] < p.y[near[c]]; });
+    next.clear();
+    for (std::size_t a : frontier)
+      for (std::size_t c = 0; c < n; ++c)
+        if (depth[c] < 0 && touch(a, c)) {
+          depth[c] = depth[a] + 1;
+          parent[c] = a;
+          next.push_back(c);
+        }
+    for (std::size_t c : next)
+      if (side[c] == 2 && (end == n || p.y[near[c]] < p.y[near[end]])) end = c;
+    frontier.swap(next);
+  }
+  if (end == n) return arch;
+  for (std::size_t a = end; a != n; a = parent[a]) arch.discs.push_back(near[a]);
+  std::reverse(arch.discs.begin(), arch.discs.end());
+  finish(arch);
+  return arch;
 }
 
 double steady_flow_rate(const std::vector<double>& t, const std::vector<double>& m, const std::vector<double>& y) {
@@ -103,6 +172,7 @@ DischargeSummary discharge(Engine& eng, const DischargeOptions& o,
       sum.stalled = true;
       sum.arch_particles = particles_above_outlet(eng.particles(), o.outlet_width);
       sum.jammed = sum.arch_particles > 0;
+      if (sum.jammed) sum.arch = find_arch(eng.particles(), eng.walls(), o.outlet_width);
       break;
     }
     if (smp.t >= o.max_time - 0.5 * dt) break;
@@ -113,11 +183,22 @@ DischargeSummary discharge(Engine& eng, const DischargeOptions& o,
   sum.removed_solid_area = smp.removed_solid_area;
   sum.end_time = smp.t;
   if (log) {
-    if (sum.jammed)
+    if (sum.jammed) {
+      const std::string when =
+          sum.removed == 0 ? std::string("at once (t = 0 s: not one disc left")
+                           : fmt::format("at t = {:.3f} s (the last disc left then", sum.last_exit_time);
       *log << fmt::format(
-          "dem: JAMMED: no disc left for {} s (dem.discharge.stall_time) with the outlet open; an arch "
-          "holds {} discs above the opening of {} m; {} of {} discs left before; stopped at t = {:.3f} s\n",
-          o.stall_time, sum.arch_particles, o.outlet_width, sum.removed, sum.initial, sum.end_time);
+          "dem: JAMMED {}; none left in the {} s after, dem.discharge.stall_time, with the outlet open): {} discs "
+          "held above the opening of {} m; {} of {} discs left before; stopped at t = {:.3f} s\n",
+          when, o.stall_time, sum.arch_particles, o.outlet_width, sum.removed, sum.initial, sum.end_time);
+      if (sum.arch.discs.empty())
+        *log << "dem: JAMMED: no chain of touching discs across the opening was identified\n";
+      else
+        *log << fmt::format("dem: JAMMED: the arch is a chain of {} touching discs from x = {:.4g} m to {:.4g} m "
+                            "(centres), apex at z = {:.4g} m, spanning the opening [{:.4g}, {:.4g}] m\n",
+                            sum.arch.discs.size(), sum.arch.x_left, sum.arch.x_right, sum.arch.apex,
+                            -0.5 * o.outlet_width, 0.5 * o.outlet_width);
+    }
     else if (sum.stalled)
       *log << fmt::format("dem: discharge drained at t = {:.3f} s: {} of {} discs left, {} remain in stagnant heaps\n",
                           sum.end_time, sum.removed, sum.initial, sum.remaining);

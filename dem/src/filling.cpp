@@ -25,6 +25,20 @@ FillSummary fill_and_settle(Engine& eng, const FillOptions& o, std::ostream* log
     throw InputError("dem.fill.band_height = " + std::to_string(o.band_height) +
                      " m: allowed taller than the largest particle, " + std::to_string(dmax) + " m");
   if (!(o.inlet_speed > 0.0)) throw InputError("dem.fill.inlet_speed must be > 0 m/s");
+  if (o.hopper_height > 0.0) {
+    if (o.hopper_height < o.band_height)
+      throw InputError("dem.fill.feed_hopper_height = " + std::to_string(o.hopper_height) +
+                       " m: allowed at least dem.fill.band_height = " + std::to_string(o.band_height) + " m");
+    const auto& existing = eng.walls();
+    const bool has_feed = std::any_of(existing.begin(), existing.end(),
+                                      [](const WallSegment& w) { return w.tag == WallTag::kFeed; });
+    if (!has_feed) {
+      const auto feed = build_feed_hopper_walls(o.slot_centre, o.slot_width, o.slot_height, o.hopper_height,
+                                                o.hopper_angle_deg);
+      auto& walls = eng.mutable_walls();
+      walls.insert(walls.end(), feed.begin(), feed.end());
+    }
+  }
 
   const double dt = eng.config().dt, g = eng.config().gravity;
   const std::int64_t batch_steps =

@@ -100,6 +100,8 @@ FlowChannel flow_channel(const VelocityField& f, double v, double wall_left, dou
     c.flowing_fraction = static_cast<double>(flowing) / static_cast<double>(occupied);
     c.stagnant_fraction = static_cast<double>(stagnant) / static_cast<double>(occupied);
   }
+  c.flowing_area = static_cast<double>(flowing) * f.cell * f.cell;
+  c.stagnant_area = static_cast<double>(stagnant) * f.cell * f.cell;
   return c;
 }
 

@@ -103,4 +103,21 @@ std::vector<WallSegment> build_silo_walls_two_sided(const SiloGeometry& g) {
   return out;
 }
 
+std::vector<WallSegment> build_feed_hopper_walls(double slot_centre, double slot_width, double slot_height,
+                                                 double hopper_height, double angle_deg) {
+  if (!(slot_width > 0))
+    throw InputError("feed hopper: slot width " + std::to_string(slot_width) + " m: allowed > 0");
+  if (!(hopper_height > 0))
+    throw InputError("dem.fill.feed_hopper_height = " + std::to_string(hopper_height) + " m: allowed > 0");
+  if (!(angle_deg >= 0 && angle_deg <= 75))
+    throw InputError("dem.fill.feed_hopper_angle = " + std::to_string(angle_deg) + " deg: allowed 0-75");
+  const double spread = hopper_height * std::tan(angle_deg * 3.141592653589793 / 180.0);
+  const double xl = slot_centre - 0.5 * slot_width, xr = slot_centre + 0.5 * slot_width, top = slot_height + hopper_height;
+  auto left = polyline({{xl - spread, top}, {xl, slot_height}}, WallTag::kFeed);
+  auto right = polyline({{xr, slot_height}, {xr + spread, top}}, WallTag::kFeed);
+  std::vector<WallSegment> out{left[0], right[0]};
+  for (auto& w : out) w.cap_a = w.cap_b = true;  // free ends: round, two-sided (in_x = in_y = 0)
+  return out;
+}
+
 }  // namespace silo::dem

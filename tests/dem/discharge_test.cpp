@@ -133,6 +133,52 @@ TEST(Discharge, SmallOutletJamsAndIsReported) {
   EXPECT_LT(s.end_time, 5.0);  // stopped by the jam criterion, long before max_time
   EXPECT_EQ(s.initial, s.removed + s.remaining);
   EXPECT_EQ(s.initial, n0);
+  // The arch: a chain of touching discs from one side of the opening to the other, its ends on
+  // the walls beside the opening, and no disc of it below the outlet level by more than a radius.
+  const Arch& a = s.arch;
+  ASSERT_GE(a.discs.size(), 2u) << "B = 1.5 d: one disc cannot span the opening";
+  const Particles& p = eng.particles();
+  for (std::size_t k = 0; k + 1 < a.discs.size(); ++k) {
+    const std::size_t i = a.discs[k], j = a.discs[k + 1];
+    EXPECT_LT(std::hypot(p.x[i] - p.x[j], p.y[i] - p.y[j]), 1.01 * (p.r[i] + p.r[j]));
+  }
+  EXPECT_LT(a.x_left, 0.0);
+  EXPECT_GT(a.x_right, 0.0);
+  for (std::size_t i : a.discs) EXPECT_GT(p.y[i], -p.r[i]);
+  EXPECT_GE(a.apex, 0.0);
+  EXPECT_LE(s.last_exit_time, s.end_time - d.stall_time + 1e-9);  // the jam formed a stall time before the stop
+}
+
+// Four discs of d = 0.01 m built as an arch over an opening of 0.02 m in a flat base: two rest
+// on the base beside the opening (x = -+0.0125), two touch each other above it (x = -+0.005) and
+// each its neighbour on the base, at z = 0.005 + sqrt(0.01^2 - 0.0075^2). A fifth disc may rest
+// on the two upper ones, a sixth lies apart on the base.
+TEST(FindArch, IdentifiesHandBuiltArchesAndNoArchOverAGap) {
+  SiloGeometry g{0.12, 0.5, 0.02, 0.0};
+  auto walls = build_silo_walls(g);
+  for (auto& w : walls)
+    if (w.tag == WallTag::kGate) w.active = false;
+  const double r = 0.005, zm = r + std::sqrt(0.01 * 0.01 - 0.0075 * 0.0075);
+  // half_gap: x of the upper discs (0.005: touching); the base discs move out with them.
+  auto build = [&](double half_gap, bool top) {
+    Particles p;
+    p.add(-0.0125 - (half_gap - 0.005), r, 2 * r, kRho);
+    p.add(-half_gap, zm, 2 * r, kRho);
+    p.add(half_gap, zm, 2 * r, kRho);
+    p.add(0.0125 + (half_gap - 0.005), r, 2 * r, kRho);
+    p.add(-0.04, r, 2 * r, kRho);
+    if (top) p.add(0.0, zm + std::sqrt(0.01 * 0.01 - half_gap * half_gap), 2 * r, kRho);
+    return p;
+  };
+  const Arch a = find_arch(build(0.005, true), walls, g.outlet_width);
+  EXPECT_EQ(a.discs, (std::vector<std::size_t>{0, 1, 2, 3}));  // the shortest chain, not over the top disc
+  EXPECT_NEAR(a.x_left, -0.0125, 1e-12);
+  EXPECT_NEAR(a.x_right, 0.0125, 1e-12);
+  EXPECT_NEAR(a.apex, zm, 1e-12);
+  // The upper two 1 mm apart (a gap of 20% of a radius): the disc on top closes the arch ...
+  EXPECT_EQ(find_arch(build(0.0055, true), walls, g.outlet_width).discs, (std::vector<std::size_t>{0, 1, 5, 2, 3}));
+  // ... and without it no chain spans the opening.
+  EXPECT_TRUE(find_arch(build(0.0055, false), walls, g.outlet_width).discs.empty());
 }
 
 TEST(Discharge, ClosedSiloIsRefused) {

@@ -1,6 +1,7 @@
 #include "ensemble.hpp"
 
 #include "child_run.hpp"
+#include "run_dem_discharge.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -286,6 +287,9 @@ int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContex
   out.write_scalar("ensemble_wall_time_s", {prov.wall_time_s, "s", "wall time of the whole ensemble"});
   out.commit();
   log << "wrote " << ctx.output.string() << "\n";
+  // The discharge plots of the ensemble: members' mean with the band (the script reads the
+  // first member's velocity fields).
+  if (!ctx.no_plot && scene.kind() == "dem" && discharge_enabled(scene)) plot_discharge(ctx.output, log);
   return 0;
 }
 

@@ -228,8 +228,12 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   }
   // Area of the fill below the mean surface; the hopper's two triangles are not silo volume.
   double fill_area = w * surf.mean_height;
-  if (o.silo.hopper_height > 0)
-    fill_area -= 0.5 * (w - o.silo.outlet_width) * std::min(o.silo.hopper_height, surf.mean_height);
+  if (o.silo.hopper_height > 0) {
+    // Outside the inclined walls below h = min(H0, h_t): (W - B)/2 (1 - z/h_t) wide on each side
+    // at height z, i.e. (W - B)(h - h^2/(2 h_t)) in all (the two triangles when h = h_t).
+    const double hh = std::min(o.silo.hopper_height, surf.mean_height);
+    fill_area -= (w - o.silo.outlet_width) * (hh - hh * hh / (2.0 * o.silo.hopper_height));
+  }
   const double gamma = fill_area > 0 ? mass * o.engine.gravity / fill_area : 0.0;
   scalar("surface_height_mean", surf.mean_height, "m", "H0: mean height of the top surface");
   scalar("repose_angle_deg", surf.repose_deg, "deg", "mean slope of the two sides of the top surface (convex > 0)");
@@ -304,6 +308,8 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
     write_profile(out, cgr, "/profiles/filled/dem_right_cg");
     write_profile(out, cgm, "/profiles/filled/dem_mean_cg");
     filled_state.mean_cg = cgm;
+    filled_state.left_cg = cgl;
+    filled_state.right_cg = cgr;
     for (const char* g : {"/profiles/filled/dem_left_cg", "/profiles/filled/dem_right_cg", "/profiles/filled/dem_mean_cg"})
       if (cgm.size()) out.set_attribute(g, "kernel_width_m", o.kernel_width);
     if (cgm.size()) {
@@ -327,6 +333,12 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
       if (cgm.size())
         scalar("vertical_wall_transition_pressure", cgm.normal.front(), "Pa",
                "normal pressure on the vertical walls at the transition (coarse-grained, mean)");
+      double mh = 0;
+      int nh = 0;
+      for (const auto* hp : {&hpl, &hpr})
+        for (double v : hp->normal) { mh += v; ++nh; }
+      scalar("hopper_mean_pressure", nh ? mh / nh : 0.0, "Pa",
+             "mean normal pressure on the inclined hopper walls (coarse-grained, both walls)");
     }
 
     if (o.janssen_fit && cgm.size() >= 3 && gamma > 0) {
@@ -359,7 +371,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
     }
   }
 
-  if (discharge_enabled(scene)) run_dem_discharge(scene, o, eng, filled_state, out, log);
+  const bool jammed = discharge_enabled(scene) && run_dem_discharge(scene, o, eng, filled_state, out, log);
 
   // Series of the filling and particle snapshots (the final state always), with an XDMF file.
   if (!s_time.empty()) {
@@ -397,6 +409,12 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
     std::filesystem::rename(ckpt_tmp, ckpt_path);
     log << "wrote " << ckpt_path.string() << "\n";
   }
+  if (discharge_enabled(scene) && !ctx.no_plot) plot_discharge(ctx.output, log);
+  // A jam is a physical outcome of a valid scene (an ensemble or a Beverloo study needs it as a
+  // result): the run ends normally, exit 0, and its last line says so; `jammed` = 1 in the result.
+  if (jammed)
+    log << "silo: run finished: the outlet JAMMED (see the arch above; scalars jammed, jam_time, arch_size); "
+        << ctx.output.string() << " holds the discharge up to the jam\n";
   if (o.source == dem::FillSource::kFeed && !fill.settled) {
     // The result is complete and says settled = 0, but its pressures are not those of a
     // settled fill: a run that looks fine and is not must not exit 0.

@@ -43,7 +43,10 @@ double porosity(const dem::Particles& p, const dem::SiloGeometry& g, const dem::
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.y[i] > 0.0) solid += kPi * p.r[i] * p.r[i];
   double area = g.width * s.mean_height;
-  if (g.hopper_height > 0) area -= 0.5 * (g.width - g.outlet_width) * std::min(g.hopper_height, s.mean_height);
+  if (g.hopper_height > 0) {  // outside the inclined walls below h (see run_dem.cpp)
+    const double h = std::min(g.hopper_height, s.mean_height);
+    area -= (g.width - g.outlet_width) * (h - h * h / (2.0 * g.hopper_height));
+  }
   return area > 0 ? 1.0 - solid / area : 0.0;
 }
 
@@ -93,6 +96,7 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
       g.outlet_width, d.removal_depth, d.max_time, v_flow, cell, d.stall_time);
 
   std::vector<double> s_t, s_mass, s_area, s_count, s_por, s_repose, s_trans, s_flowing, s_wall_n;
+  std::vector<double> s_flow_area, s_stag_area;
   std::vector<InstantAccumulator> acc(instants.size());
   for (std::size_t k = 0; k < instants.size(); ++k) acc[k].t = instants[k];
 
@@ -122,6 +126,8 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
     s_repose.push_back(sp.repose_deg);
     s_trans.push_back(ch.transition_height);
     s_flowing.push_back(ch.flowing_fraction);
+    s_flow_area.push_back(ch.flowing_area);
+    s_stag_area.push_back(ch.stagnant_area);
     s_wall_n.push_back(wn);
     if (std::floor(smp.t) > std::floor(s_t.size() > 1 ? s_t[s_t.size() - 2] : -1.0))
       log << fmt::format("dem discharge: t = {:.2f} s, {} discs left, {} in the silo\n", smp.t, smp.removed, smp.in_silo);
@@ -172,6 +178,8 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
   out.write_vector("/series/discharge/repose_deg", s_repose, "deg");
   out.write_vector("/series/discharge/transition_height", s_trans, "m");
   out.write_vector("/series/discharge/flowing_fraction", s_flowing);
+  out.write_vector("/series/discharge/flowing_area", s_flow_area, "m^2/m");
+  out.write_vector("/series/discharge/stagnant_area", s_stag_area, "m^2/m");
   out.write_vector("/series/discharge/wall_normal_force", s_wall_n, "N/m");
   out.set_attribute("/series/discharge", "rate_window_s", rate_window);
   out.set_attribute("/series/discharge", "flowing_speed_m_s", v_flow);
@@ -189,6 +197,28 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
   scalar("jammed", sum.jammed ? 1.0 : 0.0, "", "1 if the outlet jammed (an arch held the discs above it)");
   scalar("drained", sum.stalled && !sum.jammed ? 1.0 : 0.0, "", "1 if the flow stopped with nothing above the outlet");
   scalar("arch_particles", static_cast<double>(sum.arch_particles), "", "discs above the opening when jammed");
+  if (sum.jammed) {
+    scalar("jam_time", sum.last_exit_time, "s", "when the outlet jammed: the last disc left then, none after");
+    const dem::Arch& arch = sum.arch;
+    scalar("arch_size", static_cast<double>(arch.discs.size()), "",
+           "discs in the arch: shortest chain of touching discs from wall to wall across the opening (0: none found)");
+    if (!arch.discs.empty()) {
+      scalar("arch_x_left", arch.x_left, "m", "centre of the arch's left end disc");
+      scalar("arch_x_right", arch.x_right, "m", "centre of the arch's right end disc");
+      scalar("arch_apex_height", arch.apex, "m", "highest disc centre of the arch above the outlet");
+      const dem::Particles& p = eng.particles();
+      std::vector<double> ax, ay, ad;
+      for (std::size_t i : arch.discs) {
+        ax.push_back(p.x[i]);
+        ay.push_back(p.y[i]);
+        ad.push_back(2.0 * p.r[i]);
+      }
+      out.write_vector("/fields/arch/x", ax, "m");
+      out.write_vector("/fields/arch/y", ay, "m");
+      out.write_vector("/fields/arch/d", ad, "m");
+      out.set_attribute("/fields/arch", "time_s", sum.end_time);
+    }
+  }
   scalar("flow_rate_mass", q_m, "kg/s/m", "steady discharge rate through the outlet plane: slope of the mass that passed it, 10-60% of the final");
   scalar("flow_rate_solid_area", q_a, "m^2/s/m", "steady rate of solid (disc) area");
   scalar("flow_rate_bulk_area", solid_fraction > 0 ? q_a / solid_fraction : 0.0, "m^2/s/m",
@@ -218,9 +248,50 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
         sum_change += change[k]; sum_p0 += p0; sum_pt += cgm.normal[k]; ++nchange;
       }
     }
+    // Each wall's change from its filled profile (0 outside the filled profile's range).
+    auto change_of = [](const WallPressureProfile& now, const WallPressureProfile& then) {
+      std::vector<double> c(now.size(), 0.0);
+      for (std::size_t k = 0; k < now.size(); ++k) {
+        const double p0 = interpolate(then.z, then.normal, now.z[k]);
+        c[k] = std::isnan(p0) ? 0.0 : now.normal[k] - p0;
+      }
+      return c;
+    };
+    // The benchmark's measure as well: a moving average over nma contacts in each snapshot of
+    // the window, averaged on the coarse-grained heights (as for the filled state).
+    std::vector<WallPressureProfile> mal_s, mar_s;
+    for (std::size_t k = 0; k < a.left.size(); ++k) {
+      mal_s.push_back(dem::moving_average_profile(a.left[k], o.moving_average_count, "l"));
+      mar_s.push_back(dem::moving_average_profile(a.right[k], o.moving_average_count, "r"));
+    }
+    WallPressureProfile mal, mar, mam;
+    if (cgl.size()) {
+      mal = dem::average_profiles(cgl.z, mal_s, "dem_left_moving_average");
+      mar = dem::average_profiles(cgl.z, mar_s, "dem_right_moving_average");
+      mam = dem::mean_profile(cgl.z, mal, mar, "dem_mean_moving_average");
+    }
+    // Developed wall friction and asymmetry at the instant (as for the filled state).
+    double nl = 0, nr = 0, sl = 0, sr = 0;
+    for (double f : ml.normal) nl += f;
+    for (double f : mr.normal) nr += f;
+    for (double f : ml.shear) sl += f;
+    for (double f : mr.shear) sr += f;
+    scalar("wall_friction_global_" + key, (nl + nr) > 0 ? (sl + sr) / (nl + nr) : 0.0, "",
+           fmt::format("developed wall friction at t = {} s: wall shear / normal force, both walls", a.t));
+    scalar("asymmetry_" + key, (nl + nr) > 0 ? (nl - nr) / (0.5 * (nl + nr)) : 0.0, "",
+           fmt::format("(left - right) / mean total normal wall force at t = {} s", a.t));
     for (const auto& gr : groups) {
-      if (cgl.size()) cgl.write(out, gr + "/dem_left_cg");
-      if (cgr.size()) cgr.write(out, gr + "/dem_right_cg");
+      if (cgl.size()) {
+        cgl.write(out, gr + "/dem_left_cg");
+        out.write_vector(gr + "/dem_left_cg/normal_change", change_of(cgl, filled.left_cg), "Pa");
+      }
+      if (cgr.size()) {
+        cgr.write(out, gr + "/dem_right_cg");
+        out.write_vector(gr + "/dem_right_cg/normal_change", change_of(cgr, filled.right_cg), "Pa");
+      }
+      if (mal.size()) mal.write(out, gr + "/dem_left_moving_average");
+      if (mar.size()) mar.write(out, gr + "/dem_right_moving_average");
+      if (mam.size()) mam.write(out, gr + "/dem_mean_moving_average");
       if (cgm.size()) {
         cgm.write(out, gr + "/dem_mean_cg");
         out.write_vector(gr + "/dem_mean_cg/normal_change", change, "Pa");
@@ -291,6 +362,10 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
                        "(NaN: none)", a.t));
     scalar("flowing_fraction_" + key, ch.flowing_fraction, "", "flowing cells / occupied cells");
     scalar("stagnant_fraction_" + key, ch.stagnant_fraction, "", "stagnant cells / occupied cells");
+    scalar("flowing_area_" + key, ch.flowing_area, "m^2/m",
+           fmt::format("area of the flowing zone at t = {} s (cells with mean speed > {} m/s)", a.t, v_flow));
+    scalar("stagnant_area_" + key, ch.stagnant_area, "m^2/m",
+           fmt::format("area of the stagnant zone at t = {} s (occupied cells not flowing)", a.t));
     // Rate, porosity and repose at the instant: the first sample at or after it.
     for (std::size_t k = 0; k < s_t.size(); ++k)
       if (s_t[k] >= a.t - 1e-9) {

@@ -16,6 +16,7 @@ namespace silo::cli {
 
 struct FilledState {
   WallPressureProfile mean_cg;  ///< coarse-grained mean wall pressure of the filled state
+  WallPressureProfile left_cg, right_cg;  ///< the same, each wall
   double porosity = 0.0;        ///< of the filled state
   double surface_height = 0.0;  ///< H0, m
 };

@@ -44,4 +44,9 @@ void write_scene_group(ResultWriter& out, const Scene& scene);
 bool plot_profiles(const std::filesystem::path& result, const std::filesystem::path& png,
                    std::ostream& log);
 
+/// The discharge plots of a DEM result (single run or ensemble): RESULT_velocity.png,
+/// RESULT_pressure.png and RESULT_flow_rate.png beside RESULT.h5 (workflows/plots/plot_discharge.py).
+/// Returns false (and logs why) if the plotting failed: the result stays valid.
+bool plot_discharge(const std::filesystem::path& result, std::ostream& log);
+
 }  // namespace silo::cli

@@ -33,6 +33,20 @@ struct DischargeSample {
   std::int64_t in_silo = 0;         ///< discs still in the engine
 };
 
+/// The arch that holds a jammed outlet: the shortest chain of touching discs from a disc that
+/// touches a wall left of the opening's centre to one that touches a wall right of it, among the
+/// discs near the opening (|x| < B, z < 1.5 B + 2 d_max); of equally short chains, the lowest.
+/// Discs touch when their gap is below 1% of the smaller radius (an arch is loaded, its discs
+/// overlap). Empty if no such chain exists.
+struct Arch {
+  std::vector<std::size_t> discs;  ///< particle indices, left to right along the chain
+  double x_left = 0.0, x_right = 0.0;  ///< m, outermost disc centres of the chain
+  double apex = 0.0;                   ///< m, highest disc centre of the chain
+};
+
+/// Finds the arch over the opening of width B centred on x = 0 at z = 0 (see Arch).
+Arch find_arch(const Particles& p, const std::vector<WallSegment>& walls, double outlet_width);
+
 struct DischargeSummary {
   std::int64_t initial = 0;        ///< discs when the gate opened
   std::int64_t removed = 0;
@@ -42,7 +56,8 @@ struct DischargeSummary {
   bool stalled = false;            ///< the flow stopped before max_time
   bool jammed = false;             ///< stalled with discs held above the opening (an arch)
   std::int64_t arch_particles = 0; ///< discs above the opening when jammed
-  double last_exit_time = 0.0;     ///< s, when the last disc left
+  double last_exit_time = 0.0;     ///< s, when the last disc left (for a jam: when the arch formed)
+  Arch arch;                       ///< the arch of a jam (empty otherwise, or if none was identified)
 };
 
 /// Opens the gate (segments tagged kGate), runs, removes and counts. `observer` is called at

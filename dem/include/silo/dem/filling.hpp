@@ -3,11 +3,17 @@
 /// slot centred above the silo, at a stated height and feed rate, and fall freely; the run then
 /// waits until the kinetic energy has decayed.
 ///
-/// The feed hopper is represented by its slot: every batch interval dt_b = band / v_in, a band of
-/// height `band` just above the slot is filled with new discs moving down at v_in, placed at
-/// random without overlap; the previous batch has left the band by then (it moved at least
-/// v_in dt_b = band). The mass per batch is feed_rate dt_b; what cannot be placed is carried over
-/// to the next batch (the log says so, and the summary reports the achieved rate).
+/// The feed hopper: two straight walls (tag kFeed, two-sided) rise from the slot edges, outward at
+/// `hopper_angle_deg` from the vertical, to `hopper_height` above the slot (hopper_height = 0: the
+/// slot alone, without walls). Every batch interval dt_b = band / v_in, a band of height `band`
+/// just above the slot, inside the hopper, is filled with new discs moving down at v_in, placed at
+/// random without overlap over the slot's width (the hopper walls are then at least a radius
+/// away, and the stream needs no convergence that could arch in a narrow slot); the previous
+/// batch has left the band by then (it moved at least v_in dt_b = band). The walls keep every
+/// disc that a collision in the stream, or a rebound from a heap that has reached the slot,
+/// throws sideways inside the feed hopper, so the stream leaves through the slot. The mass per
+/// batch is feed_rate dt_b; what cannot be placed is carried over to the next batch (the log
+/// says so, and the summary reports the achieved rate).
 ///
 /// Settling criterion: after the last particle entered and at least `min_settle_time` later, the
 /// mean kinetic energy per particle is below ke_fraction * m_mean g d_mean (evaluated every
@@ -28,6 +34,8 @@ struct FillOptions {
   double band_height = 0.4;   ///< m; a few particle diameters
   double inlet_speed = 2.0;   ///< downward speed of the particles entering, m/s
   double feed_rate = 0.0;     ///< kg/s per m; 0 = as fast as the slot allows
+  double hopper_height = 0.0;     ///< feed hopper walls' height above the slot, m (0: no walls); >= band
+  double hopper_angle_deg = 30.0; ///< feed hopper walls' angle from the vertical, degrees, [0, 75]
   double density = 1607.0;    ///< kg/m^3
   std::vector<double> diameters;  ///< the particles to feed, in order
   std::uint64_t seed = 1;
@@ -50,7 +58,9 @@ struct FillSummary {
   double achieved_feed_rate = 0.0;  ///< kg/s per m over the filling
 };
 
-/// Throws InputError for a slot or band that cannot hold the largest particle.
+/// Throws InputError for a slot or band that cannot hold the largest particle. Adds the feed
+/// hopper walls (if hopper_height > 0 and the engine has none yet) to the engine's walls, where
+/// they stay.
 FillSummary fill_and_settle(Engine& engine, const FillOptions& options, std::ostream* log);
 
 }  // namespace silo::dem

@@ -42,6 +42,8 @@ struct FlowChannel {
   double transition_height = 0.0;   ///< effective transition, m (NaN: none)
   double flowing_fraction = 0.0;    ///< flowing cells / cells with discs
   double stagnant_fraction = 0.0;   ///< stagnant cells / cells with discs
+  double flowing_area = 0.0;        ///< area of the flowing cells, m^2 per m (typical 50 for exercise 2)
+  double stagnant_area = 0.0;       ///< area of the stagnant cells (discs, not flowing), m^2 per m
 };
 
 /// `wall_left`, `wall_right`: x of the vertical walls (m); a channel touches a wall when its

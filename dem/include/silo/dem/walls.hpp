@@ -98,4 +98,12 @@ std::vector<WallSegment> build_silo_walls(const SiloGeometry& g);
 /// The same segments, two-sided.
 std::vector<WallSegment> build_silo_walls_two_sided(const SiloGeometry& g);
 
+/// The feed hopper above the silo (exercises.md, central-chute filling): two two-sided walls
+/// tagged kFeed, from the slot edges (slot_centre -+ slot_width/2, slot_height) up and outward at
+/// angle_deg from the vertical to hopper_height above the slot, with round ends (the slot edges).
+/// Left wall first. Throws InputError for a non-positive slot width or height, or an angle
+/// outside [0, 75] degrees.
+std::vector<WallSegment> build_feed_hopper_walls(double slot_centre, double slot_width, double slot_height,
+                                                 double hopper_height, double angle_deg);
+
 }  // namespace silo::dem
