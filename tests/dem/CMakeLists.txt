@@ -43,10 +43,34 @@ foreach(s ex2_discharge_dem ex3_discharge_dem)
                    -o ${silo_dem_out}/${s}.h5 --no-plot --threads 2 --set dem.particles.count=300
                    --set dem.discharge.max_time=1.2)
   set_tests_properties(dem_scene_${s}_reduced PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive
-                       TIMEOUT 300 PASS_REGULAR_EXPRESSION "steady flow rate")
+                       TIMEOUT 300 PASS_REGULAR_EXPRESSION "steady flow rate" FIXTURES_SETUP ${s}_result)
+endforeach()
+# The results of those runs hold every quantity of exercises.md's "What every run must report"
+# list for a discharge (filled state and the instants 0.2 and 1 s; the hopper's walls for ex3).
+foreach(pair "ex2_discharge_dem;flat" "ex3_discharge_dem;hopper")
+  list(GET pair 0 s)
+  list(GET pair 1 bottom)
+  add_test(NAME dem_result_${s}_reports_everything
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_discharge_result.py
+                   ${silo_dem_out}/${s}.h5 ${bottom} 0.2 1)
+  set_tests_properties(dem_result_${s}_reports_everything PROPERTIES LABELS default FIXTURES_REQUIRED ${s}_result
+                       TIMEOUT 60)
 endforeach()
 add_test(NAME dem_extreme_jam_small_outlet
          COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/extremes/jam_small_outlet.toml
                  -o ${silo_dem_out}/jam_small_outlet.h5 --no-plot --threads 2)
 set_tests_properties(dem_extreme_jam_small_outlet PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive
                      TIMEOUT 120 PASS_REGULAR_EXPRESSION "JAMMED")
+# `silo run` draws the discharge plots beside the result, for one run and for an ensemble: the
+# small silo of the jam case with an outlet of 5 d, which flows, for 0.3 s.
+add_test(NAME dem_discharge_plots
+         COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/extremes/jam_small_outlet.toml
+                 -o ${silo_dem_out}/plots_small.h5 --threads 2 --set geometry.outlet_width=0.05
+                 --set dem.discharge.max_time=0.3 --set dem.particles.count=200)
+add_test(NAME dem_ensemble_discharge_plots
+         COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/extremes/jam_small_outlet.toml
+                 -o ${silo_dem_out}/plots_small_ensemble.h5 --threads 2 --seeds 2 --set geometry.outlet_width=0.05
+                 --set dem.discharge.max_time=0.3 --set dem.particles.count=200)
+set_tests_properties(dem_discharge_plots dem_ensemble_discharge_plots PROPERTIES LABELS default
+                     ENVIRONMENT OMP_WAIT_POLICY=passive TIMEOUT 180
+                     PASS_REGULAR_EXPRESSION "_velocity\\.png.*_pressure\\.png.*_flow_rate\\.png")

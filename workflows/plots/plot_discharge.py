@@ -10,6 +10,7 @@ import textwrap
 
 import h5py
 import matplotlib
+import matplotlib.colors
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -48,6 +49,12 @@ def plot_velocity(h, out):
     vmax = max(float(np.nanmax(f["velocity"][n]["speed"][()])) for n in names) or 1.0
     # Slow fields (a jam, a creeping heap) in mm/s, so that the colour bar needs no exponent.
     vscale, vunit = (1e3, "mm/s") if vmax < 0.05 else (1.0, "m/s")
+    # Logarithmic colours from a tenth of the flowing criterion: the criterion (a few cm/s) is
+    # then mid-scale, and slow but flowing cells do not look as stagnant as they would on a
+    # linear scale set by the jet at the outlet.
+    v_crit = float(f["flow_channel"][names[0]].attrs["flowing_speed_m_s"])
+    lo = min(0.1 * v_crit, 0.01 * vmax) * vscale
+    norm = matplotlib.colors.LogNorm(vmin=lo, vmax=max(vmax * vscale, 10 * lo))
     for ax, n in zip(axes[0], names):
         g = f["velocity"][n]
         x, z, vx, vz, sp, cnt = (g[k][()] for k in ("x", "z", "vx", "vz", "speed", "samples"))
@@ -55,7 +62,8 @@ def plot_velocity(h, out):
         sp = np.where(cnt > 0, sp, np.nan) * vscale
         ext = [x.min() - cell / 2, x.max() + cell / 2, z.min() - cell / 2, z.max() + cell / 2]
         ax.set_facecolor("0.85")
-        im = ax.imshow(sp, origin="lower", extent=ext, cmap="viridis", vmin=0, vmax=vmax * vscale, aspect="auto")
+        im = ax.imshow(np.maximum(sp, norm.vmin), origin="lower", extent=ext, cmap="viridis", norm=norm,
+                       aspect="auto")
         step = max(1, x.shape[1] // 8)
         occ = cnt > 0  # arrows only where there are discs
         vx, vz = np.where(occ, vx, np.nan), np.where(occ, vz, np.nan)
@@ -123,7 +131,8 @@ def plot_velocity(h, out):
              f"red: flow-channel boundary (cells faster than {v:g} m/s); grey: no discs")
     fig.suptitle(textwrap.fill(title, width=int(fig_w * 13)), fontsize=9)
     cax = fig.add_axes([left + grid_w / fig_w + 0.25 / fig_w, 0.2, 0.22 / fig_w, 0.6])
-    fig.colorbar(im, cax=cax, label=f"mean speed |v| ({vunit})")
+    cb = fig.colorbar(im, cax=cax, label=f"mean speed |v| ({vunit}, log scale); red: flowing criterion")
+    cb.ax.axhline(v_crit * vscale, color="r", lw=2)
     fig.savefig(out, dpi=110)
     plt.close(fig)
     return True
@@ -232,8 +241,9 @@ def plot_rate(h, out):
     g = h["series/discharge"]
     t, q = g["t"][()], g["flow_rate_mass"][()]
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    win = float(g.attrs.get("rate_window_s", 0))
-    ax.plot(t, q, "b-", lw=1.2, label=f"mass through the outlet plane per {win:g} s window")
+    attrs = g.attrs if "rate_window_s" in g.attrs else h.get("members/0/series/discharge", g).attrs
+    win = float(attrs.get("rate_window_s", float("nan")))
+    ax.plot(t, q, "b-", lw=1.2, label=f"mass through the outlet plane, rate over {win:g} s windows")
     if "flow_rate_mass_p05" in g:
         ax.fill_between(t, g["flow_rate_mass_p05"][()], g["flow_rate_mass_p95"][()], color="b", alpha=0.2, lw=0,
                         label="5-95% over the ensemble")

@@ -57,6 +57,7 @@ struct InstantAccumulator {
   std::vector<dem::WallForces> left, right, hl, hr;
   std::vector<double> vx, vz, count;
   dem::VelocityField last;
+  dem::SurfaceProfile surface;  ///< top surface at the first sample of the window
 };
 
 }  // namespace
@@ -148,6 +149,7 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
           a.count[k] += 1.0;
         }
       a.last = vf;
+      if (a.samples == 0) a.surface = sp;
       ++a.samples;
     }
   };
@@ -292,9 +294,15 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
       if (mal.size()) mal.write(out, gr + "/dem_left_moving_average");
       if (mar.size()) mar.write(out, gr + "/dem_right_moving_average");
       if (mam.size()) mam.write(out, gr + "/dem_mean_moving_average");
+      out.write_vector(gr + "/surface/x", a.surface.x, "m");
+      out.write_vector(gr + "/surface/z", a.surface.z, "m");
       if (cgm.size()) {
         cgm.write(out, gr + "/dem_mean_cg");
         out.write_vector(gr + "/dem_mean_cg/normal_change", change, "Pa");
+        std::vector<double> ratio;  // developed wall friction, local
+        for (std::size_t k = 0; k < cgm.size(); ++k)
+          ratio.push_back(cgm.normal[k] > 0 ? cgm.shear[k] / cgm.normal[k] : 0.0);
+        out.write_vector(gr + "/dem_mean_cg/friction_ratio", ratio);
         out.set_attribute(gr + "/dem_mean_cg", "time_s", a.t);
         out.set_attribute(gr + "/dem_mean_cg", "window_s", window);
       }
@@ -344,6 +352,10 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
     out.write_matrix(fg + "/vz", static_cast<std::size_t>(vf.nz), static_cast<std::size_t>(vf.nx), vf.vz, "m/s");
     out.write_matrix(fg + "/speed", static_cast<std::size_t>(vf.nz), static_cast<std::size_t>(vf.nx), vf.speed, "m/s");
     out.write_matrix(fg + "/samples", static_cast<std::size_t>(vf.nz), static_cast<std::size_t>(vf.nx), vf.count);
+    // Zones: 1 flowing (mean speed above the criterion), 0 stagnant, -1 no discs.
+    std::vector<double> zone(vf.vx.size());
+    for (std::size_t k = 0; k < zone.size(); ++k) zone[k] = vf.count[k] <= 0 ? -1.0 : (vf.speed[k] > v_flow ? 1.0 : 0.0);
+    out.write_matrix(fg + "/zone", static_cast<std::size_t>(vf.nz), static_cast<std::size_t>(vf.nx), zone);
     out.set_attribute(fg, "time_s", a.t);
     out.set_attribute(fg, "cell_m", cell);
     out.set_attribute(fg, "silo_width_m", g.width);
