@@ -37,11 +37,15 @@ set_tests_properties(dem_extreme_table3_as_printed PROPERTIES LABELS default TIM
 
 # Discharge scenes (issue 4) at a reduced size, and the outlet so small that it jams: the run
 # must say so and stop cleanly (exit 0, jammed = 1 in the result).
+# Exercise 2 with 600 discs in a silo 2 m wide, so that they stand 3 m high and each wall has the contacts
+# of a moving average (checked below).
+set(silo_reduced_ex2_discharge_dem --set geometry.width=2.0 --set dem.particles.count=600)
+set(silo_reduced_ex3_discharge_dem)
 foreach(s ex2_discharge_dem ex3_discharge_dem)
   add_test(NAME dem_scene_${s}_reduced
            COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/exercises/${s}.toml
                    -o ${silo_dem_out}/${s}.h5 --no-plot --threads 2 --set dem.particles.count=300
-                   --set dem.discharge.max_time=1.2)
+                   --set dem.discharge.max_time=1.2 ${silo_reduced_${s}})
   set_tests_properties(dem_scene_${s}_reduced PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive
                        TIMEOUT 300 PASS_REGULAR_EXPRESSION "steady flow rate" FIXTURES_SETUP ${s}_result)
 endforeach()

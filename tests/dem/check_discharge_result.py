@@ -26,14 +26,22 @@ def main():
         def scalar(name):
             need("scalars/" + name)
 
-        # A moving average needs contacts: a reduced hopper fill that stays below the transition
-        # leaves the vertical walls bare, and then it has none (the coarse-grained profile is 0).
-        def loaded(wall):
-            n = h.get("scalars/wall_normal_force_" + wall)
-            return n is not None and float(np.ravel(n[()])[0]) > 0
+        # A moving average over N contacts needs N contacts on the wall (in every snapshot): a
+        # reduced fill (a few rows in a wide silo, or a hopper fill below the transition) has
+        # fewer, and then none is written; the coarse-grained profile is always there.
+        def value(name):
+            v = h.get("scalars/" + name)
+            return float(np.ravel(v[()])[0]) if v is not None else float("nan")
 
-        walls_loaded = loaded("left") and loaded("right")
-        averages = ("cg", "moving_average") if walls_loaded else ("cg",)
+        def averages_for(suffix):
+            n_ma = value("moving_average_count")
+            c = min(value("wall_contacts_left" + suffix), value("wall_contacts_right" + suffix))
+            if not np.isfinite(c):
+                missing.append("scalars/wall_contacts_left" + suffix)
+            return ("cg", "moving_average") if c >= 1.5 * n_ma else ("cg",)
+
+        averages = averages_for("")
+        walls_loaded = len(averages) == 2
         # Filled state (exercise 1 list).
         f = "profiles/filled/"
         for wall in ("left", "right", "mean"):
@@ -62,6 +70,7 @@ def main():
             lab = "t_" + t
             key = "t" + t.replace(".", "p")
             g = f"profiles/{lab}/"
+            averages = averages_for("_" + key)
             for wall in ("left", "right", "mean"):
                 for q in ("z", "normal", "shear"):
                     for kind_ in averages:
@@ -97,7 +106,7 @@ def main():
     if missing:
         print(f"{path}: missing or not finite:\n  " + "\n  ".join(missing))
         return 1
-    note = "" if walls_loaded else "; vertical walls bare: no moving averages expected"
+    note = "" if walls_loaded else "; fewer wall contacts than a moving-average window: none expected"
     print(f"{path}: every reported quantity is present ({len(instants)} instants, {kind}{note})")
     return 0
 

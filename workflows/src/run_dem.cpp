@@ -265,6 +265,11 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
     for (double f : right.normal) nr += f;
     for (double f : left.shear) sl += f;
     for (double f : right.shear) sr += f;
+    const double ns = static_cast<double>(std::max<std::size_t>(1, snap_left.size()));
+    scalar("wall_contacts_left", static_cast<double>(left.s.size()) / ns, "", "contacts on the left wall (mean over the snapshots)");
+    scalar("wall_contacts_right", static_cast<double>(right.s.size()) / ns, "", "contacts on the right wall (mean over the snapshots)");
+    scalar("moving_average_count", static_cast<double>(o.moving_average_count), "",
+           "contacts per moving-average window (no moving-average profile for a wall with fewer)");
     scalar("wall_normal_force_left", nl, "N/m", "total normal force on the left wall");
     scalar("wall_normal_force_right", nr, "N/m", "total normal force on the right wall");
     scalar("asymmetry", (nl + nr) > 0 ? (nl - nr) / (0.5 * (nl + nr)) : 0.0, "",

@@ -278,6 +278,11 @@ bool run_dem_discharge(const Scene& scene, const dem::DemOptions& o, dem::Engine
     for (double f : mr.normal) nr += f;
     for (double f : ml.shear) sl += f;
     for (double f : mr.shear) sr += f;
+    const double nsn = static_cast<double>(std::max<std::size_t>(1, a.left.size()));
+    scalar("wall_contacts_left_" + key, static_cast<double>(ml.s.size()) / nsn, "",
+           fmt::format("contacts on the left wall at t = {} s (mean over the window's samples)", a.t));
+    scalar("wall_contacts_right_" + key, static_cast<double>(mr.s.size()) / nsn, "",
+           fmt::format("contacts on the right wall at t = {} s (mean over the window's samples)", a.t));
     scalar("wall_friction_global_" + key, (nl + nr) > 0 ? (sl + sr) / (nl + nr) : 0.0, "",
            fmt::format("developed wall friction at t = {} s: wall shear / normal force, both walls", a.t));
     scalar("asymmetry_" + key, (nl + nr) > 0 ? (nl - nr) / (0.5 * (nl + nr)) : 0.0, "",
