@@ -37,6 +37,10 @@ FillSummary fill_and_settle(Engine& eng, const FillOptions& o, std::ostream* log
                                                 o.hopper_angle_deg);
       auto& walls = eng.mutable_walls();
       walls.insert(walls.end(), feed.begin(), feed.end());
+      if (log)
+        *log << "dem fill: feed hopper walls from (" << feed[0].ax << ", " << feed[0].ay << ") to (" << feed[0].bx
+             << ", " << feed[0].by << ") and from (" << feed[1].ax << ", " << feed[1].ay << ") to (" << feed[1].bx
+             << ", " << feed[1].by << ") m; discs enter over the slot's width\n";
     }
   }
 

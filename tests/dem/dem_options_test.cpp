@@ -74,5 +74,25 @@ TEST(DemOptions, RefusesATimeStepAboveTheLimit) {
   }
 }
 
+TEST(DemOptions, FeedHopperDefaultsAndRefusal) {
+  // Default: the feed hopper's walls, two band heights tall, 30 degrees from the vertical.
+  const DemOptions o = dem_options(Scene::from_text(scene_text("cn = 8.6\ncs = 0.86\n"), "t.toml", schema()));
+  EXPECT_DOUBLE_EQ(o.fill.hopper_height, 2.0 * o.fill.band_height);
+  EXPECT_DOUBLE_EQ(o.fill.hopper_angle_deg, 30.0);
+  const DemOptions off = dem_options(Scene::from_text(
+      scene_text("cn = 8.6\ncs = 0.86\n", "[dem.fill]\nfeed_hopper = false\n"), "t.toml", schema()));
+  EXPECT_EQ(off.fill.hopper_height, 0.0);
+  // Walls lower than the band would leave the batches outside the hopper: refused, key named.
+  const Scene low = Scene::from_text(
+      scene_text("cn = 8.6\ncs = 0.86\n", "[dem.fill]\nband_height = 0.4\nfeed_hopper_height = 0.2\n"), "t.toml",
+      schema());
+  try {
+    dem_options(low);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("dem.fill.feed_hopper_height"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace silo::dem
