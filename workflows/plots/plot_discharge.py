@@ -71,9 +71,10 @@ def plot_velocity(h, out):
                   color="white", scale=vmax * 12, width=0.006)
         ch = f["flow_channel"][n]
         fz, xl, xr, fl = ch["z"][()], ch["x_left"][()], ch["x_right"][()], ch["flowing"][()]
+        # Rows without flow on the centre line break the boundary line (no line across them).
         m = fl > 0
-        ax.plot(xl[m], fz[m], "r-", lw=1.5, label="flow-channel boundary")
-        ax.plot(xr[m], fz[m], "r-", lw=1.5)
+        ax.plot(np.where(m, xl, np.nan), fz, "r-", lw=1.5, label="flow-channel boundary")
+        ax.plot(np.where(m, xr, np.nan), fz, "r-", lw=1.5)
         th = float(ch.attrs["transition_height_m"])
         w, ht, b = (float(g.attrs.get(k, 0.0)) for k in ("silo_width_m", "hopper_height_m", "outlet_width_m"))
         # The effective transition: where the channel boundary meets the wall (the vertical wall,
@@ -85,7 +86,9 @@ def plot_velocity(h, out):
                 xw = b / 2 + (w - b) / 2 * th / ht
             else:
                 xw = w / 2 if w > 0 else wid / 2
-            tag = " (mass flow)" if th <= cell / 2 + 1e-9 else ""
+            # In a hopper a transition at the outlet is mass flow; over a flat base it says only
+            # that the flowing zone reaches the walls (within a cell) in the lowest row.
+            tag = " (mass flow)" if ht > 0 and th <= cell / 2 + 1e-9 else ""
             ax.plot([-xw, xw], [th, th], color="orange", ls="--", lw=1.5, clip_on=False)
             ax.plot([-xw, xw], [th, th], "o", color="orange", ms=7, mec="k", clip_on=False, zorder=5,
                     label="effective transition (where the channel meets the wall)")
