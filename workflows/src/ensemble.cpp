@@ -1,6 +1,7 @@
 #include "ensemble.hpp"
 
 #include "child_run.hpp"
+#include "run_dem_discharge.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -296,6 +297,9 @@ int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContex
     fs::rename(ck, kept, ec);
     if (ec) fs::copy_file(ck, kept, fs::copy_options::overwrite_existing);
   }
+  // The discharge plots of the ensemble: members' mean with the band (the script reads the
+  // first member's velocity fields).
+  if (!ctx.no_plot && scene.kind() == "dem" && discharge_enabled(scene)) plot_discharge(ctx.output, log);
   return 0;
 }
 
