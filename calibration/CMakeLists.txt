@@ -12,6 +12,7 @@ add_library(silo_calibration
   src/evaluation_cache.cpp
   src/seed_averaged_objective.cpp
   src/inverse_calibration.cpp
+  src/decoupled_calibration.cpp
   src/synthetic_models.cpp
   src/synthetic_lab.cpp
   src/virtual_lab.cpp
@@ -20,7 +21,8 @@ add_library(silo_calibration
   src/dem_virtual_lab.cpp)
 add_library(silo::calibration ALIAS silo_calibration)
 target_include_directories(silo_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
 target_link_libraries(silo_calibration
   PUBLIC silo::core silo::dem
-  PRIVATE silo_warnings Ceres::ceres NLopt::nlopt tomlplusplus::tomlplusplus
+  PRIVATE silo_warnings Threads::Threads Ceres::ceres NLopt::nlopt tomlplusplus::tomlplusplus
           nlohmann_json::nlohmann_json fmt::fmt)

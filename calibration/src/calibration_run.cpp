@@ -3,10 +3,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 
 #include "silo/calibration/calibration_schema.hpp"
+#include "silo/calibration/decoupled_calibration.hpp"
 #include "silo/calibration/material_io.hpp"
 #include "silo/calibration/synthetic_models.hpp"
 #include "silo/core/error.hpp"
@@ -32,6 +34,29 @@ MacroMaterial material_from_outputs(const std::vector<std::string>& names, const
   return m;
 }
 
+VirtualLabPlan plan_from_scene(const Scene& sc, int parallel_tests) {
+  VirtualLabPlan p;
+  p.confining_stresses = sc.number_list("calibration.confining_stresses");
+  p.oedometer_stress = sc.number("calibration.oedometer_stress");
+  p.wall_normal_stresses = sc.number_list("calibration.wall_normal_stresses");
+  p.heap = sc.boolean("calibration.heap");
+  p.biaxial.mohr_coulomb.fit_cohesion = sc.boolean("calibration.fit_cohesion");
+  if (p.biaxial.mohr_coulomb.fit_cohesion && p.confining_stresses.size() < 3)
+    throw sc.error("calibration.confining_stresses", "at least 3 stresses when calibration.fit_cohesion = true");
+  if (p.confining_stresses.empty()) throw sc.error("calibration.confining_stresses", "at least 1 stress");
+  if (p.wall_normal_stresses.empty()) throw sc.error("calibration.wall_normal_stresses", "at least 1 stress");
+  p.parallel_tests = std::max(1, parallel_tests);
+  return p;
+}
+
+std::vector<std::string> target_names(const std::vector<MacroTarget>& ts) {
+  std::vector<std::string> n;
+  for (const auto& t : ts) n.push_back(t.output);
+  return n;
+}
+
+bool is_wall_output(const std::string& n) { return n == "phi_w" || n == "phi_w_peak"; }
+
 }  // namespace
 
 CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettings& st) {
@@ -43,9 +68,20 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
   const std::string model_name = sc.string("calibration.model");
   const bool inverse = sc.string("calibration.direction") == "inverse";
 
+  const bool decoupled = sc.string("calibration.search") == "decoupled";
+
+  // `model` measures everything the material needs (the full plan); the search uses models
+  // reduced to the tests its targets need (plan_for_outputs), one per block when decoupled.
   std::unique_ptr<VirtualLab> lab;
   std::unique_ptr<ForwardModel> model;
+  std::vector<std::unique_ptr<ForwardModel>> search_models;
   VirtualLabModel* lab_model = nullptr;
+  const auto plan = plan_from_scene(sc, st.parallel_tests);
+  auto search_model = [&](const std::vector<std::string>& outputs) -> ForwardModel* {
+    if (!lab) return model.get();
+    search_models.push_back(std::make_unique<VirtualLabModel>(*lab, plan_for_outputs(plan, outputs)));
+    return search_models.back().get();
+  };
   if (model_name == "disc_surrogate") {
     model = std::make_unique<DiscSurrogateModel>(1.0);
   } else {
@@ -54,7 +90,7 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
                                  "lab, which this build does not have yet (use model = "
                                  "\"disc_surrogate\" to try the pipeline)", sc.origin()));
     lab = st.dem_lab(sc);
-    auto vm = std::make_unique<VirtualLabModel>(*lab, VirtualLabPlan{});
+    auto vm = std::make_unique<VirtualLabModel>(*lab, plan);
     lab_model = vm.get();
     model = std::move(vm);
   }
@@ -70,8 +106,24 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
   MacroMaterial base;
   base.name = sc.string("scene.name");
   std::vector<double> point;
-  if (inverse) {
-    res.report = calibrate_nlopt(*model, cache, o);
+  if (inverse && decoupled) {
+    // Block 0: the material's own angles (and K0) from friction, rolling resistance, stiffness;
+    // block 1: the wall friction angle from the wall friction, at block 0's material.
+    std::vector<SearchBlock> blocks(2);
+    blocks[0].parameters = {"friction", "rolling_resistance", "stiffness"};
+    blocks[1].parameters = {"wall_friction"};
+    for (const auto& t : o.targets) blocks[is_wall_output(t.output) ? 1 : 0].targets.push_back(t.output);
+    std::vector<SearchBlock> used;
+    for (auto& b : blocks)
+      if (!b.targets.empty()) {
+        b.model = search_model(b.targets);
+        used.push_back(b);
+      }
+    res.report = calibrate_decoupled(used, cache, o);
+    if (st.log) *st.log << res.report->text();
+    point = res.report->best_parameters;
+  } else if (inverse) {
+    res.report = calibrate_nlopt(*search_model(target_names(o.targets)), cache, o);
     if (st.log) *st.log << res.report->text();
     point = res.report->best_parameters;
   } else {
@@ -86,13 +138,18 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
   const int k_seeds = o.seeds_per_point;
   std::vector<double> mean(names.size(), 0.0), sd(names.size(), 0.0), all;
   std::vector<std::vector<double>> runs;
+  std::vector<std::uint64_t> missing;
   for (int k = 0; k < k_seeds; ++k) {
     const auto seed = o.base_seed + static_cast<std::uint64_t>(k);
-    auto y = cache.find(model->identity(), point, seed);
-    if (!y) {
-      y = model->evaluate(point, seed);
-      cache.insert(model->identity(), point, seed, *y);
-    }
+    if (!cache.find(model->identity(), model->cache_parameters(point), seed)) missing.push_back(seed);
+  }
+  // The seeds not in the cache in one call (their tests run in parallel).
+  const auto fresh = missing.empty() ? std::vector<std::vector<double>>{} : model->evaluate_seeds(point, missing);
+  for (std::size_t k = 0; k < missing.size(); ++k)
+    cache.insert(model->identity(), model->cache_parameters(point), missing[k], fresh[k]);
+  for (int k = 0; k < k_seeds; ++k) {
+    const auto seed = o.base_seed + static_cast<std::uint64_t>(k);
+    const auto y = cache.find(model->identity(), model->cache_parameters(point), seed);
     runs.push_back(*y);
     all.insert(all.end(), y->begin(), y->end());
   }

@@ -23,7 +23,36 @@ void add_calibration_schema(Schema& s) {
       .choices({"dem_virtual_lab", "disc_surrogate"})
       .help("forward model: the DEM virtual tests, or the cheap disc surrogate (pipeline tests)");
   s.string("calibration.dem_scene", std::string(""))
-      .help("DEM scene of the specimen (particles, contact law) the virtual lab drives");
+      .help("DEM scene (kind dem, path relative to this file) whose particles (dem.particles: "
+            "diameter, cov, truncation, density) and contact law (dem.contact: pp restitution, "
+            "ks/kn, pw kn/pp kn, rolling factor and damping; dem.time_step.fraction) the virtual "
+            "lab uses; its friction and kn are the [parameters]. Empty: the Table 3 particles");
+  s.string("calibration.search", std::string("joint"))
+      .choices({"joint", "decoupled"})
+      .help("inverse search: joint (all parameters and targets at once, the full lab plan of the "
+            "targets), or decoupled (friction and rolling_resistance for phi_i, phi_r and k0 on "
+            "biaxial, heap, oedometer; then wall_friction for phi_w on the wall shear alone)");
+  s.number_list("calibration.confining_stresses", std::vector<double>{50e3, 100e3, 200e3})
+      .unit(D::kPressure).positive().help(
+          "biaxial confining stresses sigma_3 (at least 3 with fit_cohesion, else at least 1)");
+  s.number("calibration.oedometer_stress", 200e3).unit(D::kPressure).non_negative().help(
+      "oedometer: largest vertical stress (0: no oedometer)");
+  s.number_list("calibration.wall_normal_stresses", std::vector<double>{25e3, 50e3, 100e3})
+      .unit(D::kPressure).positive().help("wall shear: normal stresses on the strip (at least 1)");
+  s.boolean("calibration.heap", true).help("run the heap (angle of repose) test");
+  s.boolean("calibration.fit_cohesion", false).help(
+      "Mohr-Coulomb envelope of the biaxial series: false fits phi with c = 0 (cohesionless, the "
+      "material the FEM gets); true fits c too (a check: see bench/calibration_envelope_results.md)");
+  s.integer("calibration.specimen_particles", 400).min(50).max(100000).help(
+      "discs of the biaxial and oedometer specimens");
+  s.integer("calibration.shear_particles", 300).min(50).max(100000).help("discs of the wall-shear specimen");
+  s.integer("calibration.heap_particles", 300).min(50).max(100000).help("discs of the poured heap");
+  s.number("calibration.max_axial_strain", 0.12).positive().max(0.5, false).help("biaxial: end of the test");
+  s.number("calibration.peak_stop_strain", 0.0).non_negative().max(0.5, false).help(
+      "biaxial: stop this much strain past the largest deviator (at least 3 % strain); 0: run to "
+      "max_axial_strain (only phi_i is meaningful when stopped early)");
+  s.number("calibration.shear_displacement", 6.0).positive().max(100).help(
+      "wall shear: travel along the strip, mean diameters");
   s.integer("calibration.seeds_per_point", 3).min(1).max(100).help(
       "K: runs averaged per point, seeds scene.seed .. scene.seed + K - 1 (common random numbers)");
   s.integer("calibration.max_forward_runs", 60).min(1).max(1e6).help(

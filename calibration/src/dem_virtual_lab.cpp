@@ -50,6 +50,8 @@ EngineConfig make_config(const DemLabOptions& o, const Micro& m, double wall_mu,
   c.pp.cs_over_cn = o.cs_over_cn;
   c.pp.mu = m.mu;
   c.pp.mu_roll = m.mu_r;
+  c.pp.roll_k_factor = o.roll_k_factor;
+  c.pp.roll_eta = o.roll_damping;
   c.pw = c.pp;
   c.pw.kn = o.wall_stiffness_ratio * m.kn;
   c.pw.ks = o.ks_over_kn * c.pw.kn;
@@ -266,16 +268,37 @@ DemVirtualLab::DemVirtualLab(DemLabOptions options) : o_(std::move(options)) {
   if (!(o_.max_axial_strain > 0.0 && o_.max_axial_strain < 0.5))
     throw bad("max_axial_strain", o_.max_axial_strain, "(0, 0.5)");
   if (o_.threads < 1) throw bad("threads", o_.threads, ">= 1");
+  if (!(o_.peak_stop_strain >= 0.0 && o_.peak_stop_strain < 0.5))
+    throw bad("peak_stop_strain", o_.peak_stop_strain, "[0, 0.5)");
+  if (!(o_.shear_displacement > 0.0)) throw bad("shear_displacement", o_.shear_displacement, "> 0");
+}
+
+std::vector<bool> DemVirtualLab::parameters_used(LabTest test) const {
+  // friction, wall_friction, rolling_resistance, stiffness
+  if (test == LabTest::kWallShear) return {true, true, true, true};
+  return {true, false, true, true};
+}
+
+DemLabStats DemVirtualLab::last_stats() const {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  return stats_;
+}
+
+void DemVirtualLab::set_stats(const DemLabStats& s) {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  stats_ = s;
 }
 
 std::string DemVirtualLab::identity() const {
-  return fmt::format("dem-lab/1 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
-                     "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={} comp={} tol={} unload={}",
+  return fmt::format("dem-lab/2 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
+                     "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={} comp={} tol={} unload={} "
+                     "peak_stop={},{} roll={},{} heap_floor=mu",
                      o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
                      o_.restitution, o_.ks_over_kn, o_.cs_over_cn, o_.wall_stiffness_ratio, o_.dt_fraction, o_.preparation_friction,
                      o_.specimen_particles, o_.shear_particles, o_.heap_particles, o_.inertial_number,
                      o_.max_axial_strain, o_.shear_displacement, o_.compaction_speed, o_.servo_tolerance,
-                     o_.unload_fraction);
+                     o_.unload_fraction, o_.peak_stop_strain, o_.peak_stop_min_strain, o_.roll_k_factor,
+                     o_.roll_damping);
 }
 
 std::vector<std::string> DemVirtualLab::parameter_names() const {
@@ -302,7 +325,7 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
   out.axial_strain.push_back(0.0);
   out.deviator.push_back(0.0);
   out.volumetric_strain.push_back(0.0);
-  double q_sum = 0.0;
+  double q_sum = 0.0, q_max = -1e300, e_at_max = 0.0;
   int q_n = 0;
   for (int it = 1; it <= total; ++it) {
     sp.box.yb += dy;
@@ -325,9 +348,15 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
       q_sum = 0.0;
       q_n = 0;
       out.volumetric_strain.push_back(e1 + e3);
+      if (out.deviator.back() > q_max) {
+        q_max = out.deviator.back();
+        e_at_max = e1;
+      }
+      if (o_.peak_stop_strain > 0.0 && e1 >= o_.peak_stop_min_strain && e1 >= e_at_max + o_.peak_stop_strain)
+        break;
     }
   }
-  stats_ = {steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate};
+  set_stats({steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate});
   return out;
 }
 
@@ -367,7 +396,7 @@ OedometerCurve DemVirtualLab::oedometer(const std::vector<double>& micro, double
     if (dir < 0 && L.syy() <= o_.unload_fraction * sigma_v_max) break;
     if (it + 1 == max_chunks) throw RunError("DEM oedometer: the load cycle did not finish");
   }
-  stats_ = {steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate};
+  set_stats({steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate});
   return out;
 }
 
@@ -411,14 +440,17 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
       tau_sum = sn_sum = 0.0;
     }
   }
-  stats_ = {steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate};
+  set_stats({steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate});
   return out;
 }
 
 double DemVirtualLab::repose_angle_deg(const std::vector<double>& micro, std::uint64_t seed) {
   const Micro m = micro_of(micro);
   const double d = o_.sizes.mean_diameter;
-  auto c = make_config(o_, m, m.mu_w, m.mu_r, true, o_.sizes.min_diameter());
+  // The floor is a rough base of the particle material (friction mu, rolling resistance mu_r),
+  // as a heap poured on a bed of glued grains: the angle of repose is then a property of the
+  // material alone, independent of the wall friction mu_w.
+  auto c = make_config(o_, m, m.mu, m.mu_r, true, o_.sizes.min_diameter());
   // A rough floor (saw teeth of height 0.3 d every d: discs cannot roll away on it) wide enough
   // for a heap of 10 deg, closed by walls at its ends.
   const double area = o_.heap_particles * std::numbers::pi * d * d / 4.0 / 0.8;
@@ -448,7 +480,7 @@ double DemVirtualLab::repose_angle_deg(const std::vector<double>& micro, std::ui
   f.max_time = 40.0;
   const auto sum = dem::fill_and_settle(e, f, nullptr);
   if (!sum.settled) throw RunError("DEM heap: the poured heap did not settle in 40 s");
-  stats_ = {e.step(), static_cast<std::int64_t>(e.particles().size()), c.dt, 0.0};
+  set_stats({e.step(), static_cast<std::int64_t>(e.particles().size()), c.dt, 0.0});
   // Surface: the highest disc top in bins of one diameter; the slope of the flanks between 20 %
   // and 80 % of the heap height, both sides fitted together against |x - x_apex|.
   const auto& p = e.particles();
@@ -473,14 +505,61 @@ double DemVirtualLab::repose_angle_deg(const std::vector<double>& micro, std::ui
   return std::atan(-slope) * 180.0 / std::numbers::pi;
 }
 
-VirtualLabFactory dem_virtual_lab_factory(int threads) {
-  return [threads](const Scene& sc) {
-    // The specimen is the Table 3 one (DemLabOptions defaults); reading it from a DEM scene
-    // is not done yet, so a scene naming one is refused rather than silently ignored.
-    if (!sc.string("calibration.dem_scene").empty())
-      throw sc.error("calibration.dem_scene", "empty (the DEM virtual lab uses the Table 3 specimen; "
-                                              "a specimen from a DEM scene is not supported yet)");
-    DemLabOptions o;
+void apply_dem_scene(const Scene& d, DemLabOptions& o) {
+  if (d.kind() != "dem")
+    throw InputError(fmt::format("{}: scene kind '{}' (allowed: dem, for calibration.dem_scene)", d.origin(), d.kind()));
+  if (d.string("dem.contact.law") != "linear")
+    throw d.error("dem.contact.law", "linear (the virtual lab drives the linear spring-dashpot law)");
+  o.sizes = dem::SizeDistribution{d.number("dem.particles.diameter"), d.number("dem.particles.cov"),
+                                  d.number("dem.particles.truncation")};
+  o.density = d.number("dem.particles.density");
+  const double kn = d.number("dem.contact.pp.kn");
+  o.ks_over_kn = d.number("dem.contact.pp.ks") / kn;
+  o.wall_stiffness_ratio = d.number("dem.contact.pw.kn") / kn;
+  if (d.has("dem.contact.pp.restitution")) {
+    o.restitution = d.number("dem.contact.pp.restitution");
+  } else if (d.has("dem.contact.pp.cn")) {
+    // The restitution of the mean-size pair (m_eff = m/2) under the constant c_n: the inverse
+    // of c_n = 2 zeta sqrt(m_eff k_n), e = exp(-pi zeta / sqrt(1 - zeta^2)) (linear
+    // spring-dashpot, e.g. Schafer, Dippel & Wolf 1996, J. Phys. I France 6:5).
+    const double dm = o.sizes.mean_diameter;
+    const double m_eff = 0.5 * o.density * std::numbers::pi * dm * dm / 4.0;
+    const double zeta = d.number("dem.contact.pp.cn") / (2.0 * std::sqrt(m_eff * kn));
+    if (!(zeta < 1.0))
+      throw d.error("dem.contact.pp.cn", fmt::format("below critical damping of the mean pair (zeta = {:.3g}; "
+                                                     "allowed: < 1, or give a restitution)", zeta));
+    o.restitution = std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta));
+  }
+  if (d.has("dem.contact.pp.cs_ratio")) o.cs_over_cn = d.number("dem.contact.pp.cs_ratio");
+  o.roll_k_factor = d.number("dem.contact.rolling_stiffness_factor");
+  o.roll_damping = d.number("dem.contact.rolling_damping");
+  o.dt_fraction = d.number("dem.time_step.fraction");
+}
+
+DemLabOptions dem_lab_options_from_scene(const Scene& sc, const SceneLoader& load) {
+  DemLabOptions o;
+  const auto& name = sc.string("calibration.dem_scene");
+  if (!name.empty()) {
+    if (!load)
+      throw sc.error("calibration.dem_scene", "empty (this caller cannot load a DEM scene)");
+    std::filesystem::path p(name);
+    if (p.is_relative()) p = std::filesystem::path(sc.origin()).parent_path() / p;
+    if (!std::filesystem::exists(p))
+      throw sc.error("calibration.dem_scene", fmt::format("an existing DEM scene file ({} not found)", p.string()));
+    apply_dem_scene(load(p), o);
+  }
+  o.specimen_particles = static_cast<int>(sc.integer("calibration.specimen_particles"));
+  o.shear_particles = static_cast<int>(sc.integer("calibration.shear_particles"));
+  o.heap_particles = static_cast<int>(sc.integer("calibration.heap_particles"));
+  o.max_axial_strain = sc.number("calibration.max_axial_strain");
+  o.peak_stop_strain = sc.number("calibration.peak_stop_strain");
+  o.shear_displacement = sc.number("calibration.shear_displacement");
+  return o;
+}
+
+VirtualLabFactory dem_virtual_lab_factory(int threads, SceneLoader load) {
+  return [threads, load](const Scene& sc) {
+    DemLabOptions o = dem_lab_options_from_scene(sc, load);
     o.threads = threads;
     return std::unique_ptr<VirtualLab>(std::make_unique<DemVirtualLab>(o));
   };

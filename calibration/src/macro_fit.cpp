@@ -37,10 +37,12 @@ void line(std::ostringstream& os, const char* name, const Estimate& e, const cha
 
 BiaxialSeriesFit fit_biaxial_series(const std::vector<BiaxialCurve>& curves,
                                     const BiaxialSeriesOptions& o) {
-  if (curves.size() < 3) {
+  const std::size_t need = o.mohr_coulomb.fit_cohesion ? 3 : 1;
+  if (curves.size() < need) {
     std::ostringstream os;
     os << "biaxial_series: " << curves.size()
-       << " curves (allowed: at least 3 confining stresses for the Mohr-Coulomb envelope)";
+       << " curves (allowed: at least 3 confining stresses for the Mohr-Coulomb envelope with "
+          "cohesion, 1 with c = 0)";
     throw InputError(os.str());
   }
   if (!(o.critical_fraction > 0.0 && o.critical_fraction <= 1.0)) {
@@ -87,8 +89,10 @@ BiaxialSeriesFit fit_biaxial_series(const std::vector<BiaxialCurve>& curves,
   out.poisson = mean_estimate(nu);
   // Janbu: unweighted in log space unless every curve gave a stiffness error (weights then
   // follow them); exact synthetic curves have zero errors, hence the fallback.
-  out.janbu = fit_janbu(out.sigma3, e_values, o.p_atm, all_e_se ? e_se : std::vector<double>{});
-  out.has_janbu = true;
+  if (curves.size() >= 3) {
+    out.janbu = fit_janbu(out.sigma3, e_values, o.p_atm, all_e_se ? e_se : std::vector<double>{});
+    out.has_janbu = true;
+  }
   return out;
 }
 

@@ -39,7 +39,8 @@ double mohr_coulomb_stress_ratio(double phi_deg) {
 
 MohrCoulombFit fit_mohr_coulomb(const std::vector<StressState>& states,
                                 const MohrCoulombFitOptions& o) {
-  const std::size_t need = o.fit_cohesion ? 3 : 2;
+  // With c = 0 one state fixes phi (sin phi = t/s, the secant angle; standard error 0 then).
+  const std::size_t need = o.fit_cohesion ? 3 : 1;
   if (states.size() < need) {
     std::ostringstream os;
     os << "mohr_coulomb_fit: " << states.size() << " failure states (allowed: at least " << need

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "silo/core/error.hpp"
@@ -46,29 +47,35 @@ SeedAveragedObjective::SeedAveragedObjective(ForwardModel& model, EvaluationCach
 }
 
 PointEvaluation SeedAveragedObjective::evaluate(const std::vector<double>& micro) {
-  int missing = 0;
-  for (auto s : seeds_)
-    if (!cache_.find(identity_, micro, s)) ++missing;
-  if (missing > remaining_runs()) throw BudgetExhausted();
+  const auto key = model_.cache_parameters(micro);
+  std::vector<std::optional<std::vector<double>>> found;
+  std::vector<std::uint64_t> missing;
+  for (auto s : seeds_) {
+    found.push_back(cache_.find(identity_, key, s));
+    if (!found.back()) missing.push_back(s);
+  }
+  if (static_cast<int>(missing.size()) > remaining_runs()) throw BudgetExhausted();
 
   const std::size_t m = targets_.size();
   const std::size_t k = seeds_.size();
   PointEvaluation pe;
   pe.parameters = micro;
+  // The missing seeds in one call: the model may run them concurrently.
+  auto fresh = missing.empty() ? std::vector<std::vector<double>>{} : model_.evaluate_seeds(micro, missing);
+  if (fresh.size() != missing.size()) throw RunError("forward model " + identity_ + " returned too few seeds");
   std::vector<std::vector<double>> runs;
-  for (auto s : seeds_) {
-    auto cached = cache_.find(identity_, micro, s);
-    if (cached) {
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    if (found[i]) {
       ++pe.cache_hits;
       ++cache_hits_;
-      runs.push_back(std::move(*cached));
+      runs.push_back(std::move(*found[i]));
       continue;
     }
-    auto out = model_.evaluate(micro, s);
     ++pe.new_runs;
     ++forward_runs_;
-    cache_.insert(identity_, micro, s, out);
-    runs.push_back(std::move(out));
+    cache_.insert(identity_, key, seeds_[i], fresh[next]);
+    runs.push_back(std::move(fresh[next++]));
   }
   pe.mean.assign(m, 0.0);
   pe.se.assign(m, 0.0);

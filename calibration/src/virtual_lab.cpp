@@ -5,6 +5,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "silo/core/error.hpp"
 
@@ -34,46 +38,163 @@ std::string VirtualLabPlan::description() const {
   return s;
 }
 
-MacroFitSummary run_virtual_lab(VirtualLab& lab, const VirtualLabPlan& plan,
-                                const std::vector<double>& micro, std::uint64_t seed) {
+namespace {
+
+void check_plan(const VirtualLabPlan& plan) {
   const auto& cs = plan.confining_stresses;
-  if (!cs.empty() && cs.size() < 3)
+  const std::size_t need = plan.biaxial.mohr_coulomb.fit_cohesion ? 3 : 1;
+  if (!cs.empty() && cs.size() < need)
     throw InputError(fmt::format("virtual lab: {} confining stresses (allowed: none, or at least 3 "
-                                 "for the Mohr-Coulomb envelope)", cs.size()));
+                                 "for the Mohr-Coulomb envelope with cohesion; 1 with c = 0)", cs.size()));
   for (double v : cs)
     if (!(v > 0.0)) throw InputError(fmt::format("virtual lab: confining stress {} Pa (allowed: > 0)", v));
   for (double v : plan.wall_normal_stresses)
     if (!(v > 0.0)) throw InputError(fmt::format("virtual lab: wall normal stress {} Pa (allowed: > 0)", v));
   if (!(plan.oedometer_stress >= 0.0))
     throw InputError(fmt::format("virtual lab: oedometer_stress {} Pa (allowed: >= 0)", plan.oedometer_stress));
-
-  MacroFitSummary s;
-  if (!cs.empty()) {
-    std::vector<BiaxialCurve> curves;
-    for (double s3 : cs) {
-      curves.push_back(lab.biaxial(micro, s3, seed));
-      note_inertia(s, plan, curves.back().inertial_number, fmt::format("biaxial at {} Pa", s3));
-    }
-    s.biaxial = fit_biaxial_series(curves, plan.biaxial);
-  }
-  if (plan.oedometer_stress > 0.0) {
-    const auto c = lab.oedometer(micro, plan.oedometer_stress, seed);
-    note_inertia(s, plan, c.inertial_number, "oedometer");
-    s.oedometer = fit_k0(c, plan.k0);
-  }
-  if (!plan.wall_normal_stresses.empty()) {
-    std::vector<WallShearCurve> curves;
-    for (double sn : plan.wall_normal_stresses) {
-      curves.push_back(lab.wall_shear(micro, sn, seed));
-      note_inertia(s, plan, curves.back().inertial_number, fmt::format("wall shear at {} Pa", sn));
-    }
-    s.wall = fit_wall_friction(curves, plan.wall);
-  }
-  if (plan.heap) s.repose_deg = Estimate{lab.repose_angle_deg(micro, seed), 0.0};
-  return s;
+  if (plan.parallel_tests < 1)
+    throw InputError(fmt::format("virtual lab: parallel_tests = {} (allowed: >= 1)", plan.parallel_tests));
 }
 
-VirtualLabModel::VirtualLabModel(VirtualLab& lab, VirtualLabPlan plan) : lab_(lab), plan_(std::move(plan)) {}
+// The curves of one seed, filled by the tasks.
+struct SeedCurves {
+  std::vector<BiaxialCurve> biaxial;
+  OedometerCurve oedometer;
+  std::vector<WallShearCurve> wall;
+  double repose = 0.0;
+};
+
+struct Task {
+  LabTest test;
+  std::size_t seed_index, item;
+};
+
+// Runs fn(task) for every task on `threads` threads (an atomic work counter: the longest tasks
+// are listed first, so they start first). The first exception is rethrown after all threads end.
+template <class Fn>
+void run_tasks(const std::vector<Task>& tasks, int threads, Fn fn) {
+  const int n = std::min<int>(threads, static_cast<int>(tasks.size()));
+  if (n <= 1) {
+    for (const auto& t : tasks) fn(t);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::mutex m;
+  std::exception_ptr error;
+  auto work = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= tasks.size()) return;
+      try {
+        fn(tasks[i]);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        next = tasks.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace
+
+std::vector<MacroFitSummary> run_virtual_lab(VirtualLab& lab, const VirtualLabPlan& plan,
+                                             const std::vector<double>& micro,
+                                             const std::vector<std::uint64_t>& seeds) {
+  check_plan(plan);
+  const auto& cs = plan.confining_stresses;
+  const auto& ws = plan.wall_normal_stresses;
+  // Longest first (measured: heap and wall shear cost the most, bench/calibration_dem_results.md).
+  std::vector<Task> tasks;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    if (plan.heap) tasks.push_back({LabTest::kHeap, k, 0});
+    for (std::size_t i = 0; i < ws.size(); ++i) tasks.push_back({LabTest::kWallShear, k, i});
+    if (plan.oedometer_stress > 0.0) tasks.push_back({LabTest::kOedometer, k, 0});
+    for (std::size_t i = 0; i < cs.size(); ++i) tasks.push_back({LabTest::kBiaxial, k, i});
+  }
+  std::vector<SeedCurves> curves(seeds.size());
+  for (auto& c : curves) {
+    c.biaxial.resize(cs.size());
+    c.wall.resize(ws.size());
+  }
+  run_tasks(tasks, lab.concurrent() ? plan.parallel_tests : 1, [&](const Task& t) {
+    auto& c = curves[t.seed_index];
+    const auto seed = seeds[t.seed_index];
+    switch (t.test) {
+      case LabTest::kBiaxial: c.biaxial[t.item] = lab.biaxial(micro, cs[t.item], seed); break;
+      case LabTest::kOedometer: c.oedometer = lab.oedometer(micro, plan.oedometer_stress, seed); break;
+      case LabTest::kWallShear: c.wall[t.item] = lab.wall_shear(micro, ws[t.item], seed); break;
+      case LabTest::kHeap: c.repose = lab.repose_angle_deg(micro, seed); break;
+    }
+  });
+  std::vector<MacroFitSummary> out;
+  for (auto& c : curves) {
+    MacroFitSummary s;
+    if (!cs.empty()) {
+      for (std::size_t i = 0; i < cs.size(); ++i)
+        note_inertia(s, plan, c.biaxial[i].inertial_number, fmt::format("biaxial at {} Pa", cs[i]));
+      s.biaxial = fit_biaxial_series(c.biaxial, plan.biaxial);
+    }
+    if (plan.oedometer_stress > 0.0) {
+      note_inertia(s, plan, c.oedometer.inertial_number, "oedometer");
+      s.oedometer = fit_k0(c.oedometer, plan.k0);
+    }
+    if (!ws.empty()) {
+      for (std::size_t i = 0; i < ws.size(); ++i)
+        note_inertia(s, plan, c.wall[i].inertial_number, fmt::format("wall shear at {} Pa", ws[i]));
+      s.wall = fit_wall_friction(c.wall, plan.wall);
+    }
+    if (plan.heap) s.repose_deg = Estimate{c.repose, 0.0};
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+MacroFitSummary run_virtual_lab(VirtualLab& lab, const VirtualLabPlan& plan,
+                                const std::vector<double>& micro, std::uint64_t seed) {
+  return std::move(run_virtual_lab(lab, plan, micro, std::vector<std::uint64_t>{seed}).front());
+}
+
+VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<std::string>& outputs) {
+  bool biaxial = false, oedometer = false, wall = false, heap = false;
+  for (const auto& n : outputs) {
+    if (n == "phi_i" || n == "phi_cs" || n == "psi" || n == "poisson" || n == "janbu_number" ||
+        n == "janbu_exponent")
+      biaxial = true;
+    else if (n == "k0")
+      oedometer = true;
+    else if (n == "phi_w" || n == "phi_w_peak")
+      wall = true;
+    else if (n == "phi_r")
+      heap = true;
+    else if (n != "inertial_number")
+      throw InputError(fmt::format("virtual lab: output '{}' (allowed: phi_i, phi_cs, psi, poisson, "
+                                   "janbu_number, janbu_exponent, k0, phi_w, phi_w_peak, phi_r)", n));
+  }
+  VirtualLabPlan p = full;
+  if (!biaxial) p.confining_stresses.clear();
+  if (!oedometer) p.oedometer_stress = 0.0;
+  if (!wall) p.wall_normal_stresses.clear();
+  p.heap = heap && full.heap;
+  return p;
+}
+
+VirtualLabModel::VirtualLabModel(VirtualLab& lab, VirtualLabPlan plan) : lab_(lab), plan_(std::move(plan)) {
+  check_plan(plan_);
+  used_.assign(lab_.parameter_names().size(), false);
+  auto add = [&](LabTest t) {
+    const auto u = lab_.parameters_used(t);
+    for (std::size_t i = 0; i < used_.size() && i < u.size(); ++i) used_[i] = used_[i] || u[i];
+  };
+  if (!plan_.confining_stresses.empty()) add(LabTest::kBiaxial);
+  if (plan_.oedometer_stress > 0.0) add(LabTest::kOedometer);
+  if (!plan_.wall_normal_stresses.empty()) add(LabTest::kWallShear);
+  if (plan_.heap) add(LabTest::kHeap);
+}
 
 std::string VirtualLabModel::identity() const {
   return "virtual-lab/1 {" + lab_.identity() + "} plan {" + plan_.description() + "}";
@@ -81,8 +202,10 @@ std::string VirtualLabModel::identity() const {
 
 std::vector<std::string> VirtualLabModel::output_names() const {
   std::vector<std::string> n;
-  if (!plan_.confining_stresses.empty())
-    n.insert(n.end(), {"phi_i", "phi_cs", "psi", "poisson", "janbu_number", "janbu_exponent"});
+  if (!plan_.confining_stresses.empty()) {
+    n.insert(n.end(), {"phi_i", "phi_cs", "psi", "poisson"});
+    if (plan_.confining_stresses.size() >= 3) n.insert(n.end(), {"janbu_number", "janbu_exponent"});
+  }
   if (plan_.oedometer_stress > 0.0) n.push_back("k0");
   if (!plan_.wall_normal_stresses.empty()) n.insert(n.end(), {"phi_w", "phi_w_peak"});
   if (plan_.heap) n.push_back("phi_r");
@@ -90,15 +213,18 @@ std::vector<std::string> VirtualLabModel::output_names() const {
   return n;
 }
 
-std::vector<double> VirtualLabModel::evaluate(const std::vector<double>& micro, std::uint64_t seed) {
-  const auto s = run_virtual_lab(lab_, plan_, micro, seed);
+std::vector<double> VirtualLabModel::outputs_of(const MacroFitSummary& s) const {
   std::vector<double> y;
   y.reserve(12);
   if (s.biaxial) {
     const auto& b = *s.biaxial;
     for (double v : {b.peak_envelope.phi_deg.value, b.critical_envelope.phi_deg.value, b.psi_deg.value,
-                     b.poisson.value, b.janbu.modulus_number.value, b.janbu.exponent.value})
+                     b.poisson.value})
       y.push_back(v);
+    if (b.has_janbu) {
+      y.push_back(b.janbu.modulus_number.value);
+      y.push_back(b.janbu.exponent.value);
+    }
   }
   if (s.oedometer) y.push_back(s.oedometer->k0_loading.value);
   if (s.wall) {
@@ -107,8 +233,29 @@ std::vector<double> VirtualLabModel::evaluate(const std::vector<double>& micro, 
   }
   if (s.repose_deg) y.push_back(s.repose_deg->value);
   y.push_back(s.max_inertial_number);
-  summaries_[{micro, seed}] = s;
   return y;
+}
+
+std::vector<double> VirtualLabModel::evaluate(const std::vector<double>& micro, std::uint64_t seed) {
+  return evaluate_seeds(micro, {seed}).front();
+}
+
+std::vector<std::vector<double>> VirtualLabModel::evaluate_seeds(const std::vector<double>& micro,
+                                                                 const std::vector<std::uint64_t>& seeds) {
+  auto all = run_virtual_lab(lab_, plan_, micro, seeds);
+  std::vector<std::vector<double>> out;
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    out.push_back(outputs_of(all[k]));
+    summaries_[{micro, seeds[k]}] = std::move(all[k]);
+  }
+  return out;
+}
+
+std::vector<double> VirtualLabModel::cache_parameters(const std::vector<double>& micro) const {
+  auto key = micro;
+  for (std::size_t i = 0; i < key.size() && i < used_.size(); ++i)
+    if (!used_[i]) key[i] = 0.0;
+  return key;
 }
 
 const MacroFitSummary* VirtualLabModel::summary(const std::vector<double>& micro, std::uint64_t seed) const {

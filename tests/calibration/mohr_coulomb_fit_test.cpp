@@ -105,6 +105,11 @@ TEST(MohrCoulombFit, StandardErrorsCoverTheTruthAtTheNominalRate) {
 
 TEST(MohrCoulombFit, RejectsTooFewOrInvertedStates) {
   EXPECT_THROW(fit_mohr_coulomb({{200e3, 100e3}, {400e3, 200e3}}), InputError);
+  MohrCoulombFitOptions no_c;
+  no_c.fit_cohesion = false;
+  EXPECT_THROW(fit_mohr_coulomb({}, no_c), InputError);
+  // One state with c = 0: the secant angle, sin phi = (sigma1 - sigma3)/(sigma1 + sigma3) = 0.5.
+  EXPECT_NEAR(fit_mohr_coulomb({{300e3, 100e3}}, no_c).phi_deg.value, 30.0, 1e-7);
   EXPECT_THROW(fit_mohr_coulomb({{50e3, 100e3}, {400e3, 200e3}, {800e3, 400e3}}), InputError);
   EXPECT_THROW(fit_mohr_coulomb({{100e3, 100e3}, {200e3, 200e3}, {300e3, 300e3}}), InputError);
 }

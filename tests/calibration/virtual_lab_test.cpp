@@ -77,6 +77,59 @@ TEST(VirtualLab, NonQuasiStaticTestsAreFlagged) {
   EXPECT_THROW(run_virtual_lab(lab, two, kMicro, 1), InputError);
 }
 
+// The tests a subset of targets needs give the same outputs as the same tests of the full lab,
+// and running the tests of several seeds on several threads changes nothing.
+TEST(VirtualLab, TargetSubsetAndParallelRunsEqualTheFullLab) {
+  SyntheticVirtualLab lab(0.01);
+  VirtualLabModel full(lab, VirtualLabPlan{});
+  const auto names = full.output_names();
+  const auto plan_w = plan_for_outputs(VirtualLabPlan{}, {"phi_w"});
+  EXPECT_TRUE(plan_w.confining_stresses.empty());
+  EXPECT_EQ(plan_w.oedometer_stress, 0.0);
+  EXPECT_FALSE(plan_w.heap);
+  VirtualLabModel wall(lab, plan_w);
+  EXPECT_EQ(wall.output_names(), (std::vector<std::string>{"phi_w", "phi_w_peak", "inertial_number"}));
+  VirtualLabPlan par_plan;
+  par_plan.parallel_tests = 3;
+  VirtualLabModel parallel(lab, par_plan);
+  const std::vector<std::uint64_t> seeds = {4, 5};
+  const auto a = full.evaluate_seeds(kMicro, seeds);
+  const auto b = parallel.evaluate_seeds(kMicro, seeds);
+  EXPECT_EQ(a, b);
+  const auto iw = static_cast<std::size_t>(std::find(names.begin(), names.end(), "phi_w") - names.begin());
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    EXPECT_EQ(a[k], full.evaluate(kMicro, seeds[k]));
+    EXPECT_EQ(wall.evaluate(kMicro, seeds[k])[0], a[k][iw]);
+  }
+  EXPECT_THROW(plan_for_outputs(VirtualLabPlan{}, {"phi_x"}), InputError);
+}
+
+// One confining stress is enough for a cohesionless envelope: the phi of a c = 0 material is
+// recovered from its single biaxial curve; Janbu (3 stresses) is left out of the outputs.
+TEST(VirtualLab, CohesionlessEnvelopeFromOneConfiningStress) {
+  SyntheticVirtualLab lab(0.0);
+  VirtualLabPlan p = plan_for_outputs(VirtualLabPlan{}, {"phi_i"});
+  p.confining_stresses = {100e3};
+  EXPECT_THROW(VirtualLabModel(lab, p), InputError);  // cohesion fitted: needs 3
+  p.biaxial.mohr_coulomb.fit_cohesion = false;
+  VirtualLabModel one(lab, p);
+  EXPECT_EQ(one.output_names(), (std::vector<std::string>{"phi_i", "phi_cs", "psi", "poisson", "inertial_number"}));
+  EXPECT_NEAR(one.evaluate(kMicro, 1)[0], SyntheticVirtualLab::material(kMicro).phi_deg, 1e-7);
+}
+
+// The cache key drops the parameters no test of the plan uses.
+TEST(VirtualLab, CacheKeyIgnoresUnusedParameters) {
+  struct BiaxialIgnoresWall : SyntheticVirtualLab {
+    std::vector<bool> parameters_used(LabTest t) const override {
+      return {true, t == LabTest::kWallShear, true, true};
+    }
+  } lab;
+  VirtualLabModel phi(lab, plan_for_outputs(VirtualLabPlan{}, {"phi_i"}));
+  VirtualLabModel both(lab, plan_for_outputs(VirtualLabPlan{}, {"phi_i", "phi_w"}));
+  EXPECT_EQ(phi.cache_parameters(kMicro), (std::vector<double>{0.4, 0.0, 0.05, 2e6}));
+  EXPECT_EQ(both.cache_parameters(kMicro), kMicro);
+}
+
 InverseCalibrationOptions chain_options(VirtualLabModel& model) {
   InverseCalibrationOptions o;
   o.parameters = {par("friction", 0.05, 1.0), par("wall_friction", 0.05, 1.0), par("rolling_resistance", 0.0, 0.3),

@@ -132,6 +132,7 @@ int main(int argc, char** argv) {
   calibrate->add_option("scene", scene_path, "calibration scene (TOML, kind calibration)")->required()->check(CLI::ExistingFile);
   calibrate->add_option("-o,--output", output, "result file (default results/<scene.name>.h5)");
   calibrate->add_option("--seed", seed, "first random seed, overriding scene.seed");
+  calibrate->add_option("--threads", ctx.threads, "virtual tests run at once (default: all cores)")->check(CLI::Range(1, 1024));
   calibrate->add_option("--set", ctx.overrides, set_help)->take_all();
 
   StudyOptions sopt;

@@ -24,7 +24,11 @@ int run_calibration_scene(const Scene& scene, const RunContext& ctx) {
   settings.output = ctx.output;
   settings.log = ctx.log;
   settings.seed = ctx.seed;
-  settings.dem_lab = calibration::dem_virtual_lab_factory(ctx.threads > 0 ? ctx.threads : 1);
+  // One engine thread per virtual test, the tests of a point spread over the threads: results
+  // do not depend on the thread count (a multi-threaded engine sums forces in another order).
+  settings.dem_lab = calibration::dem_virtual_lab_factory(
+      1, [](const std::filesystem::path& p) { return Scene::from_file(p, full_schema()); });
+  settings.parallel_tests = ctx.threads > 0 ? ctx.threads : 1;
   settings.add_provenance = [&](ResultWriter& out) {
     prov.wall_time_s = clock.seconds();
     prov.write(out);

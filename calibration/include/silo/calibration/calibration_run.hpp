@@ -27,6 +27,9 @@ struct CalibrationRunSettings {
   VirtualLabFactory dem_lab;          ///< see VirtualLabFactory
   std::ostream* log = nullptr;        ///< progress notes (may be null)
   std::optional<std::uint64_t> seed;  ///< overrides scene.seed (`--seed`): the first of the K seeds
+  /// Virtual tests of a point run at once on this many threads (VirtualLabPlan::parallel_tests);
+  /// results do not depend on it. Typical: the core count.
+  int parallel_tests = 1;
   /// Called before commit so that the caller adds /provenance (workflows/ owns provenance).
   std::function<void(ResultWriter&)> add_provenance;
 };

@@ -3,16 +3,22 @@
 /// the engine of dem/ (DESIGN.md "Virtual test"). Walls are moved between short runs of the
 /// engine (a servo on the stress they measure, or a prescribed velocity); gravity is off except
 /// in the heap. Micro parameters, in order: friction (particle-particle mu), wall_friction
-/// (particle-wall mu_w, used by the wall-shear strip and the heap floor; the biaxial and
-/// oedometer platens are frictionless), rolling_resistance (mu_r, EPSD) and stiffness (k_n,
-/// N/m per m; k_s = ks_over_kn k_n; walls wall_stiffness_ratio k_n).
+/// (particle-wall mu_w, used by the wall-shear strip only: the biaxial and oedometer platens are
+/// frictionless and the heap floor is a rough base of the particle material, friction mu),
+/// rolling_resistance (mu_r, EPSD) and stiffness (k_n, N/m per m; k_s = ks_over_kn k_n; walls
+/// wall_stiffness_ratio k_n). So only the wall shear depends on mu_w (parameters_used), which
+/// the decoupled search uses.
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "silo/calibration/calibration_run.hpp"
 #include "silo/calibration/virtual_lab.hpp"
+#include "silo/core/scene.hpp"
 #include "silo/dem/size_distribution.hpp"
 
 namespace silo::calibration {
@@ -39,7 +45,14 @@ struct DemLabOptions {
   double compaction_speed = 2.5;     ///< wall speed limit while consolidating, diameters per second
   double servo_tolerance = 0.01;     ///< consolidated when each wall stress is within this fraction
   double unload_fraction = 0.25;     ///< oedometer: unload down to this fraction of sigma_v_max
-  int threads = 1;
+  /// Biaxial: stop this much axial strain after the largest deviator so far (the peak is then
+  /// behind), but not before peak_stop_min_strain; 0: always run to max_axial_strain. Only the
+  /// peak (phi_i) is then meaningful; the "critical state" of a stopped curve is its last 20 %.
+  double peak_stop_strain = 0.0;
+  double peak_stop_min_strain = 0.03;  ///< see peak_stop_strain
+  double roll_k_factor = 2.25;       ///< EPSD k_r = factor k_n mu_r^2 R^2 (dem/rolling_resistance.hpp)
+  double roll_damping = 0.0;         ///< EPSD rolling damping ratio eta_r
+  int threads = 1;                   ///< engine threads of each test
 };
 
 /// One result of a test besides its curve: the work it did (for bench/).
@@ -60,17 +73,40 @@ class DemVirtualLab : public VirtualLab {
                            std::uint64_t seed) override;
   WallShearCurve wall_shear(const std::vector<double>& micro, double sigma_n, std::uint64_t seed) override;
   double repose_angle_deg(const std::vector<double>& micro, std::uint64_t seed) override;
-  const DemLabStats& last_stats() const { return stats_; }
+  /// Each call builds its own engine: tests may run concurrently.
+  bool concurrent() const override { return true; }
+  /// Only the wall shear uses wall_friction.
+  std::vector<bool> parameters_used(LabTest test) const override;
+  /// The work of the test that finished last (of any thread).
+  DemLabStats last_stats() const;
   const DemLabOptions& options() const { return o_; }
 
  private:
+  void set_stats(const DemLabStats& s);
   DemLabOptions o_;
   DemLabStats stats_;
+  mutable std::mutex stats_mutex_;
 };
 
-/// The factory `silo calibrate` uses (CalibrationRunSettings::dem_lab): Table 3 specimen
-/// defaults; `threads` engine threads. A scene with a non-empty calibration.dem_scene gets an
-/// InputError (a specimen read from a DEM scene is not supported yet).
-VirtualLabFactory dem_virtual_lab_factory(int threads = 1);
+/// Reads a DEM scene's particles into `o` (DESIGN.md: one description of a particle for the
+/// DEM runs and the lab): dem.particles.{diameter, cov, truncation, density}; dem.contact.law
+/// (must be linear); ks/kn of dem.contact.pp; pw kn / pp kn; the restitution of dem.contact.pp
+/// (or, given its cn, the restitution of the mean-size pair); pp cs_ratio; rolling stiffness
+/// factor and damping; dem.time_step.fraction. Friction and k_n stay micro parameters (the
+/// calibration's [parameters]). Throws InputError naming the key for what the lab cannot use.
+void apply_dem_scene(const Scene& dem_scene, DemLabOptions& o);
+
+/// Loads a scene file (workflows/ passes one that knows every kind's keys).
+using SceneLoader = std::function<Scene(const std::filesystem::path&)>;
+
+/// The lab options of a calibration scene: the calibration.* specimen keys (particle counts,
+/// max_axial_strain, peak_stop_strain, shear_displacement) and, when calibration.dem_scene is
+/// set, that scene's particles (path relative to the calibration scene's folder, loaded with
+/// `load`; without a loader such a scene gets an InputError).
+DemLabOptions dem_lab_options_from_scene(const Scene& calibration_scene, const SceneLoader& load = {});
+
+/// The factory `silo calibrate` uses (CalibrationRunSettings::dem_lab): dem_lab_options_from_scene
+/// with `threads` engine threads per test.
+VirtualLabFactory dem_virtual_lab_factory(int threads = 1, SceneLoader load = {});
 
 }  // namespace silo::calibration

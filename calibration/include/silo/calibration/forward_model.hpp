@@ -40,6 +40,19 @@ class ForwardModel {
   /// One run: the outputs, in the order of output_names(), for `micro` (in the order of
   /// parameter_names()) and one random seed. Throws RunError if the run fails.
   virtual std::vector<double> evaluate(const std::vector<double>& micro, std::uint64_t seed) = 0;
+  /// Runs one point for several seeds, outputs per seed in the order of `seeds`. A model may run
+  /// them concurrently (the DEM virtual lab does); the results must equal evaluate() per seed.
+  virtual std::vector<std::vector<double>> evaluate_seeds(const std::vector<double>& micro,
+                                                          const std::vector<std::uint64_t>& seeds) {
+    std::vector<std::vector<double>> out;
+    out.reserve(seeds.size());
+    for (auto s : seeds) out.push_back(evaluate(micro, s));
+    return out;
+  }
+  /// The parameters as the evaluation cache keys them. A model whose outputs do not depend on
+  /// some parameters returns them replaced by 0, so that points differing only there share one
+  /// cache entry (the decoupled search relies on it). Default: all parameters matter.
+  virtual std::vector<double> cache_parameters(const std::vector<double>& micro) const { return micro; }
 };
 
 }  // namespace silo::calibration

@@ -34,11 +34,12 @@ struct BiaxialSeriesFit {
   std::vector<InitialStiffnessFit> stiffness;  ///< one per curve
   Estimate psi_deg;   ///< mean over curves, se = standard error of the mean (or propagated if 1 curve)
   Estimate poisson;   ///< mean over curves, as psi
-  JanbuFit janbu;     ///< E against sigma_3 (needs 3 curves)
+  JanbuFit janbu;     ///< E against sigma_3 (needs 3 curves: has_janbu)
   bool has_janbu = false;
 };
 
-/// Throws InputError for fewer than 3 curves (the envelope needs them) or a bad curve.
+/// Throws InputError for fewer than 3 curves when the cohesion is fitted (1 with c = 0; Janbu
+/// needs 3 and is left out below that) or a bad curve.
 BiaxialSeriesFit fit_biaxial_series(const std::vector<BiaxialCurve>& curves,
                                     const BiaxialSeriesOptions& options = {});
 

@@ -20,7 +20,8 @@ struct MohrCoulombFit {
   FitInfo info;              ///< rms in Pa of t = (sigma1 - sigma3)/2
 };
 
-/// Needs at least 2 states (3 when the cohesion is fitted); throws InputError otherwise, or for a
+/// Needs at least 1 state with c = 0 (the secant angle; standard error 0 from one state), 3
+/// when the cohesion is fitted; throws InputError otherwise, or for a
 /// state with sigma1 < sigma3 or sigma3 < 0.
 MohrCoulombFit fit_mohr_coulomb(const std::vector<StressState>& failure_states,
                                 const MohrCoulombFitOptions& options = {});

@@ -3,6 +3,7 @@
 /// maps micro parameters to such a material: the whole chain micro -> curves -> fits -> macro
 /// can then be tested before the DEM exists. Not physics: every piece is chosen so that the fit
 /// it feeds has an exact answer, and the micro -> macro map only mimics the trends of 2D discs.
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -64,11 +65,12 @@ class SyntheticVirtualLab : public VirtualLab {
   /// The material the micro parameters map to.
   static SyntheticMaterial material(const std::vector<double>& micro);
   int runs() const { return runs_; }  ///< virtual tests run so far
+  bool concurrent() const override { return true; }  ///< pure functions of their inputs
 
  private:
   double noise_;
   int points_;
-  int runs_ = 0;
+  std::atomic<int> runs_{0};
 };
 
 }  // namespace silo::calibration

@@ -17,6 +17,9 @@
 
 namespace silo::calibration {
 
+/// The four virtual tests.
+enum class LabTest { kBiaxial, kOedometer, kWallShear, kHeap };
+
 class VirtualLab {
  public:
   virtual ~VirtualLab() = default;
@@ -35,11 +38,24 @@ class VirtualLab {
                                     std::uint64_t seed) = 0;
   /// Angle of repose of a poured heap, degrees.
   virtual double repose_angle_deg(const std::vector<double>& micro, std::uint64_t seed) = 0;
+  /// True if the tests may be called concurrently on this object (each call builds its own
+  /// specimen); VirtualLabModel then runs the tests of a point on VirtualLabPlan::parallel_tests
+  /// threads. Default false.
+  virtual bool concurrent() const { return false; }
+  /// Which micro parameters (one flag per parameter_names() entry) a test's curve depends on; a
+  /// parameter flagged false must not change the curve at all (the cache then ignores it).
+  /// Default: every parameter.
+  virtual std::vector<bool> parameters_used(LabTest test) const {
+    (void)test;
+    return std::vector<bool>(parameter_names().size(), true);
+  }
 };
 
 /// Which virtual tests to run, and how to reduce them.
 struct VirtualLabPlan {
-  std::vector<double> confining_stresses = {50e3, 100e3, 200e3};  ///< Pa; >= 3, or empty: no biaxial
+  /// Pa; empty: no biaxial. At least 3 when the envelope's cohesion is fitted
+  /// (biaxial.mohr_coulomb.fit_cohesion), else at least 1; Janbu N, n need 3.
+  std::vector<double> confining_stresses = {50e3, 100e3, 200e3};
   double oedometer_stress = 200e3;          ///< Pa; 0: no oedometer
   std::vector<double> wall_normal_stresses = {25e3, 50e3, 100e3};  ///< Pa; empty: no wall test
   bool heap = true;                         ///< run the heap test
@@ -48,18 +64,33 @@ struct VirtualLabPlan {
   BiaxialSeriesOptions biaxial;
   K0FitOptions k0;
   WallFrictionFitOptions wall;
+  /// Threads running the independent tests of a point (all its seeds) at once, when the lab is
+  /// concurrent(); each test keeps its own engine threads. Does not change any result, so it is
+  /// not part of description(). Typical: the core count.
+  int parallel_tests = 1;
 
   /// One line naming every setting that changes the outputs (part of the cache key).
   std::string description() const;
 };
 
 /// Runs the plan's tests for one seed and fits them (forward calibration of one specimen).
-/// Throws InputError for a plan with 1 or 2 confining stresses or negative stresses.
+/// Throws InputError for too few confining stresses (see VirtualLabPlan) or negative stresses.
 MacroFitSummary run_virtual_lab(VirtualLab& lab, const VirtualLabPlan& plan,
                                 const std::vector<double>& micro, std::uint64_t seed);
+/// The same for several seeds; the tests of all seeds run on plan.parallel_tests threads when
+/// the lab is concurrent(). Each summary equals run_virtual_lab for its seed.
+std::vector<MacroFitSummary> run_virtual_lab(VirtualLab& lab, const VirtualLabPlan& plan,
+                                             const std::vector<double>& micro,
+                                             const std::vector<std::uint64_t>& seeds);
+
+/// The plan reduced to the tests that measure `outputs` (names as VirtualLabModel::output_names:
+/// phi_i, phi_cs, psi, poisson, janbu_* need the biaxial; k0 the oedometer; phi_w, phi_w_peak
+/// the wall shear; phi_r the heap). Throws InputError for an unknown name.
+VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<std::string>& outputs);
 
 /// The virtual lab as a forward model. Outputs, as the plan measures them: phi_i (peak friction,
-/// deg), phi_cs, psi, poisson, janbu_number, janbu_exponent (biaxial); k0 (oedometer); phi_w
+/// deg), phi_cs, psi, poisson, janbu_number, janbu_exponent (biaxial; Janbu with 3 or more
+/// confining stresses); k0 (oedometer); phi_w
 /// (steady), phi_w_peak (wall shear); phi_r (heap); inertial_number (largest of all curves).
 class VirtualLabModel : public ForwardModel {
  public:
@@ -68,6 +99,11 @@ class VirtualLabModel : public ForwardModel {
   std::vector<std::string> parameter_names() const override { return lab_.parameter_names(); }
   std::vector<std::string> output_names() const override;
   std::vector<double> evaluate(const std::vector<double>& micro, std::uint64_t seed) override;
+  std::vector<std::vector<double>> evaluate_seeds(const std::vector<double>& micro,
+                                                  const std::vector<std::uint64_t>& seeds) override;
+  /// Parameters no test of the plan uses (VirtualLab::parameters_used) replaced by 0.
+  std::vector<double> cache_parameters(const std::vector<double>& micro) const override;
+  const VirtualLabPlan& plan() const { return plan_; }
   /// The full fit summary of a point evaluated by this object (not of one read from a cache),
   /// so that the caller gets the fits' standard errors without running the lab again.
   const MacroFitSummary* summary(const std::vector<double>& micro, std::uint64_t seed) const;
@@ -75,7 +111,9 @@ class VirtualLabModel : public ForwardModel {
  private:
   VirtualLab& lab_;
   VirtualLabPlan plan_;
+  std::vector<double> outputs_of(const MacroFitSummary& s) const;
   std::map<std::pair<std::vector<double>, std::uint64_t>, MacroFitSummary> summaries_;
+  std::vector<bool> used_;  // parameters any test of the plan uses
 };
 
 }  // namespace silo::calibration

@@ -1,0 +1,124 @@
+// Probe of single DEM virtual tests at one micro point over a few seeds (issue 5 bench): the
+// per-seed result, its wall time and the scatter over seeds. Used to size the specimens of the
+// inverse calibration (bench/calibration_table1_results.md) and to look at the Mohr-Coulomb
+// envelope against sigma_3 (bench/calibration_envelope_results.md).
+// Usage: calibration_probe_bench TEST key=value...
+//   TEST: biaxial | wall | heap | oedometer
+//   keys: mu mu_w mu_r kn (micro point), seeds (count, from 1), n (particles of the test),
+//         stress (Pa; biaxial: comma list), eps (biaxial end strain), travel (wall, diameters),
+//         I (inertial number)
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "silo/calibration/dem_virtual_lab.hpp"
+#include "silo/calibration/k0_fit.hpp"
+#include "silo/calibration/macro_fit.hpp"
+#include "silo/calibration/wall_friction_fit.hpp"
+
+using namespace silo::calibration;
+
+namespace {
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+void summary(const char* what, const std::vector<double>& v) {
+  double m = 0.0, ss = 0.0;
+  for (double x : v) m += x / static_cast<double>(v.size());
+  for (double x : v) ss += (x - m) * (x - m);
+  const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  std::printf("%s: mean %.3f sd %.3f over %zu seeds\n", what, m, sd, v.size());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: calibration_probe_bench biaxial|wall|heap|oedometer key=value...\n");
+    return 2;
+  }
+  const std::string test = argv[1];
+  std::map<std::string, std::string> kv;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto eq = a.find('=');
+    if (eq != std::string::npos) kv[a.substr(0, eq)] = a.substr(eq + 1);
+  }
+  auto num = [&](const char* k, double d) { return kv.count(k) ? std::atof(kv[k].c_str()) : d; };
+  const std::vector<double> micro = {num("mu", 0.5), num("mu_w", 0.3), num("mu_r", 0.0), num("kn", 1e7)};
+  const int seeds = static_cast<int>(num("seeds", 3));
+  DemLabOptions o;
+  o.threads = 1;
+  if (kv.count("n")) o.specimen_particles = o.shear_particles = o.heap_particles = static_cast<int>(num("n", 400));
+  o.max_axial_strain = num("eps", o.max_axial_strain);
+  o.shear_displacement = num("travel", o.shear_displacement);
+  o.inertial_number = num("I", o.inertial_number);
+  o.peak_stop_strain = num("stop", 0.0);
+  DemVirtualLab lab(o);
+  std::printf("probe %s: mu %g mu_w %g mu_r %g kn %g\n", test.c_str(), micro[0], micro[1], micro[2], micro[3]);
+  std::vector<double> main_value;
+  double total = 0.0;
+  for (int k = 0; k < seeds; ++k) {
+    const std::uint64_t seed = 1 + static_cast<std::uint64_t>(k);
+    const double t0 = now();
+    if (test == "biaxial") {
+      std::vector<double> stresses;
+      std::stringstream ss(kv.count("stress") ? kv["stress"] : std::string("100000"));
+      for (std::string item; std::getline(ss, item, ',');) stresses.push_back(std::atof(item.c_str()));
+      double sum_sin = 0.0;
+      for (double s3 : stresses) {
+        const double t1 = now();
+        const auto c = lab.biaxial(micro, s3, seed);
+        double qmax = 0.0, e_at = 0.0;
+        for (std::size_t i = 0; i < c.deviator.size(); ++i)
+          if (c.deviator[i] > qmax) { qmax = c.deviator[i]; e_at = c.axial_strain[i]; }
+        double qcs = 0.0;
+        int n = 0;
+        for (std::size_t i = c.deviator.size() * 4 / 5; i < c.deviator.size(); ++i) { qcs += c.deviator[i]; ++n; }
+        qcs /= std::max(n, 1);
+        const double rp = (s3 + qmax) / s3, rc = (s3 + qcs) / s3;
+        const double sp = (rp - 1) / (rp + 1), sc = (rc - 1) / (rc + 1);
+        sum_sin += sp;
+        std::printf("seed %llu sigma3 %.0f kPa: peak ratio %.3f (phi %.2f deg at eps1 %.3f) critical ratio %.3f "
+                    "(phi %.2f deg) kappa %.0f steps %lld time %.2f s\n",
+                    static_cast<unsigned long long>(seed), s3 / 1e3, rp, std::asin(sp) * kDeg, e_at, rc,
+                    std::asin(sc) * kDeg, micro[3] / s3, static_cast<long long>(lab.last_stats().steps), now() - t1);
+      }
+      main_value.push_back(std::asin(sum_sin / static_cast<double>(stresses.size())) * kDeg);
+    } else if (test == "wall") {
+      const double sn = num("stress", 50e3);
+      const auto c = lab.wall_shear(micro, sn, seed);
+      const auto f = fit_wall_friction({c});
+      main_value.push_back(f.steady.phi_wall_deg.value);
+      std::printf("seed %llu: phi_w steady %.2f peak %.2f deg, steps %lld\n", static_cast<unsigned long long>(seed),
+                  f.steady.phi_wall_deg.value, f.peak.phi_wall_deg.value,
+                  static_cast<long long>(lab.last_stats().steps));
+    } else if (test == "heap") {
+      main_value.push_back(lab.repose_angle_deg(micro, seed));
+      std::printf("seed %llu: phi_r %.2f deg, steps %lld\n", static_cast<unsigned long long>(seed), main_value.back(),
+                  static_cast<long long>(lab.last_stats().steps));
+    } else if (test == "oedometer") {
+      const auto f = fit_k0(lab.oedometer(micro, num("stress", 200e3), seed));
+      main_value.push_back(f.k0_loading.value);
+      std::printf("seed %llu: K0 %.3f, steps %lld\n", static_cast<unsigned long long>(seed), f.k0_loading.value,
+                  static_cast<long long>(lab.last_stats().steps));
+    } else {
+      std::fprintf(stderr, "unknown test %s\n", test.c_str());
+      return 2;
+    }
+    const double dt = now() - t0;
+    total += dt;
+    std::printf("  seed %llu wall time %.2f s\n", static_cast<unsigned long long>(seed), dt);
+    std::fflush(stdout);
+  }
+  summary(test == "biaxial" ? "phi (c = 0, peak, deg)" : test == "oedometer" ? "K0" : "angle (deg)", main_value);
+  std::printf("wall time per seed %.2f s\n", total / seeds);
+  return 0;
+}

@@ -1,0 +1,137 @@
+// The decoupled search on a cheap triangular model with a known answer: block 0 (friction,
+// rolling resistance) -> (phi_i, phi_r) does not depend on the wall friction; block 1
+// (wall friction) -> phi_w depends on all. The search must recover the known point, spend no
+// run on the final check of block 0 (its cache key ignores the wall friction), and say so when
+// a target is out of reach.
+#include "silo/calibration/decoupled_calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "silo/core/error.hpp"
+
+namespace silo::calibration {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// Made-up smooth maps (not physics), invertible near the known point.
+class Triangular : public ForwardModel {
+ public:
+  explicit Triangular(bool wall) : wall_(wall) {}
+  std::string identity() const override { return wall_ ? "tri-wall/1" : "tri-material/1"; }
+  std::vector<std::string> parameter_names() const override {
+    return {"friction", "wall_friction", "rolling_resistance", "stiffness"};
+  }
+  std::vector<std::string> output_names() const override {
+    return wall_ ? std::vector<std::string>{"phi_w"} : std::vector<std::string>{"phi_i", "phi_r"};
+  }
+  std::vector<double> evaluate(const std::vector<double>& x, std::uint64_t /*seed*/) override {
+    ++calls;
+    const double mu = x[0], mu_w = x[1], mu_r = x[2];
+    if (wall_) return {std::atan(0.9 * mu_w) * kDeg + 2.0 * mu + 5.0 * mu_r};
+    return {15.0 + 25.0 * std::sqrt(mu) + 40.0 * mu_r, 10.0 + 10.0 * mu + 80.0 * mu_r - 50.0 * mu_r * mu_r};
+  }
+  std::vector<double> cache_parameters(const std::vector<double>& x) const override {
+    auto k = x;
+    if (!wall_) k[1] = 0.0;
+    return k;
+  }
+  int calls = 0;
+
+ private:
+  bool wall_;
+};
+
+MicroParameter par(const std::string& n, double lo, double hi) {
+  MicroParameter p;
+  p.name = n;
+  p.lower = lo;
+  p.upper = hi;
+  return p;
+}
+
+InverseCalibrationOptions options(Triangular& m, Triangular& w, const std::vector<double>& truth, double tol) {
+  InverseCalibrationOptions o;
+  o.parameters = {par("friction", 0.1, 1.0), par("wall_friction", 0.05, 1.0), par("rolling_resistance", 0.0, 0.3),
+                  par("stiffness", 1e7, 1e7)};
+  const auto y = m.evaluate(truth, 1);
+  const auto yw = w.evaluate(truth, 1);
+  m.calls = w.calls = 0;
+  o.targets = {{"phi_i", y[0], 1.0, tol}, {"phi_r", y[1], 1.0, tol}, {"phi_w", yw[0], 1.0, tol}};
+  o.seeds_per_point = 1;
+  o.max_forward_runs = 200;
+  return o;
+}
+
+TEST(DecoupledCalibration, RecoversAKnownPointOfATriangularModel) {
+  Triangular m(false), w(true);
+  const std::vector<double> truth = {0.5, 0.35, 0.15, 1e7};
+  const double tol = 0.05;  // deg
+  const auto o = options(m, w, truth, tol);
+  EvaluationCache cache;
+  const auto r = calibrate_decoupled({{{"friction", "rolling_resistance", "stiffness"}, {"phi_i", "phi_r"}, &m},
+                                      {{"wall_friction"}, {"phi_w"}, &w}},
+                                     cache, o);
+  ASSERT_TRUE(r.reached) << r.text();
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(r.best_outputs[i], o.targets[i].value, tol) << i;
+  // Parameter error bound: |J^-1| tol. Block 0 at the truth: J = [[17.7, 40], [10, 65]] per unit,
+  // largest row sum of J^-1 = 0.14 per deg -> 0.007; phi_w: 46.9 deg per unit of mu_w -> 0.001
+  // plus the block-0 error carried through d phi_w / d mu (2) and d mu_r (5): 0.001 + 0.0006.
+  EXPECT_NEAR(r.best_parameters[0], truth[0], 0.008);
+  EXPECT_NEAR(r.best_parameters[2], truth[2], 0.008);
+  EXPECT_NEAR(r.best_parameters[1], truth[1], 0.002);
+  EXPECT_EQ(r.best_parameters[3], 1e7);
+  // The final check of block 0 at the final wall friction came from the cache.
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_EQ(r.forward_runs, r.history.back().forward_runs);
+  EXPECT_EQ(m.calls + w.calls, r.forward_runs);
+  EXPECT_NE(r.history.front().stage.find("block 0"), std::string::npos);
+  EXPECT_NE(r.history.back().stage.find("block 1"), std::string::npos);
+  // Decoupled, the 1D wall block converges in far fewer points than the 2D material block.
+  EXPECT_LT(w.calls, m.calls);
+}
+
+TEST(DecoupledCalibration, UnreachableTargetGivesTheClosestPoint) {
+  Triangular m(false), w(true);
+  auto o = options(m, w, {0.5, 0.35, 0.15, 1e7}, 0.5);
+  o.targets[2].value = 60.0;  // phi_w above atan(0.9) + 2 + 1.5 = 45.5 deg at most
+  EvaluationCache cache;
+  const auto r = calibrate_decoupled({{{"friction", "rolling_resistance"}, {"phi_i", "phi_r"}, &m},
+                                      {{"wall_friction"}, {"phi_w"}, &w}},
+                                     cache, o);
+  EXPECT_FALSE(r.reached);
+  ASSERT_GE(r.unreached.size(), 2u) << r.text();
+  EXPECT_NE(r.unreached.front().find("phi_w"), std::string::npos);
+  EXPECT_NE(r.text().find("outside what the parameter space reaches"), std::string::npos) << r.text();
+  EXPECT_NEAR(r.best_parameters[1], 1.0, 1e-3);  // the closest point: mu_w at its upper bound
+  EXPECT_NEAR(r.best_outputs[0], o.targets[0].value, 0.5);
+}
+
+TEST(DecoupledCalibration, BadBlocksAreRefused) {
+  Triangular m(false), w(true);
+  const auto o = options(m, w, {0.5, 0.35, 0.15, 1e7}, 0.5);
+  EvaluationCache cache;
+  // phi_w in no block
+  EXPECT_THROW(calibrate_decoupled({{{"friction", "rolling_resistance"}, {"phi_i", "phi_r"}, &m}}, cache, o), InputError);
+  // a parameter in two blocks
+  EXPECT_THROW(calibrate_decoupled({{{"friction", "rolling_resistance"}, {"phi_i", "phi_r"}, &m},
+                                    {{"friction"}, {"phi_w"}, &w}},
+                                   cache, o),
+               InputError);
+  // only fixed parameters in a block
+  EXPECT_THROW(calibrate_decoupled({{{"friction", "rolling_resistance"}, {"phi_i", "phi_r"}, &m},
+                                    {{"stiffness"}, {"phi_w"}, &w}},
+                                   cache, o),
+               InputError);
+  // unknown name, null model
+  EXPECT_THROW(calibrate_decoupled({{{"frict"}, {"phi_i", "phi_r", "phi_w"}, &m}}, cache, o), InputError);
+  EXPECT_THROW(calibrate_decoupled({{{"friction", "rolling_resistance", "wall_friction"}, {"phi_i", "phi_r", "phi_w"}, nullptr}},
+                                   cache, o),
+               InputError);
+}
+
+}  // namespace
+}  // namespace silo::calibration
