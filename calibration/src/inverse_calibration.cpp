@@ -178,7 +178,15 @@ class Driver {
     }
     if (!report_.unreached.empty()) {
       std::string verdict;
-      if (converged_ && !report_.parameters_at_bounds.empty()) {
+      if (noise_stop_) {
+        verdict = fmt::format("the search stopped at the noise level (rule 2: the seed scatter of the best "
+                              "point, objective se {:.3g}, hides further progress): reachability is not "
+                              "decided; more seeds per point or larger specimens would tell", best_.objective_se);
+        if (!report_.parameters_at_bounds.empty()) {
+          verdict += "; at a bound, a sign the target lies beyond it:";
+          for (const auto& b : report_.parameters_at_bounds) verdict += " " + b;
+        }
+      } else if (converged_ && !report_.parameters_at_bounds.empty()) {
         verdict = "the target lies outside what the parameter space reaches: the search converged "
                   "against the bounds (";
         for (std::size_t i = 0; i < report_.parameters_at_bounds.size(); ++i)
@@ -258,6 +266,7 @@ class Driver {
     if (local_best_.size() > w) {
       const double improvement = local_best_[local_best_.size() - 1 - w] - local_best_.back();
       const double noise = std::max(best_.objective_se, best_.noise_floor);
+      if (noise > 0.0 && improvement < noise && !stopped()) noise_stop_ = true;
       if (noise > 0.0 && improvement < noise)
         stop(fmt::format("improvement {:.3g} of the objective over the last {} points is below the "
                          "seed-scatter standard error {:.3g} of the best point", improvement, w, noise),
@@ -278,6 +287,7 @@ class Driver {
   std::vector<double> local_best_;
   std::string stop_reason_;
   bool converged_ = false;
+  bool noise_stop_ = false;  // stopped by rule 2
   std::chrono::steady_clock::time_point start_;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "silo/core/error.hpp"
@@ -84,6 +85,14 @@ BiaxialSeriesFit fit_biaxial_series(const std::vector<BiaxialCurve>& curves,
     all_e_se = all_e_se && e_se.back() > 0.0;
   }
   out.peak_envelope = fit_mohr_coulomb(out.peak, o.mohr_coulomb);
+  if (!o.mohr_coulomb.fit_cohesion && out.peak.size() >= 3) {
+    auto with_c = o.mohr_coulomb;
+    with_c.fit_cohesion = true;
+    out.peak_envelope_with_cohesion = fit_mohr_coulomb(out.peak, with_c);
+  }
+  for (const auto& st : out.peak)
+    out.peak_secant_deg.push_back(std::asin((st.sigma1 - st.sigma3) / (st.sigma1 + st.sigma3)) * 180.0 /
+                                  std::numbers::pi);
   out.critical_envelope = fit_mohr_coulomb(out.critical, o.mohr_coulomb);
   out.psi_deg = mean_estimate(psi);
   out.poisson = mean_estimate(nu);
@@ -124,6 +133,12 @@ std::string format_fit_report(const MacroFitSummary& f) {
     os << "biaxial series (" << b.sigma3.size() << " confining stresses)\n";
     line(os, "phi_peak", b.peak_envelope.phi_deg, "deg");
     line(os, "c_peak", b.peak_envelope.cohesion, "Pa");
+    if (b.peak_envelope_with_cohesion) {
+      line(os, "check: phi_peak with c fitted", b.peak_envelope_with_cohesion->phi_deg, "deg");
+      line(os, "check: c_peak fitted", b.peak_envelope_with_cohesion->cohesion, "Pa");
+    }
+    for (std::size_t i = 0; i < b.sigma3.size() && i < b.peak_secant_deg.size(); ++i)
+      os << "  secant phi_peak at sigma3 = " << b.sigma3[i] << " Pa: " << b.peak_secant_deg[i] << " deg\n";
     line(os, "phi_cs", b.critical_envelope.phi_deg, "deg");
     line(os, "c_cs", b.critical_envelope.cohesion, "Pa");
     line(os, "psi", b.psi_deg, "deg");

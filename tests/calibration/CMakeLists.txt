@@ -10,6 +10,8 @@ silo_add_test_executable(silo_calibration_tests
 # labelled validation.
 add_executable(silo_calibration_dem_tests dem_virtual_lab_test.cpp)
 target_link_libraries(silo_calibration_dem_tests PRIVATE silo::calibration silo_warnings GTest::gtest_main)
+target_compile_definitions(silo_calibration_dem_tests PRIVATE
+  SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SILO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(silo_calibration_dem_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Validation*"
   PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive)
 gtest_discover_tests(silo_calibration_dem_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Validation*"

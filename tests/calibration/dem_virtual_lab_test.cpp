@@ -5,13 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "silo/calibration/k0_fit.hpp"
 #include "silo/calibration/macro_fit.hpp"
 #include "silo/calibration/mohr_coulomb_fit.hpp"
 #include "silo/calibration/wall_friction_fit.hpp"
+#include "silo/calibration/calibration_schema.hpp"
+#include "silo/core/schema.hpp"
+#include "silo/dem/dem_schema.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
@@ -128,6 +134,90 @@ TEST(DemVirtualLab, BadInputNamesTheValue) {
   EXPECT_THROW(lab.biaxial({0.5, 0.5}, 100e3, 1), InputError);
   EXPECT_THROW(lab.biaxial(micro(0.5), -1.0, 1), InputError);
   EXPECT_THROW(lab.oedometer({-0.1, 0.5, 0.0, 1e7}, 100e3, 1), InputError);
+}
+
+// The biaxial and oedometer do not depend on the wall friction (frictionless platens): the
+// claim VirtualLab::parameters_used makes, on which the cache of the decoupled search relies.
+// And a test run alone equals the same test run in parallel with others (each its own engine).
+TEST(DemVirtualLab, SubsetOfTestsEqualsTheSameTestsOfALargerPlanAndIgnoresWallFriction) {
+  auto o = small_lab();
+  o.specimen_particles = 150;
+  o.max_axial_strain = 0.02;
+  DemVirtualLab lab(o);
+  const auto a = lab.biaxial({0.5, 0.1, 0.1, 1e7}, 100e3, 11);
+  const auto b = lab.biaxial({0.5, 0.9, 0.1, 1e7}, 100e3, 11);
+  EXPECT_EQ(a.deviator, b.deviator);
+  EXPECT_EQ(lab.parameters_used(LabTest::kBiaxial), (std::vector<bool>{true, false, true, true}));
+  EXPECT_EQ(lab.parameters_used(LabTest::kWallShear), (std::vector<bool>{true, true, true, true}));
+
+  VirtualLabPlan full;
+  full.confining_stresses = {100e3};
+  full.biaxial.mohr_coulomb.fit_cohesion = false;
+  full.oedometer_stress = 100e3;
+  full.wall_normal_stresses = {};
+  full.heap = false;
+  full.parallel_tests = 2;
+  VirtualLabModel both(lab, full);
+  VirtualLabModel phi(lab, plan_for_outputs(full, {"phi_i"}));
+  const auto y_both = both.evaluate_seeds({0.5, 0.3, 0.1, 1e7}, {11, 12});
+  const auto y_phi = phi.evaluate_seeds({0.5, 0.7, 0.1, 1e7}, {11, 12});
+  for (std::size_t k = 0; k < 2; ++k) EXPECT_EQ(y_phi[k][0], y_both[k][0]) << k;
+  // phi_i of the curve the lab returned alone, by the c = 0 secant of its peak.
+  const double q = *std::max_element(a.deviator.begin(), a.deviator.end());
+  EXPECT_NEAR(std::sin(y_phi[0][0] * std::numbers::pi / 180.0), q / (2 * 100e3 + q), 1e-9);
+  EXPECT_EQ(phi.cache_parameters({0.5, 0.7, 0.1, 1e7}), (std::vector<double>{0.5, 0.0, 0.1, 1e7}));
+}
+
+// calibration.dem_scene: the particles and contact law of a DEM scene reach the lab.
+TEST(DemVirtualLab, OptionsFromADemScene) {
+  Schema s;
+  add_core_schema(s);
+  dem::add_dem_schema(s);
+  add_calibration_schema(s);
+  const auto data = std::filesystem::path(SILO_SOURCE_DIR) / "data";
+  const auto dem_scene = Scene::from_file(data / "dem" / "small_silo.toml", s);
+  DemLabOptions o;
+  apply_dem_scene(dem_scene, o);
+  // data/dem/small_silo.toml: Table 2 rods, d = 0.01 m, CoV 0.05, rho 1190, kn 1e6, ks 1e5,
+  // pw kn 1.5e6, cn = 150: zeta = 150 / (2 sqrt(m/2 kn)), m = 1190 pi 0.01^2 / 4.
+  EXPECT_EQ(o.sizes.mean_diameter, 0.01);
+  EXPECT_EQ(o.sizes.cov, 0.05);
+  EXPECT_EQ(o.density, 1190.0);
+  EXPECT_NEAR(o.ks_over_kn, 0.1, 1e-12);
+  EXPECT_NEAR(o.wall_stiffness_ratio, 1.5, 1e-12);
+  const double m = 1190.0 * std::numbers::pi * 1e-4 / 4.0;
+  const double zeta = 150.0 / (2.0 * std::sqrt(0.5 * m * 1e6));
+  EXPECT_NEAR(o.restitution, std::exp(-std::numbers::pi * zeta / std::sqrt(1 - zeta * zeta)), 1e-12);
+  // Through a calibration scene: the path is relative to the calibration scene's folder; the
+  // lab keys of the calibration scene apply on top.
+  const auto tmp = std::filesystem::path(SILO_BINARY_DIR) / "test_output" / "calibration" / "dem_scene";
+  std::filesystem::create_directories(tmp);
+  std::filesystem::copy_file(data / "dem" / "small_silo.toml", tmp / "rods.toml",
+                             std::filesystem::copy_options::overwrite_existing);
+  {
+    std::ofstream f(tmp / "cal.toml");
+    f << "[scene]\nkind = \"calibration\"\n[calibration]\ndem_scene = \"rods.toml\"\nspecimen_particles = 123\n"
+         "[targets]\nphi_i = 30.0\n";
+  }
+  const auto cal = Scene::from_file(tmp / "cal.toml", s);
+  const SceneLoader load = [&s](const std::filesystem::path& p) { return Scene::from_file(p, s); };
+  const auto oc = dem_lab_options_from_scene(cal, load);
+  EXPECT_EQ(oc.sizes.mean_diameter, 0.01);
+  EXPECT_EQ(oc.specimen_particles, 123);
+  // Without a loader, or a missing file, a clear error naming the key.
+  EXPECT_THROW(dem_lab_options_from_scene(cal), InputError);
+  const auto bad = Scene::from_text("[scene]\nkind = \"calibration\"\n[calibration]\ndem_scene = \"nope.toml\"\n"
+                                    "[targets]\nphi_i = 30.0\n", (tmp / "bad.toml").string(), s);
+  try {
+    dem_lab_options_from_scene(bad, load);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration.dem_scene"), std::string::npos) << e.what();
+  }
+  // A DEM scene with another contact law is refused.
+  const auto hm = Scene::from_file(data / "dem" / "small_silo.toml", s, {"dem.contact.law=hertz_mindlin",
+                                                                        "dem.contact.youngs_modulus=1e9"});
+  EXPECT_THROW(apply_dem_scene(hm, o), InputError);
 }
 
 // Longer (label validation): the poured heap of smooth discs.

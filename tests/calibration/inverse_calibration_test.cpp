@@ -256,6 +256,8 @@ TEST(InverseCalibration, NoiseRuleStopsAStalledSearch) {
   EXPECT_NE(r.stop_reason.find("seed-scatter standard error"), std::string::npos) << r.stop_reason;
   EXPECT_LT(r.forward_runs, 2000);
   EXPECT_FALSE(r.reached);
+  ASSERT_FALSE(r.unreached.empty());
+  EXPECT_NE(r.unreached.back().find("noise level"), std::string::npos) << r.text();
 }
 
 TEST(InverseCalibration, BudgetStopsTheSearchHonestly) {

@@ -29,7 +29,14 @@ struct BiaxialSeriesOptions {
 struct BiaxialSeriesFit {
   std::vector<double> sigma3;                  ///< Pa, one per curve
   std::vector<StressState> peak, critical;     ///< failure states used by the envelopes
-  MohrCoulombFit peak_envelope, critical_envelope;
+  MohrCoulombFit peak_envelope, critical_envelope;  ///< with or without c, as the options say
+  /// With c = 0 imposed and 3 or more curves: the peak envelope with c fitted, as a check of
+  /// the curvature (a stiffness-level effect of the linear contact law, not cohesion:
+  /// bench/calibration_envelope_results.md). Absent otherwise.
+  std::optional<MohrCoulombFit> peak_envelope_with_cohesion;
+  /// Secant peak angle of each curve, asin((sigma1 - sigma3)/(sigma1 + sigma3)), degrees:
+  /// phi against sigma_3, the stress dependence a c = 0 description carries.
+  std::vector<double> peak_secant_deg;
   std::vector<DilatancyFit> dilatancy;         ///< one per curve
   std::vector<InitialStiffnessFit> stiffness;  ///< one per curve
   Estimate psi_deg;   ///< mean over curves, se = standard error of the mean (or propagated if 1 curve)
