@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include <fmt/format.h>
+
 #include "silo/calibration/calibration_run.hpp"
 #include "silo/calibration/material_io.hpp"
 #include "silo/calibration/synthetic_lab.hpp"
@@ -164,6 +166,50 @@ TEST(CalibrationRun, ForwardSceneMeasuresTheMaterialOfTheLab) {
   EXPECT_EQ(lab_runs, 0);
   EXPECT_FALSE(again.fits);
   EXPECT_EQ(again.material.phi_deg, r.material.phi_deg);
+}
+
+// `calibration.search = "decoupled"` through run_calibration, the synthetic lab standing in for
+// the DEM one: block 0 (friction) reaches phi_i with the biaxial alone, block 1 (wall
+// friction) phi_w with the wall shear alone; the material is then measured with the full plan.
+TEST(CalibrationRun, DecoupledSearchReachesTheTargetsOfAKnownPoint) {
+  const auto s = schema();
+  const auto out = std::filesystem::path(SILO_BINARY_DIR) / "test_output" / "calibration" / "decoupled";
+  std::filesystem::remove_all(out);
+  const std::vector<double> truth = {0.45, 0.3, 0.1, 1e7};
+  const auto m = SyntheticVirtualLab::material(truth);
+  const auto sc = Scene::from_text(fmt::format(R"(
+[scene]
+kind = "calibration"
+[calibration]
+search = "decoupled"
+seeds_per_point = 1
+max_forward_runs = 80
+confining_stresses = [100.0e3]
+wall_normal_stresses = [50.0e3]
+[parameters]
+friction = [0.2, 0.8]
+wall_friction = [0.1, 0.6]
+rolling_resistance = [0.1, 0.1]
+stiffness = [1.0e7, 1.0e7]
+[targets]
+phi_i = {}
+phi_w = {}
+angle_tolerance = 0.05
+)", m.phi_deg, m.phi_wall_deg), "<decoupled>", s);
+  CalibrationRunSettings st;
+  st.output = out / "d.h5";
+  st.parallel_tests = 2;
+  st.dem_lab = [](const Scene&) { return std::make_unique<SyntheticVirtualLab>(0.0); };
+  const auto r = run_calibration(sc, st);
+  ASSERT_TRUE(r.report);
+  EXPECT_TRUE(r.report->reached) << r.report->text();
+  EXPECT_NE(r.report->method.find("decoupled"), std::string::npos);
+  // d phi_i / d mu is about 20 deg per unit here, d phi_w / d mu_w about 47: 0.05 deg -> 0.003, 0.001.
+  EXPECT_NEAR(r.report->best_parameters[0], truth[0], 0.005);
+  EXPECT_NEAR(r.report->best_parameters[1], truth[1], 0.002);
+  EXPECT_NEAR(r.material.phi_deg, m.phi_deg, 0.05);
+  EXPECT_NEAR(r.material.phi_wall_deg, m.phi_wall_deg, 0.05);
+  EXPECT_EQ(r.material.cohesion, 0.0);
 }
 
 }  // namespace
