@@ -37,7 +37,7 @@ std::vector<double> micro(double mu, double mu_w = 0.5) { return {mu, mu_w, 0.0,
 
 TEST(DemVirtualLab, BiaxialSeriesReproducesTheStressRatioOfItsOwnFittedPhi) {
   // Confining stresses within a factor 1.6: over 50-200 kPa these small specimens show a
-  // stress ratio falling with sigma3 (fitted c of 15-20 kPa, see bench/calibration_dem_results.md),
+  // stress ratio falling with sigma3 (a stiffness-level effect, bench/calibration_envelope_results.md),
   // which a straight cohesionless envelope cannot follow; this test is about the fit's
   // consistency with the curves, not about the curvature.
   auto o = small_lab();
