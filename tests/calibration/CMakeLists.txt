@@ -2,7 +2,7 @@
 # on disk, and the inverse calibration on synthetic forward models (identity problem first).
 silo_add_test_executable(silo_calibration_tests
   SOURCES mohr_coulomb_fit_test.cpp curve_fits_test.cpp macro_fit_test.cpp material_io_test.cpp
-          evaluation_cache_test.cpp inverse_calibration_test.cpp calibration_schema_test.cpp
+          evaluation_cache_test.cpp inverse_calibration_test.cpp decoupled_calibration_test.cpp calibration_schema_test.cpp
           virtual_lab_test.cpp
   LIBRARIES silo::calibration)
 
@@ -10,6 +10,8 @@ silo_add_test_executable(silo_calibration_tests
 # labelled validation.
 add_executable(silo_calibration_dem_tests dem_virtual_lab_test.cpp)
 target_link_libraries(silo_calibration_dem_tests PRIVATE silo::calibration silo_warnings GTest::gtest_main)
+target_compile_definitions(silo_calibration_dem_tests PRIVATE
+  SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SILO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(silo_calibration_dem_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*Validation*"
   PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive)
 gtest_discover_tests(silo_calibration_dem_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*Validation*"
