@@ -10,3 +10,7 @@ foreach(src ${silo_bench_sources})
   target_compile_definitions(${name} PRIVATE SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+# One DEM virtual test from the command line, for the extremes suite (bench/extremes.py).
+add_executable(extremes_lab extremes_lab.cpp)
+target_link_libraries(extremes_lab PRIVATE silo_workflows silo_warnings nlohmann_json::nlohmann_json)
+set_target_properties(extremes_lab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -4,13 +4,19 @@ parameters and just outside, and classifies each run:
 
   sound    the run finished and its own checks pass (equilibrium, overlap, convergence, finite
            and non-negative pressures);
-  refused  the run stopped with exit status 2 and a message naming the parameter;
+  refused  the run stopped with exit status 2 (or 1 at a run-time limit) and a message naming the
+           parameter and its limit;
   failed   anything else (a crash, a hang past the time limit, exit 1 without a named limit, a
            run that finished but fails its checks, or a value outside the range that was not
            refused). A failed entry is a bug.
 
+Engines: analytic, dem (filling), dem_discharge, lab (the DEM virtual tests, one test per case
+through build/bench/extremes_lab, since the lab has no scene keys), fem (filling), fem_discharge,
+calibration (targets outside the reachable set, on the disc surrogate).
+
 Usage:
-  /usr/bin/python3 bench/extremes.py --silo build/bin/silo [--reduced] [--out bench/extremes_report.md]
+  /usr/bin/python3 bench/extremes.py --silo build/bin/silo [--lab build/bench/extremes_lab]
+      [--reduced] [--only dem_discharge,lab] [--out bench/extremes_report.md]
 The default suite runs every case; --reduced a subset for the test suite. Exit status 1 if any
 case failed.
 """
@@ -143,8 +149,106 @@ for beta in (5.0, 14.04, 30.0, 45.0, 60.0):
          "geometry.hopper_height", beta == 60.0)
 
 
-def checks(kind, scalars):
-    """Return (ok, detail) from the run's own scalar results."""
+
+# --- DEM discharge -------------------------------------------------------------------------
+DEMD = "extremes/dem_discharge_base.toml"
+for b, reduced in ((0.018, False), (0.025, False), (0.04, True), (0.06, False)):
+    # To et al. (2001): 2D discs arch almost surely below about 3 d and rarely above 5 d; each
+    # case must either discharge with the discs counted or report the arch (jammed = 1).
+    case("dem_discharge", DEMD, f"outlet {b / 0.01:g} d", [f"geometry.outlet_width={b:g}"], "geometry.outlet_width",
+         reduced)
+case("dem_discharge", "extremes/jam_small_outlet.toml", "outlet 1.8 d, 400 discs (jam_small_outlet.toml)", [],
+     "geometry.outlet_width")
+case("dem_discharge", DEMD, "outlet 0 (closed: nothing to discharge, outside)", ["geometry.outlet_width=0.0"],
+     "geometry.outlet_width")
+case("dem_discharge", DEMD, "outlet wider than the silo (outside)", ["geometry.outlet_width=0.11"],
+     "geometry.outlet_width")
+for depth in (1e-4, 0.01, 1.0):
+    case("dem_discharge", DEMD, f"removal depth {depth:g} m", [f"dem.discharge.removal_depth={depth:g}"],
+         "dem.discharge.removal_depth", depth == 1e-4)
+case("dem_discharge", DEMD, "removal depth 0 (outside)", ["dem.discharge.removal_depth=0.0"],
+     "dem.discharge.removal_depth")
+case("dem_discharge", DEMD, "friction 0 (pp and pw)", ["dem.contact.pp.mu=0.0", "dem.contact.pw.mu=0.0"], "dem.contact")
+case("dem_discharge", DEMD, "friction 10 (pp and pw)", ["dem.contact.pp.mu=10.0", "dem.contact.pw.mu=10.0"],
+     "dem.contact")
+case("dem_discharge", DEMD, "restitution 0.01", ["dem.contact.pp.restitution=0.01", "dem.contact.pw.restitution=0.01"],
+     "restitution")
+for kn in (1e4, 1e5, 1e8):
+    extra = ["dem.settle.max_time=1.5", "dem.discharge.max_time=0.5"] if kn >= 1e8 else []
+    case("dem_discharge", DEMD, f"K_n = {kn:g} N/m/m during discharge", stiffness(kn) + extra, "dem.", kn == 1e5)
+case("dem_discharge", DEMD, "stall time 1e-3 s (shorter than a sample)", ["dem.discharge.stall_time=0.001"],
+     "dem.discharge.stall_time")
+
+# --- DEM virtual tests (calibration/dem_virtual_lab.hpp, through bench/extremes_lab) ---------
+# Table 3 specimen (d = 0.1 m, rho = 1607 kg/m^3), k_n = 1e7 N/m/m; 150 discs, eps_1 to 0.05.
+for s, reduced in ((1e3, False), (50e3, True), (5e6, False), (1e8, False)):
+    # kappa = k_n / sigma (2D stiffness number): 1e4 at 1 kPa, 2 at 5 MPa, 0.1 at 100 MPa where
+    # the overlaps would be sigma d / k_n = 10 d: the engine's overlap stop must end it.
+    case("lab", "biaxial", f"biaxial sigma3 = {s:g} Pa", [f"stress={s:g}"], "overlap", reduced)
+case("lab", "biaxial", "biaxial sigma3 = 0 (outside)", ["stress=0"], "sigma3")
+for mu in (0.0, 10.0):
+    case("lab", "biaxial", f"biaxial friction {mu:g}", [f"friction={mu:g}"], "friction", mu == 0.0)
+    case("lab", "wall_shear", f"wall shear wall friction {mu:g}", [f"wall_friction={mu:g}"], "wall_friction")
+case("lab", "oedometer", "oedometer sigma_v = 1e3 Pa", ["stress=1e3"], "sigma_v_max")
+case("lab", "oedometer", "oedometer sigma_v = 5e6 Pa", ["stress=5e6"], "sigma_v_max")
+case("lab", "oedometer", "oedometer friction 0 (K0 -> 1 for frictionless discs)", ["friction=0"], "friction")
+case("lab", "wall_shear", "wall shear sigma_n = 1e3 Pa", ["stress=1e3"], "sigma_n")
+case("lab", "biaxial", "biaxial 50 discs (the smallest specimen)", ["particles=50"], "specimen_particles")
+case("lab", "biaxial", "biaxial 49 discs (outside)", ["particles=49"], "specimen_particles", True)
+case("lab", "biaxial", "biaxial 2000 discs", ["particles=2000", "strain=0.01"], "specimen_particles")
+case("lab", "heap", "heap 50 discs (the smallest)", ["particles=50"], "heap_particles")
+for inertial in (1e-4, 1e-3, 1e-2):
+    case("lab", "biaxial", f"biaxial inertial number {inertial:g}", [f"inertial={inertial:g}"], "inertial_number")
+case("lab", "biaxial", "biaxial inertial number 0.011 (outside)", ["inertial=0.011"], "inertial_number")
+# The scene's bounds of the micro parameters (calibration_schema.cpp) refuse friction above 10.
+CALB = "extremes/calibration_base.toml"
+case("calibration", CALB, "parameters.friction up to 10.5 (outside)", ["parameters.friction=[0.1,10.5]"],
+     "parameters.friction")
+
+# --- FEM discharge -------------------------------------------------------------------------
+FEMD = "extremes/fem_discharge_base.toml"
+for beta in (5.0, 60.0):
+    ht = 2.0 / math.tan(math.radians(beta))
+    case("fem_discharge", FEMD, f"hopper half-angle {beta:g} deg, discharge",
+         ["geometry.bottom=hopper", f"geometry.hopper_height={ht:.6f}", f"geometry.height={ht + 12:.6f}",
+          f"solid.fill_height={ht + 11:.6f}"], "geometry.hopper_height", beta == 60.0)
+for phi in (5.0, 60.0):
+    case("fem_discharge", FEMD, f"phi = {phi:g} deg, discharge",
+         [f"solid.phi_i={phi}", f"solid.phi_w={min(18.0, phi - 1):g}", f"solid.phi_r={min(35.0, phi):g}"],
+         "solid.phi_i", phi == 5.0)
+case("fem_discharge", FEMD, "nu = 0.499, discharge", ["fem.material.poisson=0.499"], "fem.material.poisson", True)
+for e in (1e3, 1e4):
+    case("fem_discharge", FEMD, f"weak solid: linear E = {e:g} Pa, discharge",
+         ["fem.material.elasticity=linear", f"fem.material.young={e:g}"], "fem.material.young")
+for u in (1e-6, 0.01, 1.0, 10.0):
+    case("fem_discharge", FEMD, f"gate displacement {u:g} m", [f"fem.discharge.outlet_displacement={u:g}"],
+         "fem.discharge.outlet_displacement", u == 1e-6)
+case("fem_discharge", FEMD, "gate displacement 0 (outside)", ["fem.discharge.outlet_displacement=0.0"],
+     "fem.discharge.outlet_displacement")
+case("fem_discharge", FEMD, "1 gate step", ["fem.discharge.steps=1"], "fem.discharge.steps")
+
+# --- Calibration targets -------------------------------------------------------------------
+case("calibration", CALB, "phi_i = 60 deg, discs without rolling resistance",
+     ["parameters.rolling_resistance=[0.0,0.0]", "targets.phi_i=60.0"], "targets.phi_i", True)
+case("calibration", CALB, "phi_i = 35 deg, discs without rolling resistance (issue 5)",
+     ["parameters.rolling_resistance=[0.0,0.0]"], "targets.phi_i")
+case("calibration", CALB, "phi_w = 40 deg above phi_i = 35 deg", ["targets.phi_w=40.0"], "targets.phi_w")
+case("calibration", CALB, "phi_i = 1 deg (below frictionless discs)", ["targets.phi_i=1.0"], "targets.phi_i")
+case("calibration", CALB, "K0 = -0.5 (outside)", ["targets.k0=-0.5"], "targets.k0")
+case("calibration", CALB, "K0 = 2 (above the Rankine passive ratio of the range)", ["targets.k0=2.0"], "targets.k0")
+case("calibration", CALB, "reachable control: phi_i = 30, phi_w = 18 deg", ["targets.phi_i=30.0"], "targets")
+
+# A refusal must name the parameter (the case's key) and its limit: an allowed range, a bound or
+# the limit it crossed.
+LIMIT_WORDS = ("allowed", "limit", "at most", "at least", "<", ">", "range", "need")
+
+
+def names_limit(msg):
+    return any(w in msg for w in LIMIT_WORDS)
+
+
+def checks(kind, scalars, log):
+    """Return (ok, detail) from the run's own scalar results (and its log)."""
     bad = [k for k, v in scalars.items() if not math.isfinite(v)]
     if bad:
         return False, "non-finite: " + ", ".join(bad[:4])
@@ -152,7 +256,7 @@ def checks(kind, scalars):
     ok = True
     eq = scalars.get("equilibrium_error")
     if eq is not None:
-        limit = {"analytic": 1e-3, "fem": 1e-6, "dem": 0.01}.get(kind, 0.01)
+        limit = {"analytic": 1e-3, "fem": 1e-6, "fem_discharge": 1e-6}.get(kind, 0.01)
         detail.append(f"equilibrium {eq:.1e} (< {limit:g})")
         ok &= eq < limit
     ov = scalars.get("largest_overlap_fraction")
@@ -173,13 +277,150 @@ def checks(kind, scalars):
         if k in scalars and scalars[k] < 0:
             ok = False
             detail.append(f"{k} < 0")
+    if kind == "dem_discharge":
+        ok2, d2 = discharge_checks(scalars, log)
+        ok &= ok2
+        detail.append(d2)
+    if kind == "fem_discharge":
+        ok2, d2 = fem_discharge_checks(scalars, log)
+        ok &= ok2
+        detail.append(d2)
+    if kind == "calibration":
+        ok2, d2 = calibration_checks(scalars, log)
+        ok &= ok2
+        detail.append(d2)
     return ok, "; ".join(detail) if detail else "finished"
 
 
+def discharge_checks(s, log):
+    """Mass conservation (every disc is in the silo or was counted out, with its mass) and a
+    clean outcome: flowed (discs left), jammed (an arch reported, in the log too) or drained."""
+    ok, d = True, []
+    n0, nr, nl = (s.get(k) for k in ("discharge_initial_particles", "discharge_removed_particles",
+                                      "discharge_remaining_particles"))
+    if None in (n0, nr, nl):
+        return False, "discharge scalars missing"
+    bal = n0 - nr - nl
+    d.append(f"discs {n0:.0f} = {nr:.0f} out + {nl:.0f} in" + ("" if bal == 0 else f" (balance {bal:+.0f})"))
+    ok &= bal == 0
+    # Each removed disc has a diameter within the truncated distribution (dem_base: d = 0.01 m,
+    # CoV 5 %, truncated at 2 sd, rho = 1190 kg/m^3): the removed mass per disc lies between the
+    # masses of the smallest and the largest disc.
+    if nr > 0:
+        per = s.get("discharge_removed_mass", 0.0) / nr
+        lo, hi = (1190.0 * math.pi * (0.01 * f) ** 2 / 4.0 for f in (0.9, 1.1))
+        d.append(f"mass per removed disc {per:.3g} kg/m (in [{lo:.3g}, {hi:.3g}])")
+        ok &= lo <= per <= hi
+    jammed = s.get("jammed", 0.0) == 1
+    if jammed:
+        arch = s.get("arch_particles", 0.0)
+        d.append(f"JAMMED after {nr:.0f} discs, arch holds {arch:.0f}")
+        ok &= arch > 0 and "JAMMED" in log
+    elif s.get("drained", 0.0) == 1:
+        d.append("drained")
+        ok &= nl == 0 or nr > 0
+    else:
+        q = s.get("flow_rate_mass", 0.0)
+        d.append(f"flowing, W = {q:.3g} kg/s/m")
+        ok &= nr > 0 and q > 0
+    return ok, ", ".join(d)
+
+
+def fem_discharge_checks(s, log):
+    ok, d = True, []
+    conv = s.get("discharge_converged")
+    eq = s.get("discharge_equilibrium_error")
+    if conv is None or eq is None:
+        return False, "discharge scalars missing"
+    d.append("discharge converged" if conv == 1 else "discharge NOT converged")
+    d.append(f"discharge equilibrium {eq:.1e} (< 1e-06)")
+    ok &= conv == 1 and eq < 1e-6
+    r0, r1 = s.get("gate_reaction_filled", 0.0), s.get("gate_reaction_residual", 0.0)
+    d.append(f"gate {r0:.4g} -> {r1:.4g} N/m")
+    # Lowering the gate relieves it (an active trapdoor, Terzaghi 1936): the reaction drops and
+    # stays non-negative (the gate cannot pull on a cohesionless solid beyond the 1 kPa cohesion).
+    ok &= 0.0 <= r1 <= r0 * (1 + 1e-9)
+    fi = s.get("flow_initiated", 0.0) == 1
+    d.append("flow initiated" if fi else "flow not initiated (reported)")
+    if not fi:
+        ok &= "not" in log.lower() and "initiat" in log.lower()
+    return ok, ", ".join(d)
+
+
+def calibration_checks(s, log):
+    """An inverse calibration either reaches its targets or says they are out of reach, with
+    the closest point it found."""
+    reached = s.get("calibration_reached")
+    if reached is None:
+        return False, "calibration_reached missing"
+    if reached == 1:
+        return True, "targets reached"
+    ok = "not reached" in log and "closest point" in log
+    verdict = next((l.strip() for l in log.splitlines() if "outside what" in l or "not reachable" in l
+                    or "budget ran out" in l), "")
+    closest = next((l.strip() for l in log.splitlines() if "closest point" in l), "")
+    return ok, "UNREACHED: " + closest + (" / " + verdict if verdict else "")
+
+
+# Quasi-static limit of the virtual tests (GDR MiDi 2004, Eur. Phys. J. E 14:341): I < 1e-3.
+QUASI_STATIC_I = 1e-3
+
+
+def lab_checks(test, j, args):
+    if not j.get("finite", False):
+        return False, "non-finite curve"
+    d, ok = [], True
+    inertial = j.get("inertial_number", 0.0)
+    if test == "biaxial":
+        phi = j["phi_peak_deg"]
+        d.append(f"phi_peak {phi:.1f} deg, eps_1 to {j['axial_strain_end']:.3f}")
+        # Frictionless discs still interlock (a few degrees); no friction angle reaches 90 deg.
+        ok &= 0.0 < phi < 90.0 and j["points"] > 10
+    elif test == "oedometer":
+        k0 = j["k0_at_max"]
+        d.append(f"K0 {k0:.3f} at sigma_v {j['sigma_v_max']:.3g} Pa")
+        ok &= 0.0 < k0 <= 1.05  # a granular K0 > 1 needs locked-in stress; 5 % servo/sampling noise
+    elif test == "wall_shear":
+        m, mu_w = j["mobilised_wall_friction_max"], j["wall_friction"]
+        d.append(f"tau/sigma_n max {m:.3f} (Coulomb bound mu_w = {mu_w:g})")
+        # Coulomb at each wall contact, |f_t| <= mu_w f_n, summed over the flat strip.
+        ok &= m <= mu_w * (1 + 1e-9) and j["points"] > 10
+    elif test == "heap":
+        phi_r = j["repose_deg"]
+        d.append(f"phi_r {phi_r:.1f} deg")
+        ok &= 0.0 < phi_r < 90.0
+    if inertial > 0:
+        qs = inertial < QUASI_STATIC_I * (1 + 1e-9)
+        d.append(f"I = {inertial:.2g}" + ("" if qs else " > 1e-3: NOT quasi-static (reported)"))
+    d.append(f"{j['steps']} steps")
+    return ok, "; ".join(d)
+
+
+def run_lab(lab, test, label, overrides, key, timeout):
+    cmd = [lab, f"test={test}"] + overrides
+    t0 = time.time()
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return "failed", f"no answer within {timeout} s (hang)", time.time() - t0
+    dt = time.time() - t0
+    msg = (p.stderr.strip().splitlines() or [""])[-1].replace("|", "/")
+    if p.returncode in (1, 2):
+        if key in msg and names_limit(msg):
+            return "refused", ("at run time: " if p.returncode == 1 else "") + msg, dt
+        return "failed", f"exit {p.returncode} without naming {key} and its limit: {msg}", dt
+    if p.returncode != 0:
+        return "failed", f"exit {p.returncode}: {msg}", dt
+    if label.endswith("(outside)"):
+        return "failed", "a value outside the allowed range ran instead of being refused", dt
+    ok, detail = lab_checks(test, json.loads(p.stdout.strip().splitlines()[-1]), overrides)
+    return ("sound" if ok else "failed"), detail, dt
+
+
 def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
-    out = os.path.join(tmp, "case.h5")
-    if os.path.exists(out):
-        os.remove(out)
+    # A fresh folder per case: a calibration's cache and material files go beside its result.
+    work = tempfile.mkdtemp(dir=tmp)
+    out = os.path.join(work, "case.h5")
     # One thread: the suite's scenes are tiny, and on tiny scenes a second thread costs more in
     # synchronisation than it saves.
     cmd = [silo, "run", scene(base), "-o", out, "--no-plot", "--threads", "1"]
@@ -191,51 +432,83 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
     except subprocess.TimeoutExpired:
         return "failed", f"no answer within {timeout} s (hang)", time.time() - t0
     dt = time.time() - t0
+    log = p.stdout + p.stderr
     msg = (p.stderr.strip().splitlines() or [""])[-1]
-    msg = msg.replace(ROOT + os.sep, "").replace(tmp + os.sep, "")  # the table names no machine paths
+    msg = msg.replace(ROOT + os.sep, "").replace(work + os.sep, "")  # the table names no machine paths
+    msg = msg.replace("|", "/")
     if p.returncode == 2:
-        if key in msg:
-            return "refused", msg.replace("|", "/"), dt
-        return "failed", "refused without naming " + key + ": " + msg.replace("|", "/"), dt
-    if p.returncode == 1 and ("dem.safety" in msg or "dem.settle" in msg or key in msg):
+        if key in msg and names_limit(msg):
+            return "refused", msg, dt
+        return "failed", "refused without naming " + key + " and its limit: " + msg, dt
+    if p.returncode == 1 and ("dem.safety" in msg or "dem.settle" in msg or key in msg) and names_limit(msg):
         # A run-time limit (overlap, blow-up) that names its parameter and limit is a refusal.
-        return "refused", "at run time: " + msg.replace("|", "/"), dt
+        return "refused", "at run time: " + msg, dt
     if p.returncode != 0:
-        return "failed", f"exit {p.returncode}: " + msg.replace("|", "/"), dt
+        return "failed", f"exit {p.returncode}: " + msg, dt
     if label.endswith("(outside)"):
         return "failed", "a value outside the allowed range ran instead of being refused", dt
     show = subprocess.run([silo, "show", "--json", out], capture_output=True, text=True)
     if show.returncode != 0:
         return "failed", "result unreadable: " + show.stderr.strip(), dt
-    ok, detail = checks(engine, json.loads(show.stdout)["scalars"])
-    return ("sound" if ok else "failed"), detail, dt
+    ok, detail = checks(engine, json.loads(show.stdout)["scalars"], log)
+    return ("sound" if ok else "failed"), detail.replace("|", "/"), dt
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--silo", default=os.path.join(ROOT, "build", "bin", "silo"))
+    ap.add_argument("--lab", default=None, help="extremes_lab executable (default: beside silo, ../bench/)")
+    ap.add_argument("--no-lab", action="store_true", help="skip the virtual tests (a build without bench/)")
     ap.add_argument("--reduced", action="store_true")
+    ap.add_argument("--only", default=None, help="run only the engines of this comma-separated list")
     ap.add_argument("--out", default=None, help="Markdown table (default: print only)")
     ap.add_argument("--timeout", type=float, default=600.0)
     a = ap.parse_args()
+    lab = a.lab or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(a.silo))), "bench", "extremes_lab")
+    only = set(a.only.split(",")) if a.only else None
     rows, totals = [], {"sound": 0, "refused": 0, "failed": 0}
+    per_engine = {}
     with tempfile.TemporaryDirectory() as tmp:
         for engine, base, label, overrides, key, reduced in CASES:
             if a.reduced and not reduced:
                 continue
-            cls, detail, dt = run_case(a.silo, engine, base, label, overrides, key, tmp, a.timeout)
+            if (only and engine not in only) or (a.no_lab and engine == "lab"):
+                continue
+            if engine == "lab":
+                cls, detail, dt = run_lab(lab, base, label, overrides, key, a.timeout)
+            else:
+                cls, detail, dt = run_case(a.silo, engine, base, label, overrides, key, tmp, a.timeout)
             totals[cls] += 1
+            per_engine.setdefault(engine, {"sound": 0, "refused": 0, "failed": 0})[cls] += 1
             rows.append(f"| {engine} | {label} | `{' '.join(overrides)}` | **{cls}** | {detail} | {dt:.1f} |")
-            print(f"{cls:8s} {engine:9s} {label}: {detail}", flush=True)
+            print(f"{cls:8s} {engine:9s} {label}: {detail} [{dt:.1f} s]", flush=True)
     table = ["| engine | case | overrides | class | detail | s |", "|---|---|---|---|---|---|"] + rows
     summary = f"Totals: {totals['sound']} sound, {totals['refused']} refused, {totals['failed']} failed."
+    by = ["| engine | sound | refused | failed |", "|---|---|---|---|"] + [
+        f"| {e} | {t['sound']} | {t['refused']} | {t['failed']} |" for e, t in per_engine.items()]
     print(summary)
     if a.out:
         with open(a.out + ".partial", "w") as f:
             f.write("# Extremes suite\n\nRegenerate: `/usr/bin/python3 bench/extremes.py --silo build/bin/silo "
-                    "--out bench/extremes_report.md`\n\n" + summary + "\n\n" + "\n".join(table) + "\n")
+                    "--out bench/extremes_report.md` (the virtual tests run `build/bench/extremes_lab`)\n\n"
+                    + summary + "\n\n" + "\n".join(by) + "\n\n" + NOTES + "\n" + "\n".join(table) + "\n")
         os.replace(a.out + ".partial", a.out)
     return 1 if totals["failed"] else 0
+
+
+NOTES = """Engines: `analytic`, `dem` (filling), `dem_discharge`, `lab` (the DEM virtual tests of
+calibration/dem_virtual_lab.hpp, one test per case through `bench/extremes_lab`: the lab has no
+scene keys, `silo calibrate` runs a fixed plan of 8 tests, about 40 s), `fem` (filling),
+`fem_discharge`, `calibration` (inverse calibration on the disc surrogate: targets outside the
+reachable set). Checks of a sound run: `silo show --json` scalars (equilibrium, overlap, settled,
+converged; for a discharge the disc count balance, the mass per removed disc and a clean outcome
+(flowing, drained, or JAMMED with its arch in the result and the log); for a FEM discharge the
+discharge convergence and equilibrium and a gate reaction that drops and stays >= 0; for a
+calibration reached, or 'not reached' with the closest point); for a virtual test the curve is
+finite, the peak friction angle in (0, 90) deg, K0 in (0, 1.05], the wall shear within the Coulomb
+bound mu_w, and an inertial number above 1e-3 is reported as not quasi-static. A refused run must
+name the parameter and its limit.
+"""
 
 
 if __name__ == "__main__":
