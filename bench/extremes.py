@@ -240,7 +240,7 @@ case("calibration", CALB, "reachable control: phi_i = 30, phi_w = 18 deg", ["tar
 
 # A refusal must name the parameter (the case's key) and its limit: an allowed range, a bound or
 # the limit it crossed.
-LIMIT_WORDS = ("allowed", "limit", "at most", "at least", "<", ">", "range", "need")
+LIMIT_WORDS = ("allowed", "limit", "at most", "at least", "<", ">", "range", "need", " than ")
 
 
 def names_limit(msg):
@@ -249,7 +249,11 @@ def names_limit(msg):
 
 def checks(kind, scalars, log):
     """Return (ok, detail) from the run's own scalar results (and its log)."""
-    bad = [k for k, v in scalars.items() if not math.isfinite(v)]
+    # nlohmann-json writes NaN and infinities as null.
+    # transition_height_* is NaN by definition when no flowing row reaches both walls (funnel
+    # flow or no flow: dem/flow_diagnostics.hpp); any other non-finite value is a failure.
+    bad = [k for k, v in scalars.items() if (v is None or not math.isfinite(v))
+           and not k.startswith("transition_height_")]
     if bad:
         return False, "non-finite: " + ", ".join(bad[:4])
     detail = []

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <ostream>
 
 #include "silo/core/error.hpp"
@@ -69,6 +70,19 @@ DischargeSummary discharge(Engine& eng, const DischargeOptions& o,
     }
   }
   if (!has_gate) throw InputError("discharge: the silo walls have no outlet gate (geometry.outlet_width = 0)");
+  // A disc resting at the outlet falls clear of it (its top below the outlet plane: two radii)
+  // in sqrt(2 d / g) (free fall, s = g t^2 / 2); the first sample after that sees it. A stall
+  // time shorter than that plus one sample would read a flow that has not started as a jam.
+  double d_max = 0.0;
+  for (double r : eng.particles().r) d_max = std::max(d_max, 2.0 * r);
+  const double g = eng.config().gravity;
+  const double t_clear = g > 0.0 ? std::sqrt(2.0 * d_max / g) : std::numeric_limits<double>::infinity();
+  if (!(o.stall_time >= o.sample_interval + t_clear))
+    throw InputError(fmt::format(
+        "dem.discharge.stall_time = {} s is too short (allowed: at least dem.discharge.sample_interval + "
+        "sqrt(2 d_max / g) = {} + {:.4g} = {:.4g} s, the time a disc at the outlet takes to fall clear of it, "
+        "plus one sample; else a flow that has not started reads as a jam)",
+        o.stall_time, o.sample_interval, t_clear, o.sample_interval + t_clear));
   DischargeSummary sum;
   sum.initial = static_cast<std::int64_t>(eng.particles().size());
   DischargeSample smp;
@@ -78,6 +92,10 @@ DischargeSummary discharge(Engine& eng, const DischargeOptions& o,
   const auto every = std::max<std::int64_t>(1, std::llround(o.sample_interval / dt));
   const double t0 = eng.time();
   std::vector<char> gone;
+  // The flow has stopped when no disc has left and none is in flight below the outlet for
+  // stall_time: a disc wholly below the outlet plane (y + r < 0, below every wall) is falling to
+  // the removal line, which it reaches only sqrt(2 removal_depth / g) after passing the outlet.
+  double last_flow_time = 0.0;
   while (true) {
     eng.run(every);
     smp.t = eng.time() - t0;
@@ -99,7 +117,10 @@ DischargeSummary discharge(Engine& eng, const DischargeOptions& o,
     smp.in_silo = static_cast<std::int64_t>(eng.particles().size());
     if (observer) observer(eng, smp);
     if (smp.in_silo == 0) break;
-    if (smp.t - sum.last_exit_time >= o.stall_time) {
+    bool in_flight = nrem > 0;
+    for (std::size_t i = 0; i < p.size() && !in_flight; ++i) in_flight = p.y[i] + p.r[i] < 0.0;
+    if (in_flight) last_flow_time = smp.t;
+    if (smp.t - last_flow_time >= o.stall_time) {
       sum.stalled = true;
       sum.arch_particles = particles_above_outlet(eng.particles(), o.outlet_width);
       sum.jammed = sum.arch_particles > 0;

@@ -14,8 +14,9 @@ void add_discharge_schema(Schema& s) {
   s.number("dem.discharge.sample_interval", 0.01).unit(D::kTime).positive().max(1).help(
       "interval of removal, series samples and field checks, s");
   s.number("dem.discharge.stall_time", 1.0).unit(D::kTime).positive().help(
-      "no disc leaving for this long means the flow has stopped: jammed if discs remain above "
-      "the opening (an arch), drained otherwise, s");
+      "no disc leaving or falling below the outlet for this long means the flow has stopped: "
+      "jammed if discs remain above the opening (an arch), drained otherwise, s (at least "
+      "sample_interval + sqrt(2 d_max / g))");
   s.number("dem.discharge.flowing_speed", 0.05).unit(D::kVelocity).positive().help(
       "a cell of the velocity field flows when its mean speed exceeds this, else it is stagnant, m/s");
   s.number("dem.discharge.cell", 0.2).unit(D::kLength).positive().help(

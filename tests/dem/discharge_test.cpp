@@ -135,6 +135,33 @@ TEST(Discharge, SmallOutletJamsAndIsReported) {
   EXPECT_EQ(s.initial, n0);
 }
 
+TEST(Discharge, DiscsFallingToADeepRemovalLineAreNotAJam) {
+  // Removal 1 m below a 5 d outlet: a disc needs sqrt(2 * 1 m / g) = 0.45 s to fall there, longer
+  // than the stall time of 0.3 s. Those in flight below the outlet are flow, not an arch.
+  Engine eng = filled_small_silo(0.05, 300, 5);
+  DischargeOptions d;
+  d.outlet_width = 0.05;
+  d.removal_depth = 1.0;
+  d.max_time = 0.6;
+  d.sample_interval = 0.005;
+  d.stall_time = 0.3;
+  const DischargeSummary s = discharge(eng, d, nullptr, nullptr);
+  EXPECT_FALSE(s.stalled);
+  EXPECT_FALSE(s.jammed);
+  EXPECT_GT(s.removed, 0);  // the first discs reached the removal line after 0.45 s
+  EXPECT_EQ(s.initial, s.removed + s.remaining);
+}
+
+TEST(Discharge, StallTimeShorterThanTheFallOffTheOutletIsRefused) {
+  // d_max = 0.011 m: a disc at the outlet falls clear of it in sqrt(2 d_max / g) = 0.047 s.
+  Engine eng = filled_small_silo(0.05, 100, 5);
+  DischargeOptions d;
+  d.outlet_width = 0.05;
+  d.sample_interval = 0.005;
+  d.stall_time = 0.04;
+  EXPECT_THROW(discharge(eng, d, nullptr, nullptr), InputError);
+}
+
 TEST(Discharge, ClosedSiloIsRefused) {
   Engine eng(small_config(), build_silo_walls(SiloGeometry{0.12, 0.5, 0.0, 0.0}));
   DischargeOptions d;

@@ -21,7 +21,9 @@ struct DischargeOptions {
   double removal_depth = 1.0;  ///< discs whose centre is below z = -removal_depth are removed, m
   double max_time = 8.0;       ///< s after the gate opens
   double sample_interval = 0.01;  ///< s between removals and observer calls
-  double stall_time = 1.0;     ///< s without a disc leaving: the flow has stopped
+  /// s without a disc leaving or falling below the outlet: the flow has stopped; at least
+  /// sample_interval + sqrt(2 d_max / g) (InputError otherwise)
+  double stall_time = 1.0;
 };
 
 /// State after each sample (t from the opening of the gate).
