@@ -222,8 +222,10 @@ void consolidate_once(Specimen& sp, const DemLabOptions& o, double sigma, bool f
     ok = on ? ok + 1 : 0;
     if (ok >= 25) return;
   }
-  throw RunError(fmt::format("DEM virtual lab: consolidation to {} Pa did not settle in {} steps", sigma,
-                             max_chunks * kChunk));
+  throw RunError(fmt::format("DEM virtual lab: consolidation to {} Pa did not settle in {} steps (limit: wall "
+                             "stresses within servo_tolerance = {} of it and a quiet specimen; stiffness number "
+                             "k_n / sigma = {:.3g}: a tiny stress on stiff discs may never get there, raise it)",
+                             sigma, max_chunks * kChunk, o.servo_tolerance, e.config().pp.kn / sigma));
 }
 
 // Consolidation with the preparation friction (dense specimens, the usual DEM practice of
@@ -302,8 +304,8 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
   out.axial_strain.push_back(0.0);
   out.deviator.push_back(0.0);
   out.volumetric_strain.push_back(0.0);
-  double q_sum = 0.0;
-  int q_n = 0;
+  double q_sum = 0.0, lateral_sum = 0.0;
+  int q_n = 0, lateral_n = 0;
   for (int it = 1; it <= total; ++it) {
     sp.box.yb += dy;
     sp.box.yt -= dy;
@@ -315,10 +317,20 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
     sp.box.xl -= ux;
     sp.box.xr += ux;
     // The deviator recorded is the mean over the chunks since the last point: the peak is the
-    // largest recorded value, which single-step stick-slip spikes would otherwise inflate.
-    q_sum += L.syy() - L.sxx();
-    ++q_n;
-    if (it % every == 0) {
+    // largest recorded value, which single-step stick-slip spikes would otherwise inflate. It is
+    // the measured stress ratio at the target sigma3, sigma3 (sigma_yy / sigma_xx - 1): the
+    // proportional servo lags the dilating specimen by about 5 (lateral wall travel per update) /
+    // (wall-contact overlap), which grows as 1/sqrt(sigma3) at a fixed inertial number (a third of
+    // sigma3 at 50 kPa, several times it at 1 kPa), and sigma_1 - sigma_xx over the target sigma3
+    // would then read as a friction angle far above the specimen's (the wall shear reads tau /
+    // sigma_n for the same reason).
+    if (L.sxx() > 0.0) {
+      q_sum += sigma3 * (L.syy() / L.sxx() - 1.0);
+      ++q_n;
+      lateral_sum += L.sxx();
+      ++lateral_n;
+    }
+    if (it % every == 0 && q_n > 0) {
       const double e1 = 1.0 - sp.box.height() / h0, e3 = 1.0 - sp.box.width() / w0;
       out.axial_strain.push_back(e1);
       out.deviator.push_back(q_sum / q_n);
@@ -328,6 +340,14 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
     }
   }
   stats_ = {steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate};
+  // A specimen sheared at a confinement twice (or half) the one asked is another test: its
+  // stress ratio no longer stands for the stress level of the plan (Janbu modulus, dilatancy).
+  const double held = lateral_n > 0 ? lateral_sum / lateral_n / sigma3 : 0.0;
+  if (!(held >= 0.5 && held <= 2.0))
+    throw RunError(fmt::format(
+        "DEM biaxial: the confining servo held a mean sigma_xx of {:.3g} sigma3 at sigma3 = {} Pa (allowed: "
+        "0.5 to 2): its lag grows as inertial_number / sqrt(sigma3); lower inertial_number = {} or raise sigma3",
+        held, sigma3, o_.inertial_number));
   return out;
 }
 

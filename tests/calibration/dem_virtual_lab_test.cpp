@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "silo/calibration/k0_fit.hpp"
 #include "silo/calibration/macro_fit.hpp"
@@ -128,6 +129,23 @@ TEST(DemVirtualLab, BadInputNamesTheValue) {
   EXPECT_THROW(lab.biaxial({0.5, 0.5}, 100e3, 1), InputError);
   EXPECT_THROW(lab.biaxial(micro(0.5), -1.0, 1), InputError);
   EXPECT_THROW(lab.oedometer({-0.1, 0.5, 0.0, 1e7}, 100e3, 1), InputError);
+}
+
+TEST(DemVirtualLab, BiaxialRefusesAConfinementItsServoCannotHold) {
+  // At 1 kPa (k_n / sigma3 = 1e4) and I = 5e-4 the lateral walls lag the dilating specimen so
+  // far that sigma_xx averages about 4 sigma3 (bench/extremes_report.md); the old deviator
+  // sigma_yy - sigma_xx over the target sigma3 read as phi_peak = 54 deg for discs of mu = 0.5
+  // (23 deg at 50 kPa). Such a test must stop, naming the option to change.
+  DemLabOptions o = small_lab();
+  o.specimen_particles = 150;
+  o.max_axial_strain = 0.05;
+  DemVirtualLab lab(o);
+  try {
+    lab.biaxial(micro(0.5), 1e3, 1);
+    ADD_FAILURE() << "a biaxial at 1 kPa ran";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("inertial_number"), std::string::npos) << e.what();
+  }
 }
 
 // Longer (label validation): the poured heap of smooth discs.
