@@ -24,6 +24,7 @@ import argparse
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -39,6 +40,8 @@ def scene(rel):
 
 # (engine, base scene, label, overrides, key that a refusal must name, in reduced suite)
 CASES = []
+# FEM discharge cases whose flow regime Jenike's criterion decides: label -> mass flow expected.
+EXPECT_MASS_FLOW = {}
 
 
 def case(engine, base, label, overrides, key, reduced=False):
@@ -184,21 +187,24 @@ case("dem_discharge", DEMD, "stall time 1e-3 s (shorter than a sample)", ["dem.d
 for s, reduced in ((1e3, False), (50e3, True), (5e6, False), (1e8, False)):
     # kappa = k_n / sigma (2D stiffness number): 1e4 at 1 kPa, 2 at 5 MPa, 0.1 at 100 MPa where
     # the overlaps would be sigma d / k_n = 10 d: the engine's overlap stop must end it.
-    case("lab", "biaxial", f"biaxial sigma3 = {s:g} Pa", [f"stress={s:g}"], "overlap", reduced)
+    case("lab", "biaxial", f"biaxial sigma3 = {s:g} Pa", [f"stress={s:g}"], ("overlap_stop", "sigma3"), reduced)
 case("lab", "biaxial", "biaxial sigma3 = 0 (outside)", ["stress=0"], "sigma3")
 for mu in (0.0, 10.0):
     case("lab", "biaxial", f"biaxial friction {mu:g}", [f"friction={mu:g}"], "friction", mu == 0.0)
     case("lab", "wall_shear", f"wall shear wall friction {mu:g}", [f"wall_friction={mu:g}"], "wall_friction")
-case("lab", "oedometer", "oedometer sigma_v = 1e3 Pa", ["stress=1e3"], "sigma_v_max")
-case("lab", "oedometer", "oedometer sigma_v = 5e6 Pa", ["stress=5e6"], "sigma_v_max")
+# The oedometer seats the specimen at 5 % of sigma_v (50 Pa here, k_n / sigma = 2e5).
+case("lab", "oedometer", "oedometer sigma_v = 1e3 Pa", ["stress=1e3"], ("servo_tolerance", "sigma_v_max"))
+case("lab", "oedometer", "oedometer sigma_v = 5e6 Pa", ["stress=5e6"], ("overlap_stop", "sigma_v_max"))
 case("lab", "oedometer", "oedometer friction 0 (K0 -> 1 for frictionless discs)", ["friction=0"], "friction")
-case("lab", "wall_shear", "wall shear sigma_n = 1e3 Pa", ["stress=1e3"], "sigma_n")
+case("lab", "wall_shear", "wall shear sigma_n = 1e3 Pa", ["stress=1e3"], ("servo_tolerance", "sigma_n"))
 case("lab", "biaxial", "biaxial 50 discs (the smallest specimen)", ["particles=50"], "specimen_particles")
 case("lab", "biaxial", "biaxial 49 discs (outside)", ["particles=49"], "specimen_particles", True)
-case("lab", "biaxial", "biaxial 2000 discs", ["particles=2000", "strain=0.01"], "specimen_particles")
-case("lab", "heap", "heap 50 discs (the smallest)", ["particles=50"], "heap_particles")
+case("lab", "biaxial", "biaxial 1000 discs", ["particles=1000"], "specimen_particles")
+case("lab", "heap", "heap 100 discs (the smallest)", ["particles=100"], "heap_particles")
+case("lab", "heap", "heap 50 discs (outside)", ["particles=50"], "heap_particles")
 for inertial in (1e-4, 1e-3, 1e-2):
-    case("lab", "biaxial", f"biaxial inertial number {inertial:g}", [f"inertial={inertial:g}"], "inertial_number")
+    case("lab", "biaxial", f"biaxial inertial number {inertial:g}", [f"inertial={inertial:g}"], "inertial_number",
+         inertial == 1e-2)
 case("lab", "biaxial", "biaxial inertial number 0.011 (outside)", ["inertial=0.011"], "inertial_number")
 # The scene's bounds of the micro parameters (calibration_schema.cpp) refuse friction above 10.
 CALB = "extremes/calibration_base.toml"
@@ -207,11 +213,25 @@ case("calibration", CALB, "parameters.friction up to 10.5 (outside)", ["paramete
 
 # --- FEM discharge -------------------------------------------------------------------------
 FEMD = "extremes/fem_discharge_base.toml"
+# Jenike's plane-flow mass-flow limit for phi_i = 35 deg, phi_w = 18 deg is 46 deg
+# (fem/silo_discharge.hpp, jenike_mass_flow_limit): 5 deg must discharge in mass flow, 60 deg in
+# funnel flow. The flow regime needs the outlet resolved: on the 6 x 18 base mesh (the outlet
+# half-width 1.2 elements) every hopper reads as funnel flow (bench/extremes_report.md), so these
+# cases use 12 x 60.
+JENIKE_PLANE_LIMIT_DEG = 45.911
 for beta in (5.0, 60.0):
     ht = 2.0 / math.tan(math.radians(beta))
-    case("fem_discharge", FEMD, f"hopper half-angle {beta:g} deg, discharge",
+    label = f"hopper half-angle {beta:g} deg, discharge (12 x 60 mesh)"
+    EXPECT_MASS_FLOW[label] = beta < JENIKE_PLANE_LIMIT_DEG
+    case("fem_discharge", FEMD, label,
          ["geometry.bottom=hopper", f"geometry.hopper_height={ht:.6f}", f"geometry.height={ht + 12:.6f}",
-          f"solid.fill_height={ht + 11:.6f}"], "geometry.hopper_height", beta == 60.0)
+          f"solid.fill_height={ht + 11:.6f}", "fem.mesh.nx=12", "fem.mesh.ny=60"], "geometry.hopper_height",
+         beta == 60.0)
+ht = 2.0 / math.tan(math.radians(5.0))
+case("fem_discharge", FEMD, "hopper half-angle 5 deg, discharge, 6 x 18 mesh (outlet 1.2 elements)",
+     ["geometry.bottom=hopper", f"geometry.hopper_height={ht:.6f}", f"geometry.height={ht + 12:.6f}",
+      f"solid.fill_height={ht + 11:.6f}"], "geometry.hopper_height")
+EXPECT_MASS_FLOW["hopper half-angle 5 deg, discharge, 6 x 18 mesh (outlet 1.2 elements)"] = True
 for phi in (5.0, 60.0):
     case("fem_discharge", FEMD, f"phi = {phi:g} deg, discharge",
          [f"solid.phi_i={phi}", f"solid.phi_w={min(18.0, phi - 1):g}", f"solid.phi_r={min(35.0, phi):g}"],
@@ -247,13 +267,15 @@ def names_limit(msg):
     return any(w in msg for w in LIMIT_WORDS)
 
 
-def checks(kind, scalars, log):
+def checks(kind, scalars, log, label="", overrides=()):
     """Return (ok, detail) from the run's own scalar results (and its log)."""
     # nlohmann-json writes NaN and infinities as null.
     # transition_height_* is NaN by definition when no flowing row reaches both walls (funnel
     # flow or no flow: dem/flow_diagnostics.hpp); any other non-finite value is a failure.
+    # So is the FEM's effective_transition_height when the flow does not reach the wall
+    # (fem/silo_discharge.hpp).
     bad = [k for k, v in scalars.items() if (v is None or not math.isfinite(v))
-           and not k.startswith("transition_height_")]
+           and not k.startswith("transition_height_") and k != "effective_transition_height"]
     if bad:
         return False, "non-finite: " + ", ".join(bad[:4])
     detail = []
@@ -286,7 +308,7 @@ def checks(kind, scalars, log):
         ok &= ok2
         detail.append(d2)
     if kind == "fem_discharge":
-        ok2, d2 = fem_discharge_checks(scalars, log)
+        ok2, d2 = fem_discharge_checks(scalars, log, EXPECT_MASS_FLOW.get(label), overrides)
         ok &= ok2
         detail.append(d2)
     if kind == "calibration":
@@ -330,8 +352,33 @@ def discharge_checks(s, log):
     return ok, ", ".join(d)
 
 
-def fem_discharge_checks(s, log):
+def override(overrides, key, default):
+    for o in overrides:
+        if o.startswith(key + "="):
+            return float(o.split("=", 1)[1])
+    return default
+
+
+def fem_discharge_checks(s, log, mass_flow_expected=None, overrides=()):
     ok, d = True, []
+    # Along the whole gate path the gate may pull on the solid at most by the tensile strength of
+    # the Mohr-Coulomb solid, the apex c cot(phi) (fem_discharge_base: c = 1 kPa), over the half
+    # gate B/2 of the half model: a larger pull is a solid held up by a tension it cannot carry.
+    phi = math.radians(override(overrides, "solid.phi_i", 35.0))
+    b = override(overrides, "geometry.outlet_width", 1.0)
+    pull = 1000.0 / math.tan(phi) * 0.5 * b
+    path = [float(r) for r in re.findall(r"gate lowered [0-9.eE+-]+ m: reaction ([0-9.eE+-]+) N/m", log)]
+    if path:
+        lo = min(path)
+        d.append(f"least gate reaction on the path {lo:.4g} N/m (>= -c cot phi B/2 = {-pull:.4g})")
+        ok &= lo >= -pull
+    mf = s.get("mass_flow", 0.0) == 1
+    eth = s.get("effective_transition_height")
+    d.append(("mass flow" if mf else "funnel flow") + (f", effective transition {eth:.3g} m" if eth is not None
+                                                      and math.isfinite(eth) else ", flow does not reach the wall"))
+    if mass_flow_expected is not None:
+        d.append(f"Jenike: {'mass' if mass_flow_expected else 'funnel'} flow expected")
+        ok &= mf == mass_flow_expected
     conv = s.get("discharge_converged")
     eq = s.get("discharge_equilibrium_error")
     if conv is None or eq is None:
@@ -341,9 +388,8 @@ def fem_discharge_checks(s, log):
     ok &= conv == 1 and eq < 1e-6
     r0, r1 = s.get("gate_reaction_filled", 0.0), s.get("gate_reaction_residual", 0.0)
     d.append(f"gate {r0:.4g} -> {r1:.4g} N/m")
-    # Lowering the gate relieves it (an active trapdoor, Terzaghi 1936): the reaction drops and
-    # stays non-negative (the gate cannot pull on a cohesionless solid beyond the 1 kPa cohesion).
-    ok &= 0.0 <= r1 <= r0 * (1 + 1e-9)
+    # Lowering the gate relieves it (an active trapdoor, Terzaghi 1936): the reaction drops.
+    ok &= r1 <= r0 * (1 + 1e-9)
     fi = s.get("flow_initiated", 0.0) == 1
     d.append("flow initiated" if fi else "flow not initiated (reported)")
     if not fi:
@@ -391,13 +437,20 @@ def lab_checks(test, j, args):
         ok &= m <= mu_w * (1 + 1e-9) and j["points"] > 10
     elif test == "heap":
         phi_r = j["repose_deg"]
-        d.append(f"phi_r {phi_r:.1f} deg")
-        ok &= 0.0 < phi_r < 90.0
+        # Discs without rolling resistance pile at 15-22 deg (REFERENCES.md sec. 5 [M]); the lab's
+        # own validation test widens the band by 3 deg for 300 discs (12-25 deg).
+        d.append(f"phi_r {phi_r:.1f} deg (smooth discs: 12-25 deg)")
+        ok &= 12.0 < phi_r < 25.0
     if inertial > 0:
         qs = inertial < QUASI_STATIC_I * (1 + 1e-9)
         d.append(f"I = {inertial:.2g}" + ("" if qs else " > 1e-3: NOT quasi-static (reported)"))
     d.append(f"{j['steps']} steps")
     return ok, "; ".join(d)
+
+
+def names_key(msg, key):
+    """The case's key, or one of its alternatives (a tuple), appears in the message."""
+    return any(k in msg for k in (key if isinstance(key, tuple) else (key,)))
 
 
 def run_lab(lab, test, label, overrides, key, timeout):
@@ -410,7 +463,7 @@ def run_lab(lab, test, label, overrides, key, timeout):
     dt = time.time() - t0
     msg = (p.stderr.strip().splitlines() or [""])[-1].replace("|", "/")
     if p.returncode in (1, 2):
-        if key in msg and names_limit(msg):
+        if names_key(msg, key) and names_limit(msg):
             return "refused", ("at run time: " if p.returncode == 1 else "") + msg, dt
         return "failed", f"exit {p.returncode} without naming {key} and its limit: {msg}", dt
     if p.returncode != 0:
@@ -454,7 +507,7 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
     show = subprocess.run([silo, "show", "--json", out], capture_output=True, text=True)
     if show.returncode != 0:
         return "failed", "result unreadable: " + show.stderr.strip(), dt
-    ok, detail = checks(engine, json.loads(show.stdout)["scalars"], log)
+    ok, detail = checks(engine, json.loads(show.stdout)["scalars"], log, label, overrides)
     return ("sound" if ok else "failed"), detail.replace("|", "/"), dt
 
 

@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
     DemLabOptions o;
     o.threads = 1;
     const int n = static_cast<int>(number(a, "particles", 150));
-    o.specimen_particles = o.shear_particles = o.heap_particles = n;
+    if (test == "heap") o.heap_particles = n;
+    else o.specimen_particles = o.shear_particles = n;
     o.inertial_number = number(a, "inertial", o.inertial_number);
     o.max_axial_strain = number(a, "strain", 0.05);
     o.shear_displacement = number(a, "shear", 2.0);

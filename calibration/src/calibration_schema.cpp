@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 namespace silo::calibration {
 
 const std::vector<std::string>& dem_micro_parameter_names() {
@@ -86,6 +88,13 @@ InverseCalibrationOptions inverse_options_from_scene(const Scene& sc) {
   for (const char* t : {"phi_i", "phi_w", "phi_r"})
     if (sc.has(std::string("targets.") + t)) o.targets.push_back({t, sc.number(std::string("targets.") + t), at, at});
   if (sc.has("targets.k0")) o.targets.push_back({"k0", sc.number("targets.k0"), kt, kt});
+  // A wall rougher than the solid is sheared inside the solid, next to the wall: the wall
+  // friction a wall shear test measures is at most phi_i, so such a pair cannot be reached (and
+  // the hopper theories downstream refuse it, core/hopper.cpp).
+  if (sc.has("targets.phi_w") && sc.has("targets.phi_i") && sc.number("targets.phi_w") > sc.number("targets.phi_i"))
+    throw sc.error("targets.phi_w", fmt::format("at most targets.phi_i = {} deg (allowed: phi_w <= phi_i: a wall "
+                                                "rougher than the solid shears inside the solid)",
+                                                sc.number("targets.phi_i")));
   if (o.targets.empty() && sc.string("calibration.direction") == "inverse")
     throw sc.error("targets.phi_i", "at least one of targets.phi_i, phi_w, phi_r, k0 for an inverse calibration");
   o.seeds_per_point = static_cast<int>(sc.integer("calibration.seeds_per_point"));

@@ -65,6 +65,12 @@ TEST(CalibrationSchema, BadScenesAreRefused) {
   EXPECT_THROW(inverse_options_from_scene(reversed), InputError);
   const auto no_target = Scene::from_text(head, "c", s);
   EXPECT_THROW(inverse_options_from_scene(no_target), InputError);
+  // A wall rougher than the solid cannot be measured as such (the shear runs inside the solid);
+  // the surrogate would have "reached" phi_w = 40 deg with phi_i = 35 deg.
+  const auto rough = Scene::from_text(std::string(head) + "[targets]\nphi_i = 35.0\nphi_w = 40.0\n", "c", s);
+  EXPECT_THROW(inverse_options_from_scene(rough), InputError);
+  const auto equal = Scene::from_text(std::string(head) + "[targets]\nphi_i = 35.0\nphi_w = 35.0\n", "c", s);
+  EXPECT_NO_THROW(inverse_options_from_scene(equal));
 }
 
 // Every file of data/calibration parses and converts (STYLE.md 12: scenes in data/ run in CTest;

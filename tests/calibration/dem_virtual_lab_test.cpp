@@ -125,6 +125,9 @@ TEST(DemVirtualLab, BadInputNamesTheValue) {
   DemLabOptions o;
   o.specimen_particles = 10;
   EXPECT_THROW(DemVirtualLab{o}, InputError);
+  DemLabOptions small_heap;
+  small_heap.heap_particles = 60;  // too few discs to form flanks
+  EXPECT_THROW(DemVirtualLab{small_heap}, InputError);
   DemVirtualLab lab(small_lab());
   EXPECT_THROW(lab.biaxial({0.5, 0.5}, 100e3, 1), InputError);
   EXPECT_THROW(lab.biaxial(micro(0.5), -1.0, 1), InputError);
