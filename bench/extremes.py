@@ -215,7 +215,7 @@ case("calibration", CALB, "parameters.friction up to 10.5 (outside)", ["paramete
 FEMD = "extremes/fem_discharge_base.toml"
 # Jenike's plane-flow mass-flow limit for phi_i = 35 deg, phi_w = 18 deg is 46 deg
 # (fem/silo_discharge.hpp, jenike_mass_flow_limit): 5 deg must discharge in mass flow, 60 deg in
-# funnel flow. The flow regime needs the outlet resolved: on the 6 x 18 base mesh (the outlet
+# funnel flow. The flow regime needs the outlet resolved: on the 6 x 18 mesh (the outlet
 # half-width 1.2 elements) every hopper reads as funnel flow (bench/extremes_report.md), so these
 # cases use 12 x 60.
 JENIKE_PLANE_LIMIT_DEG = 45.911
@@ -228,10 +228,12 @@ for beta in (5.0, 60.0):
           f"solid.fill_height={ht + 11:.6f}", "fem.mesh.nx=12", "fem.mesh.ny=60"], "geometry.hopper_height",
          beta == 60.0)
 ht = 2.0 / math.tan(math.radians(5.0))
-case("fem_discharge", FEMD, "hopper half-angle 5 deg, discharge, 6 x 18 mesh (outlet 1.2 elements)",
+case("fem_discharge", FEMD, "hopper half-angle 5 deg, discharge, 6 x 60 mesh (outlet 1.2 elements)",
      ["geometry.bottom=hopper", f"geometry.hopper_height={ht:.6f}", f"geometry.height={ht + 12:.6f}",
       f"solid.fill_height={ht + 11:.6f}"], "geometry.hopper_height")
-EXPECT_MASS_FLOW["hopper half-angle 5 deg, discharge, 6 x 18 mesh (outlet 1.2 elements)"] = True
+EXPECT_MASS_FLOW["hopper half-angle 5 deg, discharge, 6 x 60 mesh (outlet 1.2 elements)"] = True
+case("fem_discharge", FEMD, "coarse vertical mesh 6 x 18 (elements about 2.5 x the half outlet high)",
+     ["fem.mesh.ny=18"], "fem.mesh.ny")
 for phi in (5.0, 60.0):
     case("fem_discharge", FEMD, f"phi = {phi:g} deg, discharge",
          [f"solid.phi_i={phi}", f"solid.phi_w={min(18.0, phi - 1):g}", f"solid.phi_r={min(35.0, phi):g}"],
@@ -243,6 +245,17 @@ for e in (1e3, 1e4):
 for u in (1e-6, 0.01, 1.0, 10.0):
     case("fem_discharge", FEMD, f"gate displacement {u:g} m", [f"fem.discharge.outlet_displacement={u:g}"],
          "fem.discharge.outlet_displacement", u == 1e-6)
+# The same runs that stop on a gate increment too large, with 4 times as many.
+for label, over in (("gate displacement 10 m", ["fem.discharge.outlet_displacement=10"]),
+                    ("phi = 60 deg, discharge", ["solid.phi_i=60.0", "solid.phi_w=18", "solid.phi_r=35"])):
+    case("fem_discharge", FEMD, label + ", 40 gate steps", over + ["fem.discharge.steps=40"], "fem.discharge.steps")
+ht = 2.0 / math.tan(math.radians(5.0))
+label = "hopper half-angle 5 deg, discharge (12 x 60 mesh), 40 gate steps"
+EXPECT_MASS_FLOW[label] = True
+case("fem_discharge", FEMD, label,
+     ["geometry.bottom=hopper", f"geometry.hopper_height={ht:.6f}", f"geometry.height={ht + 12:.6f}",
+      f"solid.fill_height={ht + 11:.6f}", "fem.mesh.nx=12", "fem.mesh.ny=60", "fem.discharge.steps=40"],
+     "fem.discharge.steps")
 case("fem_discharge", FEMD, "gate displacement 0 (outside)", ["fem.discharge.outlet_displacement=0.0"],
      "fem.discharge.outlet_displacement")
 case("fem_discharge", FEMD, "1 gate step", ["fem.discharge.steps=1"], "fem.discharge.steps")
@@ -497,7 +510,8 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
         if key in msg and names_limit(msg):
             return "refused", msg, dt
         return "failed", "refused without naming " + key + " and its limit: " + msg, dt
-    if p.returncode == 1 and ("dem.safety" in msg or "dem.settle" in msg or key in msg) and names_limit(msg):
+    if p.returncode == 1 and ("dem.safety" in msg or "dem.settle" in msg or "fem.discharge.steps" in msg
+                              or key in msg) and names_limit(msg):
         # A run-time limit (overlap, blow-up) that names its parameter and limit is a refusal.
         return "refused", "at run time: " + msg, dt
     if p.returncode != 0:
@@ -555,16 +569,56 @@ def main():
 
 NOTES = """Engines: `analytic`, `dem` (filling), `dem_discharge`, `lab` (the DEM virtual tests of
 calibration/dem_virtual_lab.hpp, one test per case through `bench/extremes_lab`: the lab has no
-scene keys, `silo calibrate` runs a fixed plan of 8 tests, about 40 s), `fem` (filling),
-`fem_discharge`, `calibration` (inverse calibration on the disc surrogate: targets outside the
-reachable set). Checks of a sound run: `silo show --json` scalars (equilibrium, overlap, settled,
-converged; for a discharge the disc count balance, the mass per removed disc and a clean outcome
-(flowing, drained, or JAMMED with its arch in the result and the log); for a FEM discharge the
-discharge convergence and equilibrium and a gate reaction that drops and stays >= 0; for a
-calibration reached, or 'not reached' with the closest point); for a virtual test the curve is
-finite, the peak friction angle in (0, 90) deg, K0 in (0, 1.05], the wall shear within the Coulomb
-bound mu_w, and an inertial number above 1e-3 is reported as not quasi-static. A refused run must
-name the parameter and its limit.
+scene keys and `silo calibrate` runs a fixed plan of 8 tests, about 40 s; 150-disc specimens,
+eps_1 to 0.05, k_n = 1e7 N/m/m, Table 3 discs), `fem` (filling), `fem_discharge`, `calibration`
+(inverse calibration on the disc surrogate: targets outside the reachable set).
+
+Checks of a sound run (`silo show --json` scalars, and the log): equilibrium, overlap, settled,
+converged; a DEM discharge also needs the disc count balance, a mass per removed disc within the
+truncated size distribution and a clean outcome (flowing, drained, or JAMMED with its arch in the
+result and the log); a FEM discharge needs discharge convergence and equilibrium, a gate reaction
+that drops, never a gate pulling on the solid by more than its tensile strength c cot(phi) over
+B/2 anywhere on the gate path, and for a hopper Jenike's regime (mass flow below the plane-flow
+limit of 46 deg, funnel flow above); a calibration is reached or says 'not reached' with the
+closest point; a virtual test needs a finite curve, a peak friction angle in (0, 90) deg, K0 in
+(0, 1.05], the wall shear within the Coulomb bound mu_w, a heap of smooth discs within 12-25 deg,
+and an inertial number above 1e-3 is reported as not quasi-static. A refused run must name the
+parameter and its limit (a bound, an allowed range, or the limit it crossed).
+
+Bugs the suite found, fixed on this branch (each with a test):
+- DEM discharge: a removal line deeper than a disc falls in `dem.discharge.stall_time` (removal
+  depth 1 m, stall 0.3 s) reported JAMMED with 38 discs in free fall below the outlet; the stall
+  clock now runs only while no disc is in flight below the outlet, and a stall time shorter than
+  one sample plus the fall off the outlet, sqrt(2 d_max / g), is refused (1e-3 s read as a jam at
+  the first sample). tests/dem/discharge_test.cpp.
+- DEM virtual lab, biaxial: the proportional confining servo lags the dilating specimen (mean
+  sigma_xx 1.33 sigma3 at 50 kPa, 3.8 sigma3 at 1 kPa), and the deviator was sigma_yy - sigma_xx
+  read at the target sigma3: phi_peak 28.7 deg instead of the specimen's 23.1 deg at 50 kPa, 54
+  deg at 1 kPa and 68 deg at 100 Pa for discs of mu = 0.5. The deviator is now the measured stress
+  ratio at the target sigma3, and a test whose servo held sigma_xx outside 0.5-2 sigma3 stops,
+  naming inertial_number. The servo itself still lags (see open items).
+- DEM virtual lab, heap: 50 discs gave phi_r 7.5-7.8 deg for discs that pile at 17-19 deg (100: 14-15,
+  200: 16-19); heaps under 100 discs are refused.
+- Calibration: targets phi_w = 40 deg with phi_i = 35 deg were "reached" (surrogate); a wall rougher
+  than the solid shears inside the solid, so the pair is refused (phi_w <= phi_i).
+- FEM discharge: a gate increment too large (1 gate step, or 10 m in 10 steps; phi = 60 deg) stopped
+  with "did not converge" naming no parameter; the message now names fem.discharge.steps, and 40
+  steps make those runs sound.
+
+Open, reported to the lead (files under change by others; the scene is the case's overrides on
+its base scene in data/extremes/):
+- FEM discharge on a mesh coarse in the vertical (fem_discharge_base with fem.mesh.ny=18): the gate
+  pulls on the solid along its path (reaction -1.03e4 N/m, twelve times the tensile strength of the
+  c = 1 kPa solid over B/2) and the flow regime is wrong (every hopper funnel flow on 6 x 18, 5 deg
+  mass flow on 6 x 60 and 12 x 60): the discharge should refuse such a mesh or warn.
+- The confining servo of the DEM lab lags by a fraction growing as inertial_number / sqrt(sigma3)
+  (5 x lateral wall travel per update / wall-contact overlap): the biaxial at 50 kPa runs at a mean
+  sigma_xx of 1.33 sigma3; the apparent cohesion of 15-20 kPa noted in
+  tests/calibration/dem_virtual_lab_test.cpp is likely this lag. Needs integral or feed-forward
+  action (calibration/dem_virtual_lab.cpp). bench/calibration_dem_results.md predates the fix.
+- DEM lab consolidation at a tiny stress (oedometer to 1 kPa: seated at 50 Pa, k_n / sigma = 2e5)
+  runs 4e6 steps (about 90 s) before it stops; it now names servo_tolerance and the stiffness
+  number, but it should refuse up front.
 """
 
 

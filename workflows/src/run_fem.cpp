@@ -322,7 +322,11 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
     return 1;
   }
   if (discharge && !dr.converged) {
-    log << "fem: the discharge did not converge: " << dr.message << " (result written with discharge_converged = 0)\n";
+    // The gate increments grow as k^2 (fem/silo_discharge.hpp): the last ones, and the first of
+    // a run with few steps, are the largest; smaller ones are the usual cure.
+    log << "fem: the discharge did not converge: " << dr.message << " (result written with discharge_converged = 0); "
+        << "limit: raise fem.discharge.steps = " << scene.integer("fem.discharge.steps")
+        << " (allowed up to 100000) for smaller gate increments\n";
     return 1;
   }
   return 0;
