@@ -280,7 +280,7 @@ def names_limit(msg):
     return any(w in msg for w in LIMIT_WORDS)
 
 
-def checks(kind, scalars, log, label="", overrides=()):
+def checks(kind, scalars, log, label="", overrides=(), result=None):
     """Return (ok, detail) from the run's own scalar results (and its log)."""
     # nlohmann-json writes NaN and infinities as null.
     # transition_height_* is NaN by definition when no flowing row reaches both walls (funnel
@@ -317,7 +317,7 @@ def checks(kind, scalars, log, label="", overrides=()):
             ok = False
             detail.append(f"{k} < 0")
     if kind == "dem_discharge":
-        ok2, d2 = discharge_checks(scalars, log)
+        ok2, d2 = discharge_checks(scalars, log, result)
         ok &= ok2
         detail.append(d2)
     if kind == "fem_discharge":
@@ -331,7 +331,18 @@ def checks(kind, scalars, log, label="", overrides=()):
     return ok, "; ".join(detail) if detail else "finished"
 
 
-def discharge_checks(s, log):
+def discs_below_outlet(result):
+    """Discs of the final state wholly below the outlet plane y = 0 (None: not readable)."""
+    try:
+        import h5py
+        with h5py.File(result, "r") as f:
+            y, d = f["fields/particles/y"][:], f["fields/particles/d"][:]
+        return int(sum(1 for yi, di in zip(y, d) if yi + 0.5 * di < 0.0))
+    except Exception:  # noqa: BLE001 - any failure to read is reported as unreadable
+        return None
+
+
+def discharge_checks(s, log, result):
     """Mass conservation (every disc is in the silo or was counted out, with its mass) and a
     clean outcome: flowed (discs left), jammed (an arch reported, in the log too) or drained."""
     ok, d = True, []
@@ -355,6 +366,15 @@ def discharge_checks(s, log):
         arch = s.get("arch_particles", 0.0)
         d.append(f"JAMMED after {nr:.0f} discs, arch holds {arch:.0f}")
         ok &= arch > 0 and "JAMMED" in log
+        # An arch holds every disc left: none may be in flight below the outlet (y + r < 0, below
+        # every wall) in the final state.
+        falling = discs_below_outlet(result)
+        if falling is None:
+            d.append("final state unreadable")
+            ok = False
+        elif falling:
+            d.append(f"but {falling} discs are falling below the outlet")
+            ok = False
     elif s.get("drained", 0.0) == 1:
         d.append("drained")
         ok &= nl == 0 or nr > 0
@@ -521,7 +541,7 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
     show = subprocess.run([silo, "show", "--json", out], capture_output=True, text=True)
     if show.returncode != 0:
         return "failed", "result unreadable: " + show.stderr.strip(), dt
-    ok, detail = checks(engine, json.loads(show.stdout)["scalars"], log, label, overrides)
+    ok, detail = checks(engine, json.loads(show.stdout)["scalars"], log, label, overrides, out)
     return ("sound" if ok else "failed"), detail.replace("|", "/"), dt
 
 
