@@ -273,7 +273,7 @@ case("calibration", CALB, "reachable control: phi_i = 30, phi_w = 18 deg", ["tar
 
 # A refusal must name the parameter (the case's key) and its limit: an allowed range, a bound or
 # the limit it crossed.
-LIMIT_WORDS = ("allowed", "limit", "at most", "at least", "<", ">", "range", "need", " than ")
+LIMIT_WORDS = ("allowed", "limit", "at most", "at least", "<", ">", "range", "need", " than ", "threshold")
 
 
 def names_limit(msg):
