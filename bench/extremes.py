@@ -268,7 +268,7 @@ case("calibration", CALB, "phi_i = 35 deg, discs without rolling resistance (iss
 case("calibration", CALB, "phi_w = 40 deg above phi_i = 35 deg", ["targets.phi_w=40.0"], "targets.phi_w")
 case("calibration", CALB, "phi_i = 1 deg (below frictionless discs)", ["targets.phi_i=1.0"], "targets.phi_i")
 case("calibration", CALB, "K0 = -0.5 (outside)", ["targets.k0=-0.5"], "targets.k0")
-case("calibration", CALB, "K0 = 2 (above the Rankine passive ratio of the range)", ["targets.k0=2.0"], "targets.k0")
+case("calibration", CALB, "K0 = 2 (above 1: no normally consolidated packing)", ["targets.k0=2.0"], "targets.k0")
 case("calibration", CALB, "reachable control: phi_i = 30, phi_w = 18 deg", ["targets.phi_i=30.0"], "targets")
 
 # A refusal must name the parameter (the case's key) and its limit: an allowed range, a bound or
@@ -530,6 +530,9 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
         if key in msg and names_limit(msg):
             return "refused", msg, dt
         return "failed", "refused without naming " + key + " and its limit: " + msg, dt
+    if p.returncode == 1 and "fem.discharge.steps" in msg and any(o.startswith("fem.discharge.steps=") for o in overrides):
+        # The case already follows the message's advice (more, smaller gate increments).
+        return "failed", "still no convergence with more gate steps, as the message advises: " + msg, dt
     if p.returncode == 1 and ("dem.safety" in msg or "dem.settle" in msg or "fem.discharge.steps" in msg
                               or key in msg) and names_limit(msg):
         # A run-time limit (overlap, blow-up) that names its parameter and limit is a refusal.
@@ -622,15 +625,19 @@ Bugs the suite found, fixed on this branch (each with a test):
 - Calibration: targets phi_w = 40 deg with phi_i = 35 deg were "reached" (surrogate); a wall rougher
   than the solid shears inside the solid, so the pair is refused (phi_w <= phi_i).
 - FEM discharge: a gate increment too large (1 gate step, or 10 m in 10 steps; phi = 60 deg) stopped
-  with "did not converge" naming no parameter; the message now names fem.discharge.steps, and 40
-  steps make those runs sound.
+  with "did not converge" naming no parameter; the message now names fem.discharge.steps. With 40
+  steps the 10 m run is sound; the phi = 60 deg run converges but shows the gate pulling (below).
 
 Open, reported to the lead (files under change by others; the scene is the case's overrides on
 its base scene in data/extremes/):
-- FEM discharge on a mesh coarse in the vertical (fem_discharge_base with fem.mesh.ny=18): the gate
-  pulls on the solid along its path (reaction -1.03e4 N/m, twelve times the tensile strength of the
-  c = 1 kPa solid over B/2) and the flow regime is wrong (every hopper funnel flow on 6 x 18, 5 deg
-  mass flow on 6 x 60 and 12 x 60): the discharge should refuse such a mesh or warn.
+- FEM discharge, the bonded gate pulls on the solid along its path by more than the solid's
+  tensile strength c cot(phi) over B/2: on a mesh coarse in the vertical (fem_discharge_base with
+  fem.mesh.ny=18: -1.03e4 N/m, fourteen times -714 N/m) and with phi_i = 60 deg (6 x 60, 40 steps:
+  -1490 N/m against -289 N/m). On 6 x 18 the flow regime is wrong too (every hopper funnel flow;
+  the 5 deg hopper is mass flow on 6 x 60). The discharge should refuse such a mesh or release a
+  gate node in tension (fem/silo_discharge.cpp).
+- FEM discharge of the 5 deg hopper on 12 x 60 does not converge (gate at 0.008 m, 6 cut-backs)
+  with 10 or with 40 gate steps, while 6 x 60 converges (mass flow, as Jenike predicts).
 - The confining servo of the DEM lab lags by a fraction growing as inertial_number / sqrt(sigma3)
   (5 x lateral wall travel per update / wall-contact overlap): the biaxial at 50 kPa runs at a mean
   sigma_xx of 1.33 sigma3; the apparent cohesion of 15-20 kPa noted in
