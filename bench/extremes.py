@@ -530,8 +530,9 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
         if key in msg and names_limit(msg):
             return "refused", msg, dt
         return "failed", "refused without naming " + key + " and its limit: " + msg, dt
-    if p.returncode == 1 and "fem.discharge.steps" in msg and any(o.startswith("fem.discharge.steps=") for o in overrides):
-        # The case already follows the message's advice (more, smaller gate increments).
+    if p.returncode == 1 and "fem.discharge.steps" in msg and override(overrides, "fem.discharge.steps", 10) > 10:
+        # The case already follows the message's advice (more, smaller gate increments than the
+        # base scene's 10).
         return "failed", "still no convergence with more gate steps, as the message advises: " + msg, dt
     if p.returncode == 1 and ("dem.safety" in msg or "dem.settle" in msg or "fem.discharge.steps" in msg
                               or key in msg) and names_limit(msg):
