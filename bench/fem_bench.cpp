@@ -5,6 +5,7 @@
 // Sample runs:
 //   build/bench/fem_bench                      # everything, writes bench/fem_bench_results.md
 //   build/bench/fem_bench --quick out.md       # smaller sizes (a minute)
+//   build/bench/fem_bench --single 50 200 100  # one layered run (nx ny layers), stage log on stderr
 // Times are wall-clock seconds of run_fill on this machine with the threads OpenMP gives it;
 // the machine load at the time is printed with the table (other jobs share the cores).
 #include <malloc.h>
@@ -123,10 +124,13 @@ const char* kHeader =
 int main(int argc, char** argv) {
   bool quick = false;
   std::filesystem::path out_path = std::string(SILO_SOURCE_DIR) + "/bench/fem_bench_results.md";
+  int single[3] = {0, 0, 0};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
-    else out_path = a;
+    else if (a == "--single" && i + 3 < argc) {
+      for (int k = 0; k < 3; ++k) single[k] = std::stoi(argv[++i]);
+    } else out_path = a;
   }
   // Large allocations (the LU factors, rebuilt at every iteration) from the heap instead of
   // fresh mmap pages: page faults were a third of the time (perf, this machine).
@@ -135,6 +139,23 @@ int main(int argc, char** argv) {
   const Scene scene = Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/ex2_fill_fem.toml",
                                        cli::full_schema());
   const FillOptions base = fill_options(scene);
+  if (single[0] > 0) {
+    // One layered filling for profiling (perf record) and A/B timings: no results file.
+    FillOptions o = base;
+    o.mesh.nx = single[0];
+    o.mesh.ny = single[1];
+    o.method = single[2] > 0 ? FillMethod::kLayers : FillMethod::kGravity;
+    if (single[2] > 0) o.layers = single[2];
+    const double c0 = cpu_now();
+    const auto t0 = std::chrono::steady_clock::now();
+    const FillResult r = run_fill(o, &std::cerr);
+    std::cout << fmt::format("{} x {}, {} layers: {} iterations, {} factorisations, wall {:.2f} s, cpu {:.2f} s, "
+                             "equilibrium {:.1e}, converged {}\n",
+                             single[0], single[1], single[2], r.newton_iterations, r.factorizations,
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                             cpu_now() - c0, r.equilibrium_error, r.converged);
+    return r.converged ? 0 : 1;
+  }
   std::ostringstream md;
   double load[3] = {0, 0, 0};
   if (FILE* f = std::fopen("/proc/loadavg", "r")) {

@@ -21,7 +21,10 @@ namespace {
 SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd& u,
                     const NonlinearOptions& o) {
   // Newton-Raphson on the consistent tangent with a backtracking line search on ||r||
-  // (e.g. Wriggers 2008, "Nonlinear Finite Element Methods", sec. 5.1 and 5.1.4).
+  // (e.g. Wriggers 2008, "Nonlinear Finite Element Methods", sec. 5.1 and 5.1.4), guarded by a
+  // watchdog (Chamberlain, Powell, Lemarechal & Pedersen 1982, Math. Prog. Study 16:1-17):
+  // full steps are tried first and the line search is applied, from the point where the watch
+  // began, only if they fail to reduce ||r|| within o.watchdog iterations.
   SolveSummary s;
   Eigen::VectorXd r, r_try, du;
   model.evaluate(u, r, true);
@@ -31,6 +34,29 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
   const double target = o.tolerance * s.force_scale;
   s.history.push_back(norm);
   const int start = lin.factorizations();
+  // Watch state: the point, its residual norm and its Newton direction.
+  Eigen::VectorXd u_watch, du_watch;
+  double norm_watch = 0.0;
+  int watched = 0;  // full steps taken since the watch began (0: no watch)
+  auto backtrack = [&](const Eigen::VectorXd& from, double from_norm, const Eigen::VectorXd& dir) {
+    double alpha = 1.0, best_alpha = 1.0, best_norm = INFINITY;
+    bool last_is_best = false;
+    for (int k = 0; k <= o.max_backtracks; ++k) {
+      model.evaluate(from + alpha * dir, r_try, true);
+      const double n_try = r_try.norm();
+      last_is_best = n_try < best_norm;
+      if (last_is_best) {
+        best_norm = n_try;
+        best_alpha = alpha;
+      }
+      if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4 * alpha) * from_norm) break;
+      alpha *= 0.5;
+    }
+    if (!last_is_best) model.evaluate(from + best_alpha * dir, r_try, true);
+    u = from + best_alpha * dir;
+    r = r_try;
+    norm = best_norm;
+  };
   for (int it = 0; it < o.max_iterations; ++it) {
     if (norm <= target) {
       s.converged = true;
@@ -41,23 +67,31 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
       break;
     }
     lin.solve(-r, du);
-    double alpha = 1.0, best_alpha = 1.0, best_norm = INFINITY;
-    bool last_is_best = false;
-    for (int k = 0; k <= o.max_backtracks; ++k) {
-      model.evaluate(u + alpha * du, r_try, true);
-      const double n_try = r_try.norm();
-      last_is_best = n_try < best_norm;
-      if (last_is_best) {
-        best_norm = n_try;
-        best_alpha = alpha;
+    if (o.watchdog <= 0) {
+      backtrack(u, norm, du);
+    } else {
+      if (watched == 0) {
+        u_watch = u;
+        du_watch = du;
+        norm_watch = norm;
       }
-      if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4 * alpha) * norm) break;
-      alpha *= 0.5;
+      model.evaluate(u + du, r_try, true);
+      const double n_try = r_try.norm();
+      if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4) * norm_watch) {
+        u += du;  // sufficient decrease against the watch point: a new watch begins
+        r = r_try;
+        norm = n_try;
+        watched = 0;
+      } else if (std::isfinite(n_try) && watched + 1 < o.watchdog) {
+        u += du;  // tolerated increase
+        r = r_try;
+        norm = n_try;
+        ++watched;
+      } else {
+        backtrack(u_watch, norm_watch, du_watch);  // the watch failed: line search from its start
+        watched = 0;
+      }
     }
-    if (!last_is_best) model.evaluate(u + best_alpha * du, r_try, true);
-    u += best_alpha * du;
-    r = r_try;
-    norm = best_norm;
     s.iterations = it + 1;
     s.history.push_back(norm);
     if (!std::isfinite(norm)) {
@@ -66,6 +100,12 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
     }
   }
   if (!s.converged && norm <= target) s.converged = true;
+  if (!s.converged && watched > 0 && norm > norm_watch) {
+    // End on the best point known: the watch point (its trial states are re-evaluated).
+    u = u_watch;
+    model.evaluate(u, r, false);
+    norm = norm_watch;
+  }
   s.final_residual = norm;
   s.factorizations = lin.factorizations() - start;
   if (!s.converged && s.message.empty())

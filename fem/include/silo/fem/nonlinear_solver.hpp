@@ -19,6 +19,13 @@ struct NonlinearOptions {
   int max_iterations = 40;       ///< typical 40
   double tolerance = 1e-9;       ///< ||r|| <= tolerance * force scale; typical 1e-9
   int max_backtracks = 8;        ///< line-search halvings
+  /// Watchdog (Chamberlain, Powell, Lemarechal & Pedersen 1982): full Newton steps are taken
+  /// even when ||r|| grows, for up to this many iterations; if none of them brings ||r|| below
+  /// its value at the start of the watch, the solver goes back there and backtracks along the
+  /// first direction. 0: backtracking at every iteration. Typical 5: a new layer's contacts and
+  /// yielding points make ||r|| jump for 2-3 iterations before the quadratic phase
+  /// (bench/fem_bench_results.md), where backtracking took 1/8-1/256 steps.
+  int watchdog = 5;
 };
 
 struct SolveSummary {
