@@ -6,7 +6,9 @@
 // Sample runs:
 //   build/bench/fem_discharge_bench                   # writes bench/fem_discharge_results.md
 //   build/bench/fem_discharge_bench --quick out.md    # the two coarsest meshes
+//   build/bench/fem_discharge_bench --single ex3_discharge_fem.toml 20 60   # one run, log on stderr
 // Times are wall-clock seconds on this machine (shared cores; the load is printed).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -93,7 +95,25 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
-    else out = a;
+    else if (a == "--single" && i + 3 < argc) {
+      // One discharge for profiling and A/B timings: no results file.
+      Schema schema;
+      add_core_schema(schema);
+      add_fem_schema(schema);
+      const Scene scene = Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/" + argv[i + 1], schema);
+      FillOptions o = fill_options(scene);
+      o.mesh.nx = std::stoi(argv[i + 2]);
+      o.mesh.ny = std::stoi(argv[i + 3]);
+      const DischargeResult r = run_discharge(o, discharge_options(scene), &std::cerr);
+      double rmin = r.steps.front().reaction;
+      for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
+      std::cout << fmt::format("{} {} x {}: converged {}, R0 {:.0f}, R_end {:.0f}, R_min {:.0f} N/m, z_eff {:.2f} m, "
+                               "mass flow {}, discharge {:.2f} s\n",
+                               argv[i + 1], o.mesh.nx, o.mesh.ny, r.converged, r.steps.front().reaction,
+                               r.steps.back().reaction, rmin, r.effective_transition_height, r.mass_flow,
+                               r.discharge_time_s);
+      return r.converged ? 0 : 1;
+    } else out = a;
   }
   std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
   if (quick) meshes.resize(2);
