@@ -118,9 +118,6 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
     if (!o.unilateral_gate) model.hold(2 * nd + 1);  // already held (rough or smooth base)
   if (log) *log << "fem discharge: gate of " << res.outlet_nodes.size() << " nodes carries " << r0 << " N/m\n";
   const Eigen::VectorXd u_fill = model.displacement();
-  for (int nd : res.outlet_nodes)
-    if (!o.unilateral_gate) model.hold(2 * nd + 1);  // already held (rough or smooth base)
-  if (log) *log << "fem discharge: gate of " << res.outlet_nodes.size() << " nodes carries " << r0 << " N/m\n";
 
   Eigen::VectorXd u, previous = Eigen::VectorXd::Zero(model.dof_count()), before_last = u_fill;
   double prev_step = 0.0, done = 0.0;
