@@ -1,5 +1,6 @@
 // Silo filling verification: K0 of an elastic column between frictionless walls, Janssen for a
 // slipping wall, vertical equilibrium, half against full model, Newton against KINSOL, layers.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -208,6 +209,62 @@ TEST(SiloFill, NewtonAndKinsolAgree) {
   for (std::size_t i = 0; i < a.wall.size(); ++i)
     EXPECT_NEAR(a.wall[i].pressure, b.wall[i].pressure, 1e-6 * pmax);
   std::printf("  Newton %d iterations, KINSOL %d iterations\n", a.newton_iterations, b.newton_iterations);
+}
+
+TEST(SiloFill, WatchdogAndBacktrackingReachTheSameState) {
+  // The watchdog changes only the path of the iterates, not the equations: with a tight
+  // tolerance, both end on the same solution of every stage, so the wall pressures agree to
+  // 1e-6 of the largest (the same bound as Newton against KINSOL). Layers with the scenes'
+  // 1 kPa cohesion: the case whose first iterations the watchdog lets run at full step.
+  for (FillMethod method : {FillMethod::kGravity, FillMethod::kLayers}) {
+    FillOptions w = sand_silo();
+    w.method = method;
+    w.layers = 6;
+    w.cohesion = 1000.0;
+    w.solver.tolerance = 1e-11;
+    FillOptions b = w;
+    b.solver.watchdog = 0;
+    const FillResult a = run_fill(w), c = run_fill(b);
+    ASSERT_TRUE(a.converged) << a.message;
+    ASSERT_TRUE(c.converged) << c.message;
+    ASSERT_EQ(a.wall.size(), c.wall.size());
+    double pmax = 0.0;
+    for (const auto& s : a.wall) pmax = std::max(pmax, s.pressure);
+    for (std::size_t i = 0; i < a.wall.size(); ++i) {
+      EXPECT_NEAR(a.wall[i].pressure, c.wall[i].pressure, 1e-6 * pmax) << "z = " << a.wall[i].z;
+      EXPECT_NEAR(a.wall[i].shear, c.wall[i].shear, 1e-6 * pmax) << "z = " << a.wall[i].z;
+    }
+    std::printf("  watchdog %d iterations, backtracking only %d iterations\n", a.newton_iterations, c.newton_iterations);
+  }
+}
+
+TEST(SiloFill, NewtonConvergesQuadraticallyAtTheEnd) {
+  // With the consistent tangent (material and wall contact) Newton converges q-quadratically
+  // once the active sets (yielding points, slipping contacts) have settled: in relative
+  // residuals rho = |r| / force scale, rho_{k+1} <= C rho_k^2. C is O(10-100) here (the
+  // curvature of the residual over its slope, bench runs); an inconsistent tangent converges
+  // linearly, rho_{k+1} ~ 0.1 rho_k, which breaks the bound C = 1e3 once rho_k < 1e-4. The
+  // last iteration of every stage is checked; 1e-13 covers rounding in the sum of the forces.
+  // (Gravity steps after the first converge in one iteration: nothing yields anew in them.)
+  int checked = 0;
+  for (FillMethod method : {FillMethod::kGravity, FillMethod::kLayers}) {
+    FillOptions o = sand_silo();
+    o.method = method;
+    o.layers = 6;
+    o.cohesion = 1000.0;
+    const FillResult r = run_fill(o);
+    ASSERT_TRUE(r.converged) << r.message;
+    for (const auto& st : r.stages) {
+      const auto& h = st.summary.history;
+      if (h.size() < 3) continue;  // converged in one iteration (linear in the step)
+      const double scale = st.summary.force_scale;
+      const double before = h[h.size() - 2] / scale, last = h.back() / scale;
+      if (before > 1e-4) continue;  // still changing active sets
+      EXPECT_LE(last, 1e3 * before * before + 1e-13) << st.name << ": " << before << " -> " << last;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 3);
 }
 
 TEST(SiloFill, NonConvergenceIsReportedNotThrown) {
