@@ -37,15 +37,19 @@ std::string load() {
   return a;
 }
 
+// psi_deg: dilatancy angle of the discharge; NaN keeps the scene's. `thresholds`: also rerun the
+// coarsest mesh with other flow thresholds.
 void table(std::ostream& md, const std::string& scene_file, const std::vector<std::pair<int, int>>& meshes,
-           bool hopper) {
+           bool hopper, double psi_deg = std::nan(""), bool thresholds = true) {
   Schema schema;
   add_core_schema(schema);
   add_fem_schema(schema);
   const Scene scene = Scene::from_file(scene_file, schema);
   const FillOptions base = fill_options(scene);
-  const DischargeOptions d = discharge_options(scene);
-  md << fmt::format("\n### {} (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(), load());
+  DischargeOptions d = discharge_options(scene);
+  if (!std::isnan(psi_deg)) d.psi = psi_deg * 3.14159265358979323846 / 180.0;
+  md << fmt::format("\n### {}, psi = {:g} deg (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(),
+                    d.psi * 180.0 / 3.14159265358979323846, load());
   md << "| nx x ny | elements | converged | fill s | discharge s | iterations | R0 N/m | R_end N/m | R_min N/m |"
         " z_eff m | stagnant m^2 | mass flow | max p rise kPa (z m) | max p ratio (z m) |";
   if (hopper) md << " peak filled kPa | peak discharge kPa | outlet p filled kPa | outlet p discharge kPa |";
@@ -72,6 +76,7 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
     std::cerr << "done " << scene_file << " " << nx << "x" << ny << "\n";
     md.flush();
   }
+  if (!thresholds) return;
   // Flow-threshold sensitivity on the coarsest mesh (post-processing only, but rerun).
   md << "\nFlow threshold (coarsest mesh): ";
   for (double th : {0.1, 0.25, 0.5}) {
@@ -129,6 +134,13 @@ int main(int argc, char** argv) {
   const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
   table(md, dir + "ex2_discharge_fem.toml", meshes, false);
   table(md, dir + "ex3_discharge_fem.toml", meshes, true);
+  // The same mesh sequence with a small dilatancy: the psi = 0 rate problem loses uniqueness at
+  // the hopper's re-entrant corner (see "Reading the tables"), psi = 5 deg does not.
+  md << "\n## Mesh convergence with psi = 5 deg during the discharge\n";
+  std::vector<std::pair<int, int>> fine = {{12, 36}, {16, 48}, {20, 60}, {24, 72}};
+  if (quick) fine.resize(2);
+  table(md, dir + "ex2_discharge_fem.toml", fine, false, 5.0, false);
+  table(md, dir + "ex3_discharge_fem.toml", fine, true, 5.0, false);
   // Dilatancy during the discharge: a modelling choice the results depend on.
   md << "\n### Dilatancy angle during the discharge (machine load " << load() << ")\n\n"
         "| scene | nx x ny | psi deg | converged | discharge s | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass flow |\n"
