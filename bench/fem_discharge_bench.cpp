@@ -134,13 +134,14 @@ int main(int argc, char** argv) {
   const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
   table(md, dir + "ex2_discharge_fem.toml", meshes, false);
   table(md, dir + "ex3_discharge_fem.toml", meshes, true);
-  // The same mesh sequence with a small dilatancy: the psi = 0 rate problem loses uniqueness at
-  // the hopper's re-entrant corner (see "Reading the tables"), psi = 5 deg does not.
-  md << "\n## Mesh convergence with psi = 5 deg during the discharge\n";
+  // The same mesh sequence with the other dilatancy of the two scenes (ex2 ships psi = 0, ex3
+  // psi = 5 deg): the psi = 0 rate problem loses uniqueness at the hopper's re-entrant corner
+  // (see "Reading the tables").
+  md << "\n## Mesh convergence with the other dilatancy angle (ex2 at psi = 5 deg, ex3 at psi = 0)\n";
   std::vector<std::pair<int, int>> fine = {{12, 36}, {16, 48}, {20, 60}, {24, 72}};
   if (quick) fine.resize(2);
   table(md, dir + "ex2_discharge_fem.toml", fine, false, 5.0, false);
-  table(md, dir + "ex3_discharge_fem.toml", fine, true, 5.0, false);
+  table(md, dir + "ex3_discharge_fem.toml", fine, true, 0.0, false);
   // Dilatancy during the discharge: a modelling choice the results depend on.
   md << "\n### Dilatancy angle during the discharge (machine load " << load() << ")\n\n"
         "| scene | nx x ny | psi deg | converged | discharge s | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass flow |\n"
