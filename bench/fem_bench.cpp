@@ -6,6 +6,7 @@
 //   build/bench/fem_bench                      # everything, writes bench/fem_bench_results.md
 //   build/bench/fem_bench --quick out.md       # smaller sizes (a minute)
 //   build/bench/fem_bench --single 50 200 100  # one layered run (nx ny layers), stage log on stderr
+//   build/bench/fem_bench --cohesion 0 --single 20 60 20   # the same with another cohesion, Pa
 // Times are wall-clock seconds of run_fill on this machine with the threads OpenMP gives it;
 // the machine load at the time is printed with the table (other jobs share the cores).
 #include <malloc.h>
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -125,9 +127,11 @@ int main(int argc, char** argv) {
   bool quick = false;
   std::filesystem::path out_path = std::string(SILO_SOURCE_DIR) + "/bench/fem_bench_results.md";
   int single[3] = {0, 0, 0};
+  double cohesion = -1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
+    else if (a == "--cohesion" && i + 1 < argc) cohesion = std::stod(argv[++i]);
     else if (a == "--single" && i + 3 < argc) {
       for (int k = 0; k < 3; ++k) single[k] = std::stoi(argv[++i]);
     } else out_path = a;
@@ -146,6 +150,7 @@ int main(int argc, char** argv) {
     o.mesh.ny = single[1];
     o.method = single[2] > 0 ? FillMethod::kLayers : FillMethod::kGravity;
     if (single[2] > 0) o.layers = single[2];
+    if (cohesion >= 0.0) o.cohesion = cohesion;
     const double c0 = cpu_now();
     const auto t0 = std::chrono::steady_clock::now();
     const FillResult r = run_fill(o, &std::cerr);
@@ -165,8 +170,11 @@ int main(int argc, char** argv) {
   md << "# FEM filling benchmark (exercise 2, Table 1 sand, Mohr-Coulomb + Janbu, rough base)\n\n";
   md << fmt::format("Command: `{}{}`. OpenMP threads: {}, hardware threads: {}, load average at start: {:.2f}. "
                     "Error: wall pressure on the vertical wall against the reference run, relative to its "
-                    "maximum. Half model.\n\n",
-                    argv[0], quick ? " --quick" : "", omp_get_max_threads(), std::thread::hardware_concurrency(), load[0]);
+                    "maximum. Half model. Newton with a watchdog of {} full steps (fem.solver.watchdog). "
+                    "OMP_WAIT_POLICY={} (passive: idle OpenMP threads sleep instead of spinning, which "
+                    "on a loaded machine cut the CPU time of 35 x 120 elements with 30 layers from 8.9 to 6.4 s at load 11).\n\n",
+                    argv[0], quick ? " --quick" : "", omp_get_max_threads(), std::thread::hardware_concurrency(), load[0],
+                    NonlinearOptions{}.watchdog, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset");
   auto flush = [&] {
     std::filesystem::create_directories(out_path.parent_path().empty() ? "." : out_path.parent_path());
     std::ofstream(out_path) << md.str();
@@ -235,7 +243,10 @@ int main(int argc, char** argv) {
     o.method = FillMethod::kLayers;
     o.layers = 100;
     const Run l = run(o);
-    md << row("100 layers", l, nullptr) << "\n";
+    md << row("100 layers", l, nullptr);
+    // Before/after: Newton with backtracking at every iteration (the solver before the watchdog).
+    o.solver.watchdog = 0;
+    md << row("100 layers, backtracking only", run(o), &l.r) << "\n";
     flush();
   }
   // 4. Newton against KINSOL, and the linear solvers.

@@ -71,6 +71,9 @@ void add_fem_schema(Schema& s) {
   s.number("fem.solver.tolerance", 1e-9).positive().max(1e-2).help(
       "convergence: |residual| <= tolerance * |external force and reactions|");
   s.integer("fem.solver.max_iterations", 40).min(1).max(10000).help("iterations per load step");
+  s.integer("fem.solver.watchdog", 5).min(0).max(100).help(
+      "Newton: full steps tolerated without a decrease of the residual before backtracking from where "
+      "they began (Chamberlain et al. 1982); 0: backtracking line search at every iteration");
 
   s.string("fem.analysis", std::string("fill"))
       .choices({"fill", "fill_discharge"})

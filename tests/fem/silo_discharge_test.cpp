@@ -143,5 +143,18 @@ TEST(SiloDischarge, HopperOf14DegreesFlowsInMassFlow) {
   EXPECT_GT(hopper_nodes, 3);
 }
 
+TEST(SiloDischarge, RefinedHopperConvergesInMassFlow) {
+  // 16 x 48 (a quarter of the columns across the outlet, 4 gate nodes): the mesh from which
+  // the backtracking-only Newton stalled at the first gate increment; with the watchdog every
+  // increment converges, in equilibrium, and the hopper still flows in mass flow.
+  FillOptions o = sand(true);
+  o.mesh.nx = 16;
+  o.mesh.ny = 48;
+  const DischargeResult r = run_discharge(o, DischargeOptions{}, nullptr);
+  expect_equilibrium_at_every_step(r);
+  EXPECT_TRUE(r.mass_flow);
+  EXPECT_TRUE(r.flow_initiated);
+}
+
 }  // namespace
 }  // namespace silo::fem

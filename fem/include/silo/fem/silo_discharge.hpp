@@ -42,9 +42,12 @@ struct DischargeOptions {
   /// (psi = phi = 35 deg) the dilatancy of the sheared zone at the outlet edge is confined, the
   /// normal stress there grows without bound and so does the pull of the held gate (no
   /// residual); psi = 5 deg already doubles the gate's pull on the coarse meshes and loses mass
-  /// flow there. Known problem: with psi = 0 the flow potential has no apex, the apex return of
-  /// tensile points is not defined by the flow rule, and Newton stalls on the hopper from
-  /// 16 x 48 elements on (psi = 5 deg converges there).
+  /// flow there. Known problem: with psi = 0, on the hopper from 20 x 60 elements on, the
+  /// plastic points at the re-entrant corner of the transition flip between loading and
+  /// unloading from one Newton iterate to the next (a cycle of about 9 iterates whose residual
+  /// is proportional to the step, so no cut-back reaches the tolerance): the non-associated rate
+  /// problem has no unique solution there. psi = 5 deg converges on every mesh to 24 x 72
+  /// (bench/fem_discharge_results.md); the ex3 scene uses it.
   double psi = 0.0;
   /// Cohesion during the discharge, Pa; NaN (default) keeps the filling's. Setting 0 under the
   /// scenes' 1 kPa makes the top layer's tensile states inadmissible at once; measured: the
