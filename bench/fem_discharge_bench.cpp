@@ -126,11 +126,14 @@ int main(int argc, char** argv) {
   md << "# FEM discharge: time and mesh convergence\n\n"
         "Written by bench/fem_discharge_bench.cpp. Half models of the shipped scenes with nx x ny elements\n"
         "(a quarter of the columns across the outlet); gate lowered 0.1 m in 20 increments growing as k^2;\n"
-        "psi = 0 during the discharge (c = 1 kPa kept). R0: filled gate load, R_end: reaction at the last step,\n"
+        "psi of the scene during the discharge (ex2: 0, ex3: 5 deg; c = 1 kPa kept). Newton with the watchdog\n"
+        "(fem.solver.watchdog = 5). R0: filled gate load, R_end: reaction at the last step,\n"
         "R_min: its minimum (a negative value: the held gate pulls). z_eff: effective transition (where the\n"
         "solid starts to move down the wall at >= 0.25 of the continuity mean speed). Pressures on the right\n"
         "wall; p rise = p_discharge - p_filled. Times in s, wall clock. A run that does not converge is\n"
-        "reported with the state of its last converged step.\n";
+        "reported with the state of its last converged step.\n"
+        "Machine: 2 cores shared with other jobs (load averages in the section titles); wall-clock times are\n"
+        "distorted by that load.\n";
   const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
   table(md, dir + "ex2_discharge_fem.toml", meshes, false);
   table(md, dir + "ex3_discharge_fem.toml", meshes, true);
@@ -168,20 +171,30 @@ int main(int argc, char** argv) {
       }
   }
   md << "\n## Reading the tables\n\n"
-        "- Flat bottom: funnel flow with a stagnant zone in the base corner beside the outlet. The effective\n"
-        "  transition sits at the same wall node height, 1.48 m, from 12 x 36 to 24 x 72 (converged to the\n"
-        "  node spacing, 0.3-0.5 m); the discharge pressure peak is there (p_discharge / p_filled about 1.7,\n"
-        "  a rise of about 50 kPa): the switch where the channel meets the wall. The residual gate\n"
-        "  reaction is 2-3% of the filled gate load. On the coarse meshes the reaction passes a minimum\n"
-        "  below zero (the held gate pulls) before it rises to the residual; from 20 x 60 on it does not.\n"
-        "- Hopper (half-angle 14 deg): mass flow (the solid slides along the whole hopper wall), as Jenike\n"
-        "  predicts; the gate reaction falls to about zero. The transition pressure is a re-entrant-corner\n"
-        "  value that grows with refinement (singular), so only its change in discharge is meaningful.\n"
-        "- Known problem: on the hopper from 16 x 48 on, and on the flat bottom at 24 x 72 late in the travel,\n"
-        "  Newton stalls at a residual of about 1e-4 of the force scale with psi = 0 (the Mohr-Coulomb apex\n"
-        "  return is not defined by a flow potential without apex; psi = 5 deg converges there, see the\n"
-        "  dilatancy table); the run reports it and keeps its last converged step.\n"
-        "- The dilatancy angle of the discharge is a modelling choice the results depend on (table above).\n";
+        "- Flat bottom (ex2, psi = 0): funnel flow with a stagnant zone in the base corner beside the outlet.\n"
+        "  Converged on 10 x 30 to 20 x 60: the effective transition sits at the same wall node, 1.48 m, from\n"
+        "  12 x 36 on; the largest pressure rise grows 42 -> 45 -> 47 -> 48.5 kPa (differences 2.4, 2.5, 1.4:\n"
+        "  converging); the residual gate reaction is 2-2.5% of the filled load. At 24 x 72 a late increment\n"
+        "  (0.063 m) still stalls. With psi = 5 deg the flat bottom converges on all four meshes 12 x 36 to\n"
+        "  24 x 72: R_end -1494, -929, -753, -507 N/m (the gate's pull falls with the element size: it is the\n"
+        "  dilatant shear band at the outlet edge), pressure rise 36.5, 39.4, 41.9, 40.7 kPa, all at the\n"
+        "  1.48 m node (ratio 1.5-1.6), z_eff 2.95, 2.22, 1.77, 1.97 m.\n"
+        "- Hopper (ex3, half-angle 14 deg, psi = 5 deg): converged on all five meshes; mass flow (the solid\n"
+        "  slides along the whole hopper wall) from 12 x 36 on, as Jenike predicts (10 x 30: a stagnant patch\n"
+        "  of 1.2 m^2 at the threshold 0.25, mass flow at 0.1). Outlet reaction R_end -2599, -2117, -1673,\n"
+        "  -1153, -779 N/m: a pull of 2-7% of the filled load that halves with the element size (towards 0).\n"
+        "  Pressure near the outlet at flow initiation 26.3, 22.6, 22.7, 21.1, 20.6 kPa (filled 60-68 kPa):\n"
+        "  converged to about 1 kPa. The filled transition peak grows 410 -> 652 kPa with refinement (a\n"
+        "  re-entrant corner: singular); the discharge one grows less, 483, 472, 500, 501, 549 kPa. z_eff is\n"
+        "  the corner node (8.5-9.4 m, within a node of h_t = 8 m) up to 20 x 60, and 0 at 24 x 72, where\n"
+        "  that node slides too: in mass flow the effective transition is the transition itself.\n"
+        "- Hopper with psi = 0: converges on 12 x 36 and 16 x 48 (with the watchdog; before it, 16 x 48\n"
+        "  stalled too), not from 20 x 60 on: the plastic points at the re-entrant corner flip between\n"
+        "  loading and unloading from one Newton iterate to the next, in a cycle of about 9 iterates whose\n"
+        "  residual is proportional to the step, so no cut-back reaches the tolerance (the non-associated\n"
+        "  rate problem has no unique solution there). Hence the ex3 scene's psi = 5 deg.\n"
+        "- The dilatancy angle of the discharge is a modelling choice the results depend on (table above):\n"
+        "  psi = 10 deg loses the flow mechanism (the stagnant area becomes most of the silo).\n";
   std::cout << "wrote " << out << "\n";
   return 0;
 }
