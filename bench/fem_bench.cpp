@@ -285,6 +285,24 @@ int main(int argc, char** argv) {
     md << "\n";
     flush();
   }
+  md << "## Notes\n"
+        "\n"
+        "- Progressive filling uses Newton with a watchdog (fem.solver.watchdog = 5, Chamberlain et al.\n"
+        "  1982): in a new layer's first 2-3 iterations the residual grows 10-50 times (the new layer's wall\n"
+        "  contacts closing, its staircase top yielding) before the quadratic phase; the backtracking line\n"
+        "  search took steps of 1/8 to 1/256 there. The last row of the target table is the same run with\n"
+        "  backtracking at every iteration (the solver before the watchdog).\n"
+        "- Per iteration at 20 000 dofs, the UMFPACK numeric factorisation is about 60% of the CPU time (perf,\n"
+        "  35 x 120 with 30 layers, OMP_WAIT_POLICY=passive), the element loop (Mohr-Coulomb returns) most of\n"
+        "  the rest. The sparsity pattern holds every element from the start (inactive dofs pinned by identity\n"
+        "  rows), so the symbolic analysis is done once per run. No Cholesky/LDLT: the tangent is unsymmetric\n"
+        "  as soon as a wall contact slips (Coulomb friction), which happens in every stage of a Janssen fill.\n"
+        "- With OMP_WAIT_POLICY unset, idle OpenMP threads spin: on a loaded machine that costs about a\n"
+        "  quarter of the CPU time (35 x 120, 30 layers: 8.9 s against 6.4 s at load 11).\n"
+        "- c = 0 with layers still fails: 20 x 60 with 20 layers stalls at layer 14 at a residual 6e-8 of\n"
+        "  the force scale (points of the staircase top at the Mohr-Coulomb apex have no stiffness; command\n"
+        "  `build/bench/fem_bench --cohesion 0 --single 20 60 20`). The scenes keep c = 1 kPa.\n";
+  flush();
   std::cerr << "wrote " << out_path << "\n";
   return 0;
 }
