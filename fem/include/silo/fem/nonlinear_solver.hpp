@@ -1,8 +1,9 @@
 #pragma once
 /// Nonlinear solvers of one load step on the same residual and consistent tangent: Newton-
-/// Raphson with a backtracking line search, and SUNDIALS KINSOL (Newton with its line search,
-/// the tangent factorised in KINSOL's preconditioner setup so that its GMRES converges in one
-/// iteration). Non-convergence is returned in the summary, never thrown (STYLE.md 7).
+/// Raphson with a backtracking line search under a watchdog (NonlinearOptions::watchdog), and
+/// SUNDIALS KINSOL (Newton with its line search, the tangent factorised in KINSOL's
+/// preconditioner setup so that its GMRES converges in one iteration). Non-convergence is
+/// returned in the summary, never thrown (STYLE.md 7).
 #include <string>
 #include <vector>
 
