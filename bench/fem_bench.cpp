@@ -7,6 +7,7 @@
 //   build/bench/fem_bench --quick out.md       # smaller sizes (a minute)
 //   build/bench/fem_bench --single 50 200 100  # one layered run (nx ny layers), stage log on stderr
 //   build/bench/fem_bench --cohesion 0 --single 20 60 20   # the same with another cohesion, Pa
+//   build/bench/fem_bench --watchdog 0 --single 20 60 20   # the same with another watchdog length
 // Times are wall-clock seconds of run_fill on this machine with the threads OpenMP gives it;
 // the machine load at the time is printed with the table (other jobs share the cores).
 #include <malloc.h>
@@ -128,10 +129,12 @@ int main(int argc, char** argv) {
   std::filesystem::path out_path = std::string(SILO_SOURCE_DIR) + "/bench/fem_bench_results.md";
   int single[3] = {0, 0, 0};
   double cohesion = -1.0;
+  int watchdog = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--cohesion" && i + 1 < argc) cohesion = std::stod(argv[++i]);
+    else if (a == "--watchdog" && i + 1 < argc) watchdog = std::stoi(argv[++i]);
     else if (a == "--single" && i + 3 < argc) {
       for (int k = 0; k < 3; ++k) single[k] = std::stoi(argv[++i]);
     } else out_path = a;
@@ -151,6 +154,7 @@ int main(int argc, char** argv) {
     o.method = single[2] > 0 ? FillMethod::kLayers : FillMethod::kGravity;
     if (single[2] > 0) o.layers = single[2];
     if (cohesion >= 0.0) o.cohesion = cohesion;
+    if (watchdog >= 0) o.solver.watchdog = watchdog;
     const double c0 = cpu_now();
     const auto t0 = std::chrono::steady_clock::now();
     const FillResult r = run_fill(o, &std::cerr);
