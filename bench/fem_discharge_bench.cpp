@@ -7,6 +7,7 @@
 //   build/bench/fem_discharge_bench                   # writes bench/fem_discharge_results.md
 //   build/bench/fem_discharge_bench --quick out.md    # the two coarsest meshes
 //   build/bench/fem_discharge_bench --single ex3_discharge_fem.toml 20 60   # one run, log on stderr
+//   build/bench/fem_discharge_bench --unilateral --single ex3_discharge_fem.toml 20 60   # compression-only gate
 // Times are wall-clock seconds on this machine (shared cores; the load is printed).
 #include <algorithm>
 #include <cmath>
@@ -95,11 +96,12 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, unilateral = false;
   std::string out = std::string(SILO_SOURCE_DIR) + "/bench/fem_discharge_results.md";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
+    else if (a == "--unilateral") unilateral = true;
     else if (a == "--single" && i + 3 < argc) {
       // One discharge for profiling and A/B timings: no results file.
       Schema schema;
@@ -109,7 +111,9 @@ int main(int argc, char** argv) {
       FillOptions o = fill_options(scene);
       o.mesh.nx = std::stoi(argv[i + 2]);
       o.mesh.ny = std::stoi(argv[i + 3]);
-      const DischargeResult r = run_discharge(o, discharge_options(scene), &std::cerr);
+      DischargeOptions d = discharge_options(scene);
+      d.unilateral_gate = unilateral;
+      const DischargeResult r = run_discharge(o, d, &std::cerr);
       double rmin = r.steps.front().reaction;
       for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
       std::cout << fmt::format("{} {} x {}: converged {}, R0 {:.0f}, R_end {:.0f}, R_min {:.0f} N/m, z_eff {:.2f} m, "
@@ -170,6 +174,31 @@ int main(int argc, char** argv) {
         md.flush();
       }
   }
+  // Compression-only gate (DischargeOptions::unilateral_gate: a frictionless contact lowered with
+  // the gate) against the held gate of the tables above, at each scene's psi.
+  md << "\n### Compression-only gate (machine load " << load() << ")\n\n"
+        "| scene | nx x ny | converged | discharge s | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass flow |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const char* name : {"ex2_discharge_fem.toml", "ex3_discharge_fem.toml"}) {
+    Schema schema;
+    add_core_schema(schema);
+    add_fem_schema(schema);
+    const Scene scene = Scene::from_file(dir + name, schema);
+    for (const auto& [nx, ny] : fine) {
+      FillOptions o = fill_options(scene);
+      o.mesh.nx = nx;
+      o.mesh.ny = ny;
+      DischargeOptions d = discharge_options(scene);
+      d.unilateral_gate = true;
+      const DischargeResult r = run_discharge(o, d, nullptr);
+      double rmin = r.steps.front().reaction;
+      for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
+      md << fmt::format("| {} | {} x {} | {} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {} |\n", name, nx, ny,
+                        r.converged ? "yes" : "NO", r.discharge_time_s, r.steps.back().reaction, rmin,
+                        r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no");
+      md.flush();
+    }
+  }
   md << "\n## Reading the tables\n\n"
         "- Flat bottom (ex2, psi = 0): funnel flow with a stagnant zone in the base corner beside the outlet.\n"
         "  Converged on 10 x 30 to 20 x 60: the effective transition sits at the same wall node, 1.48 m, from\n"
@@ -193,6 +222,10 @@ int main(int argc, char** argv) {
         "  loading and unloading from one Newton iterate to the next, in a cycle of about 9 iterates whose\n"
         "  residual is proportional to the step, so no cut-back reaches the tolerance (the non-associated\n"
         "  rate problem has no unique solution there). Hence the ex3 scene's psi = 5 deg.\n"
+        "- Compression-only gate (last table): the gate then never pulls (R_min >= 0), but the runs are less\n"
+        "  robust than with the held gate: where the solid separates from the gate it hangs over the outlet\n"
+        "  in the bottom element row (the free surface's zero stress holds only at the Gauss points) and\n"
+        "  nothing flows, or Newton stalls; hence the held gate stays the default.\n"
         "- The dilatancy angle of the discharge is a modelling choice the results depend on (table above):\n"
         "  psi = 10 deg loses the flow mechanism (the stagnant area becomes most of the silo).\n";
   std::cout << "wrote " << out << "\n";
