@@ -5,6 +5,9 @@
 // Sample runs:
 //   build/bench/fem_bench                      # everything, writes bench/fem_bench_results.md
 //   build/bench/fem_bench --quick out.md       # smaller sizes (a minute)
+//   build/bench/fem_bench --single 50 200 100  # one layered run (nx ny layers), stage log on stderr
+//   build/bench/fem_bench --cohesion 0 --single 20 60 20   # the same with another cohesion, Pa
+//   build/bench/fem_bench --watchdog 0 --single 20 60 20   # the same with another watchdog length
 // Times are wall-clock seconds of run_fill on this machine with the threads OpenMP gives it;
 // the machine load at the time is printed with the table (other jobs share the cores).
 #include <malloc.h>
@@ -14,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -123,10 +127,17 @@ const char* kHeader =
 int main(int argc, char** argv) {
   bool quick = false;
   std::filesystem::path out_path = std::string(SILO_SOURCE_DIR) + "/bench/fem_bench_results.md";
+  int single[3] = {0, 0, 0};
+  double cohesion = -1.0;
+  int watchdog = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
-    else out_path = a;
+    else if (a == "--cohesion" && i + 1 < argc) cohesion = std::stod(argv[++i]);
+    else if (a == "--watchdog" && i + 1 < argc) watchdog = std::stoi(argv[++i]);
+    else if (a == "--single" && i + 3 < argc) {
+      for (int k = 0; k < 3; ++k) single[k] = std::stoi(argv[++i]);
+    } else out_path = a;
   }
   // Large allocations (the LU factors, rebuilt at every iteration) from the heap instead of
   // fresh mmap pages: page faults were a third of the time (perf, this machine).
@@ -135,6 +146,25 @@ int main(int argc, char** argv) {
   const Scene scene = Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/ex2_fill_fem.toml",
                                        cli::full_schema());
   const FillOptions base = fill_options(scene);
+  if (single[0] > 0) {
+    // One layered filling for profiling (perf record) and A/B timings: no results file.
+    FillOptions o = base;
+    o.mesh.nx = single[0];
+    o.mesh.ny = single[1];
+    o.method = single[2] > 0 ? FillMethod::kLayers : FillMethod::kGravity;
+    if (single[2] > 0) o.layers = single[2];
+    if (cohesion >= 0.0) o.cohesion = cohesion;
+    if (watchdog >= 0) o.solver.watchdog = watchdog;
+    const double c0 = cpu_now();
+    const auto t0 = std::chrono::steady_clock::now();
+    const FillResult r = run_fill(o, &std::cerr);
+    std::cout << fmt::format("{} x {}, {} layers: {} iterations, {} factorisations, wall {:.2f} s, cpu {:.2f} s, "
+                             "equilibrium {:.1e}, converged {}\n",
+                             single[0], single[1], single[2], r.newton_iterations, r.factorizations,
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                             cpu_now() - c0, r.equilibrium_error, r.converged);
+    return r.converged ? 0 : 1;
+  }
   std::ostringstream md;
   double load[3] = {0, 0, 0};
   if (FILE* f = std::fopen("/proc/loadavg", "r")) {
@@ -144,8 +174,11 @@ int main(int argc, char** argv) {
   md << "# FEM filling benchmark (exercise 2, Table 1 sand, Mohr-Coulomb + Janbu, rough base)\n\n";
   md << fmt::format("Command: `{}{}`. OpenMP threads: {}, hardware threads: {}, load average at start: {:.2f}. "
                     "Error: wall pressure on the vertical wall against the reference run, relative to its "
-                    "maximum. Half model.\n\n",
-                    argv[0], quick ? " --quick" : "", omp_get_max_threads(), std::thread::hardware_concurrency(), load[0]);
+                    "maximum. Half model. Newton with a watchdog of {} full steps (fem.solver.watchdog). "
+                    "OMP_WAIT_POLICY={} (passive: idle OpenMP threads sleep instead of spinning, which "
+                    "on a loaded machine cut the CPU time of 35 x 120 elements with 30 layers from 8.9 to 6.4 s at load 11).\n\n",
+                    argv[0], quick ? " --quick" : "", omp_get_max_threads(), std::thread::hardware_concurrency(), load[0],
+                    NonlinearOptions{}.watchdog, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset");
   auto flush = [&] {
     std::filesystem::create_directories(out_path.parent_path().empty() ? "." : out_path.parent_path());
     std::ofstream(out_path) << md.str();
@@ -214,7 +247,10 @@ int main(int argc, char** argv) {
     o.method = FillMethod::kLayers;
     o.layers = 100;
     const Run l = run(o);
-    md << row("100 layers", l, nullptr) << "\n";
+    md << row("100 layers", l, nullptr);
+    // Before/after: Newton with backtracking at every iteration (the solver before the watchdog).
+    o.solver.watchdog = 0;
+    md << row("100 layers, backtracking only", run(o), &l.r) << "\n";
     flush();
   }
   // 4. Newton against KINSOL, and the linear solvers.
@@ -253,6 +289,24 @@ int main(int argc, char** argv) {
     md << "\n";
     flush();
   }
+  md << "## Notes\n"
+        "\n"
+        "- Progressive filling uses Newton with a watchdog (fem.solver.watchdog = 5, Chamberlain et al.\n"
+        "  1982): in a new layer's first 2-3 iterations the residual grows 10-50 times (the new layer's wall\n"
+        "  contacts closing, its staircase top yielding) before the quadratic phase; the backtracking line\n"
+        "  search took steps of 1/8 to 1/256 there. The last row of the target table is the same run with\n"
+        "  backtracking at every iteration (the solver before the watchdog).\n"
+        "- Per iteration at 20 000 dofs, the UMFPACK numeric factorisation is about 60% of the CPU time (perf,\n"
+        "  35 x 120 with 30 layers, OMP_WAIT_POLICY=passive), the element loop (Mohr-Coulomb returns) most of\n"
+        "  the rest. The sparsity pattern holds every element from the start (inactive dofs pinned by identity\n"
+        "  rows), so the symbolic analysis is done once per run. No Cholesky/LDLT: the tangent is unsymmetric\n"
+        "  as soon as a wall contact slips (Coulomb friction), which happens in every stage of a Janssen fill.\n"
+        "- With OMP_WAIT_POLICY unset, idle OpenMP threads spin: on a loaded machine that costs about a\n"
+        "  quarter of the CPU time (35 x 120, 30 layers: 8.9 s against 6.4 s at load 11).\n"
+        "- c = 0 with layers still fails: 20 x 60 with 20 layers stalls at layer 14 at a residual 6e-8 of\n"
+        "  the force scale (points of the staircase top at the Mohr-Coulomb apex have no stiffness; command\n"
+        "  `build/bench/fem_bench --cohesion 0 --single 20 60 20`). The scenes keep c = 1 kPa.\n";
+  flush();
   std::cerr << "wrote " << out_path << "\n";
   return 0;
 }

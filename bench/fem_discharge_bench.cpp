@@ -6,7 +6,10 @@
 // Sample runs:
 //   build/bench/fem_discharge_bench                   # writes bench/fem_discharge_results.md
 //   build/bench/fem_discharge_bench --quick out.md    # the two coarsest meshes
+//   build/bench/fem_discharge_bench --single ex3_discharge_fem.toml 20 60   # one run, log on stderr
+//   build/bench/fem_discharge_bench --unilateral --single ex3_discharge_fem.toml 20 60   # compression-only gate
 // Times are wall-clock seconds on this machine (shared cores; the load is printed).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -35,15 +38,19 @@ std::string load() {
   return a;
 }
 
+// psi_deg: dilatancy angle of the discharge; NaN keeps the scene's. `thresholds`: also rerun the
+// coarsest mesh with other flow thresholds.
 void table(std::ostream& md, const std::string& scene_file, const std::vector<std::pair<int, int>>& meshes,
-           bool hopper) {
+           bool hopper, double psi_deg = std::nan(""), bool thresholds = true) {
   Schema schema;
   add_core_schema(schema);
   add_fem_schema(schema);
   const Scene scene = Scene::from_file(scene_file, schema);
   const FillOptions base = fill_options(scene);
-  const DischargeOptions d = discharge_options(scene);
-  md << fmt::format("\n### {} (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(), load());
+  DischargeOptions d = discharge_options(scene);
+  if (!std::isnan(psi_deg)) d.psi = psi_deg * 3.14159265358979323846 / 180.0;
+  md << fmt::format("\n### {}, psi = {:g} deg (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(),
+                    d.psi * 180.0 / 3.14159265358979323846, load());
   md << "| nx x ny | elements | converged | fill s | discharge s | iterations | R0 N/m | R_end N/m | R_min N/m |"
         " z_eff m | stagnant m^2 | mass flow | max p rise kPa (z m) | max p ratio (z m) |";
   if (hopper) md << " peak filled kPa | peak discharge kPa | outlet p filled kPa | outlet p discharge kPa |";
@@ -70,6 +77,7 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
     std::cerr << "done " << scene_file << " " << nx << "x" << ny << "\n";
     md.flush();
   }
+  if (!thresholds) return;
   // Flow-threshold sensitivity on the coarsest mesh (post-processing only, but rerun).
   md << "\nFlow threshold (coarsest mesh): ";
   for (double th : {0.1, 0.25, 0.5}) {
@@ -88,12 +96,33 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, unilateral = false;
   std::string out = std::string(SILO_SOURCE_DIR) + "/bench/fem_discharge_results.md";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
-    else out = a;
+    else if (a == "--unilateral") unilateral = true;
+    else if (a == "--single" && i + 3 < argc) {
+      // One discharge for profiling and A/B timings: no results file.
+      Schema schema;
+      add_core_schema(schema);
+      add_fem_schema(schema);
+      const Scene scene = Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/" + argv[i + 1], schema);
+      FillOptions o = fill_options(scene);
+      o.mesh.nx = std::stoi(argv[i + 2]);
+      o.mesh.ny = std::stoi(argv[i + 3]);
+      DischargeOptions d = discharge_options(scene);
+      d.unilateral_gate = unilateral;
+      const DischargeResult r = run_discharge(o, d, &std::cerr);
+      double rmin = r.steps.front().reaction;
+      for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
+      std::cout << fmt::format("{} {} x {}: converged {}, R0 {:.0f}, R_end {:.0f}, R_min {:.0f} N/m, z_eff {:.2f} m, "
+                               "mass flow {}, discharge {:.2f} s\n",
+                               argv[i + 1], o.mesh.nx, o.mesh.ny, r.converged, r.steps.front().reaction,
+                               r.steps.back().reaction, rmin, r.effective_transition_height, r.mass_flow,
+                               r.discharge_time_s);
+      return r.converged ? 0 : 1;
+    } else out = a;
   }
   std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
   if (quick) meshes.resize(2);
@@ -101,14 +130,25 @@ int main(int argc, char** argv) {
   md << "# FEM discharge: time and mesh convergence\n\n"
         "Written by bench/fem_discharge_bench.cpp. Half models of the shipped scenes with nx x ny elements\n"
         "(a quarter of the columns across the outlet); gate lowered 0.1 m in 20 increments growing as k^2;\n"
-        "psi = 0 during the discharge (c = 1 kPa kept). R0: filled gate load, R_end: reaction at the last step,\n"
+        "psi of the scene during the discharge (ex2: 0, ex3: 5 deg; c = 1 kPa kept). Newton with the watchdog\n"
+        "(fem.solver.watchdog = 5). R0: filled gate load, R_end: reaction at the last step,\n"
         "R_min: its minimum (a negative value: the held gate pulls). z_eff: effective transition (where the\n"
         "solid starts to move down the wall at >= 0.25 of the continuity mean speed). Pressures on the right\n"
         "wall; p rise = p_discharge - p_filled. Times in s, wall clock. A run that does not converge is\n"
-        "reported with the state of its last converged step.\n";
+        "reported with the state of its last converged step.\n"
+        "Machine: 2 cores shared with other jobs (load averages in the section titles); wall-clock times are\n"
+        "distorted by that load.\n";
   const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
   table(md, dir + "ex2_discharge_fem.toml", meshes, false);
   table(md, dir + "ex3_discharge_fem.toml", meshes, true);
+  // The same mesh sequence with the other dilatancy of the two scenes (ex2 ships psi = 0, ex3
+  // psi = 5 deg): the psi = 0 rate problem loses uniqueness at the hopper's re-entrant corner
+  // (see "Reading the tables").
+  md << "\n## Mesh convergence with the other dilatancy angle (ex2 at psi = 5 deg, ex3 at psi = 0)\n";
+  std::vector<std::pair<int, int>> fine = {{12, 36}, {16, 48}, {20, 60}, {24, 72}};
+  if (quick) fine.resize(2);
+  table(md, dir + "ex2_discharge_fem.toml", fine, false, 5.0, false);
+  table(md, dir + "ex3_discharge_fem.toml", fine, true, 0.0, false);
   // Dilatancy during the discharge: a modelling choice the results depend on.
   md << "\n### Dilatancy angle during the discharge (machine load " << load() << ")\n\n"
         "| scene | nx x ny | psi deg | converged | discharge s | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass flow |\n"
@@ -134,21 +174,60 @@ int main(int argc, char** argv) {
         md.flush();
       }
   }
+  // Compression-only gate (DischargeOptions::unilateral_gate: a frictionless contact lowered with
+  // the gate) against the held gate of the tables above, at each scene's psi.
+  md << "\n### Compression-only gate (machine load " << load() << ")\n\n"
+        "| scene | nx x ny | converged | discharge s | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass flow |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const char* name : {"ex2_discharge_fem.toml", "ex3_discharge_fem.toml"}) {
+    Schema schema;
+    add_core_schema(schema);
+    add_fem_schema(schema);
+    const Scene scene = Scene::from_file(dir + name, schema);
+    for (const auto& [nx, ny] : fine) {
+      FillOptions o = fill_options(scene);
+      o.mesh.nx = nx;
+      o.mesh.ny = ny;
+      DischargeOptions d = discharge_options(scene);
+      d.unilateral_gate = true;
+      const DischargeResult r = run_discharge(o, d, nullptr);
+      double rmin = r.steps.front().reaction;
+      for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
+      md << fmt::format("| {} | {} x {} | {} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {} |\n", name, nx, ny,
+                        r.converged ? "yes" : "NO", r.discharge_time_s, r.steps.back().reaction, rmin,
+                        r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no");
+      md.flush();
+    }
+  }
   md << "\n## Reading the tables\n\n"
-        "- Flat bottom: funnel flow with a stagnant zone in the base corner beside the outlet. The effective\n"
-        "  transition sits at the same wall node height, 1.48 m, from 12 x 36 to 24 x 72 (converged to the\n"
-        "  node spacing, 0.3-0.5 m); the discharge pressure peak is there (p_discharge / p_filled about 1.7,\n"
-        "  a rise of about 50 kPa): the switch where the channel meets the wall. The residual gate\n"
-        "  reaction is 2-3% of the filled gate load. On the coarse meshes the reaction passes a minimum\n"
-        "  below zero (the held gate pulls) before it rises to the residual; from 20 x 60 on it does not.\n"
-        "- Hopper (half-angle 14 deg): mass flow (the solid slides along the whole hopper wall), as Jenike\n"
-        "  predicts; the gate reaction falls to about zero. The transition pressure is a re-entrant-corner\n"
-        "  value that grows with refinement (singular), so only its change in discharge is meaningful.\n"
-        "- Known problem: on the hopper from 16 x 48 on, and on the flat bottom at 24 x 72 late in the travel,\n"
-        "  Newton stalls at a residual of about 1e-4 of the force scale with psi = 0 (the Mohr-Coulomb apex\n"
-        "  return is not defined by a flow potential without apex; psi = 5 deg converges there, see the\n"
-        "  dilatancy table); the run reports it and keeps its last converged step.\n"
-        "- The dilatancy angle of the discharge is a modelling choice the results depend on (table above).\n";
+        "- Flat bottom (ex2, psi = 0): funnel flow with a stagnant zone in the base corner beside the outlet.\n"
+        "  Converged on 10 x 30 to 20 x 60: the effective transition sits at the same wall node, 1.48 m, from\n"
+        "  12 x 36 on; the largest pressure rise grows 42 -> 45 -> 47 -> 48.5 kPa (differences 2.4, 2.5, 1.4:\n"
+        "  converging); the residual gate reaction is 2-2.5% of the filled load. At 24 x 72 a late increment\n"
+        "  (0.063 m) still stalls. With psi = 5 deg the flat bottom converges on all four meshes 12 x 36 to\n"
+        "  24 x 72: R_end -1494, -929, -753, -507 N/m (the gate's pull falls with the element size: it is the\n"
+        "  dilatant shear band at the outlet edge), pressure rise 36.5, 39.4, 41.9, 40.7 kPa, all at the\n"
+        "  1.48 m node (ratio 1.5-1.6), z_eff 2.95, 2.22, 1.77, 1.97 m.\n"
+        "- Hopper (ex3, half-angle 14 deg, psi = 5 deg): converged on all five meshes; mass flow (the solid\n"
+        "  slides along the whole hopper wall) from 12 x 36 on, as Jenike predicts (10 x 30: a stagnant patch\n"
+        "  of 1.2 m^2 at the threshold 0.25, mass flow at 0.1). Outlet reaction R_end -2599, -2117, -1673,\n"
+        "  -1153, -779 N/m: a pull of 2-7% of the filled load that halves with the element size (towards 0).\n"
+        "  Pressure near the outlet at flow initiation 26.3, 22.6, 22.7, 21.1, 20.6 kPa (filled 60-68 kPa):\n"
+        "  converged to about 1 kPa. The filled transition peak grows 410 -> 652 kPa with refinement (a\n"
+        "  re-entrant corner: singular); the discharge one grows less, 483, 472, 500, 501, 549 kPa. z_eff is\n"
+        "  the corner node (8.5-9.4 m, within a node of h_t = 8 m) up to 20 x 60, and 0 at 24 x 72, where\n"
+        "  that node slides too: in mass flow the effective transition is the transition itself.\n"
+        "- Hopper with psi = 0: converges on 12 x 36 and 16 x 48 (with the watchdog; before it, 16 x 48\n"
+        "  stalled too), not from 20 x 60 on: the plastic points at the re-entrant corner flip between\n"
+        "  loading and unloading from one Newton iterate to the next, in a cycle of about 9 iterates whose\n"
+        "  residual is proportional to the step, so no cut-back reaches the tolerance (the non-associated\n"
+        "  rate problem has no unique solution there). Hence the ex3 scene's psi = 5 deg.\n"
+        "- Compression-only gate (last table): the gate then never pulls (R_min >= 0), but the runs are less\n"
+        "  robust than with the held gate: where the solid separates from the gate it hangs over the outlet\n"
+        "  in the bottom element row (the free surface's zero stress holds only at the Gauss points) and\n"
+        "  nothing flows, or Newton stalls; hence the held gate stays the default.\n"
+        "- The dilatancy angle of the discharge is a modelling choice the results depend on (table above):\n"
+        "  psi = 10 deg loses the flow mechanism (the stagnant area becomes most of the silo).\n";
   std::cout << "wrote " << out << "\n";
   return 0;
 }
