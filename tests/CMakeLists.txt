@@ -9,7 +9,7 @@ function(silo_add_test_executable name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} silo_warnings GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SILO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive)
 endfunction()
 
 add_subdirectory(core)

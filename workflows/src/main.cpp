@@ -2,7 +2,10 @@
 // verb has --help. Exit status: 0 success, 2 bad input, 1 a run that failed.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <iostream>
+#include <string>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -85,7 +88,28 @@ void print_schema(std::ostream& out, const std::string& only_kind) {
 
 }  // namespace
 
+namespace {
+
+// OpenMP threads that wait by spinning steal the cores from the threads they wait for when the
+// machine has more runnable work than cores: measured on 2 cores at load 13, the settled packing
+// of bench/dem_vs_lammps.sh ran at 434-700 ns per particle-step on 2 threads with spinning and
+// at 43 with passive waiting. libgomp reads OMP_WAIT_POLICY when it loads, before main, so
+// choose it here and run again once. A policy the user set is left alone.
+void wait_passively_on_a_busy_machine(int argc, char** argv) {
+  if (argc < 2 || std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  const std::string verb = argv[1];
+  if (verb != "run" && verb != "calibrate" && verb != "study" && verb != "pipeline") return;
+  double load = 0.0;
+  const double cores = static_cast<double>(std::max(1u, std::thread::hardware_concurrency()));
+  if (getloadavg(&load, 1) != 1 || load <= cores) return;
+  setenv("OMP_WAIT_POLICY", "passive", 1);
+  execv("/proc/self/exe", argv);  // returns only on failure: carry on with the default policy
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  wait_passively_on_a_busy_machine(argc, argv);
   CLI::App app{"silo: wall pressures of stored granular solids by DEM, plane-strain FEM and silo theories.\n"
                "Exit status: 0 success, 2 bad input, 1 a run that failed."};
   app.require_subcommand(1);

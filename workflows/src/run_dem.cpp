@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <ostream>
 #include <sstream>
@@ -107,6 +108,11 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
       "particles); pp contact duration {:.4g} s = {:.0f} steps\n",
       o.engine.dt, o.dt_fraction, o.dt_critical, o.pp_cn_mean, o.pp_restitution, o.pw_cn_mean,
       o.pw_restitution, o.pp_contact_duration, o.pp_contact_duration / o.engine.dt);
+  if (prov.threads > 1) {
+    const char* policy = std::getenv("OMP_WAIT_POLICY");
+    log << fmt::format("dem: {} threads; OpenMP wait policy {}\n", prov.threads,
+                       policy ? policy : "default (spin, then sleep)");
+  }
 
   ResultWriter out(ctx.output);
   out.write_text("/scene/input", scene.source_text());
