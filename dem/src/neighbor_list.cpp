@@ -63,9 +63,19 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
   }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   cell_items_.resize(n);
+  cell_x_.resize(n);
+  cell_y_.resize(n);
+  cell_r_.resize(n);
   {
     count_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::int32_t i = 0; i < n; ++i) cell_items_[count_[cell_of_[i]]++] = i;  // ascending i per cell
+    for (std::int32_t i = 0; i < n; ++i) {  // ascending i per cell
+      const std::int32_t s = count_[cell_of_[i]]++;
+      cell_items_[s] = i;
+      // A copy in cell order, so that the search streams through memory instead of gathering.
+      cell_x_[s] = p.x[i];
+      cell_y_[s] = p.y[i];
+      cell_r_[s] = p.r[i];
+    }
   }
 
   // Rows in parallel: each thread fills its own chunk for a contiguous range of i, then the
@@ -90,15 +100,13 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
       const std::int32_t c = cell_of_[i];
       const std::int32_t cx = c % cx_n, cy = c / cx_n;
       const std::size_t row_begin = ch.j.size();
+      const std::int32_t x_lo = std::max(0, cx - 1), x_hi = std::min(cx_n - 1, cx + 1);
       for (std::int32_t yy = std::max(0, cy - 1); yy <= std::min(cy_n - 1, cy + 1); ++yy) {
-        for (std::int32_t xx = std::max(0, cx - 1); xx <= std::min(cx_n - 1, cx + 1); ++xx) {
-          const std::int32_t cc = yy * cx_n + xx;
-          for (std::int32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
-            const std::int32_t k = cell_items_[s];
-            if (k <= i) continue;
-            const double dx = p.x[k] - xi_, dy = p.y[k] - yi_, cut = ri + p.r[k] + skin;
-            if (dx * dx + dy * dy < cut * cut) ch.j.push_back(k);
-          }
+        // The three cells of a grid row are contiguous in cell order: one range.
+        const std::int32_t s_end = cell_start_[yy * cx_n + x_hi + 1];
+        for (std::int32_t s = cell_start_[yy * cx_n + x_lo]; s < s_end; ++s) {
+          const double dx = cell_x_[s] - xi_, dy = cell_y_[s] - yi_, cut = ri + cell_r_[s] + skin;
+          if (dx * dx + dy * dy < cut * cut && cell_items_[s] > i) ch.j.push_back(cell_items_[s]);
         }
       }
       // Row order: cells in a fixed order, ascending index within a cell. It depends only on
@@ -150,7 +158,8 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
   const std::size_t np = static_cast<std::size_t>(start[n]);
   const std::size_t nw = static_cast<std::size_t>(wstart[n]);
   j.resize(np); xi.resize(np); roll.resize(np);
-  react.assign(np, Reaction{});
+  // Not cleared: the step writes react[k] of every cross pair before (C) reads it.
+  react.resize(np);
   wseg.resize(nw); wxi.resize(nw); wroll.resize(nw);
   wfx.assign(nw, 0.0); wfy.assign(nw, 0.0); wcx.assign(nw, 0.0); wcy.assign(nw, 0.0);
   std::size_t off = 0, woff = 0;

@@ -48,6 +48,7 @@ class NeighborList {
  private:
   // Scratch reused between builds.
   std::vector<std::int32_t> cell_of_, cell_start_, cell_items_, count_, wcount_;
+  std::vector<double> cell_x_, cell_y_, cell_r_;  // positions and radii in cell order
   std::vector<std::int32_t> old_start_, old_j_, old_wstart_, old_wseg_;
   std::vector<double> old_xi_, old_roll_, old_wxi_, old_wroll_;
   struct Chunk {
