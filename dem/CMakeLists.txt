@@ -21,3 +21,10 @@ target_include_directories(silo_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings)
 # sqrt without the errno fallback branch: results are unchanged (no negative arguments occur).
 target_compile_options(silo_dem PRIVATE -fno-math-errno)
+# A build without the rolling-resistance kernels, only to show that a scene without rolling
+# resistance does not pay for them (bench/dem_pay_for_what_is_asked.sh); its silo refuses
+# scenes that ask for rolling resistance, and the rolling tests fail in it.
+option(SILO_DEM_NO_ROLLING "Leave the DEM rolling-resistance kernels out (comparison build for bench/)" OFF)
+if(SILO_DEM_NO_ROLLING)
+  target_compile_definitions(silo_dem PRIVATE SILO_DEM_NO_ROLLING)
+endif()

@@ -95,11 +95,11 @@ void load_checkpoint(Engine& e, std::istream& in) {
   get(in, e.nl_.builds);
   get(in, e.nl_.max_row);
   get(in, e.nl_.chunks);
-  if (e.nl_.chunks != e.c_.threads)
-    throw InputError("checkpoint: written by a run with " + std::to_string(e.nl_.chunks) +
-                     " threads; resume with the same thread count (results depend on it)");
   get(in, e.walls_);
   each_array<std::istream>(e.p_, e.nl_, [&in](auto& v) { get(in, v); });
+  if (e.nl_.chunks != e.threads_for(e.p_.size()))
+    throw InputError("checkpoint: written by a run with " + std::to_string(e.nl_.chunks) +
+                     " threads; resume with the same thread count (results depend on it)");
 }
 
 }  // namespace silo::dem

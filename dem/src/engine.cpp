@@ -46,13 +46,21 @@ std::size_t Engine::add_particle(double x, double y, double d, double rho, doubl
   return i;
 }
 
+int Engine::threads_for(std::size_t n) const {
+  if (c_.min_particles_per_thread <= 0) return c_.threads;
+  const auto by_count = static_cast<std::int64_t>(n) / c_.min_particles_per_thread;
+  return static_cast<int>(std::clamp<std::int64_t>(by_count, 1, c_.threads));
+}
+
+bool Engine::rolling() const { return c_.pp.mu_roll > 0.0 || c_.pw.mu_roll > 0.0; }
+
 void Engine::rebuild() {
-  nl_.build(p_, walls_, c_.skin, c_.threads);
+  nl_.build(p_, walls_, c_.skin, threads_for(p_.size()), rolling());
   const std::size_t np = nl_.j.size();
   nl_.meff.resize(np);
   nl_.cn.resize(np);
   const std::int32_t n = static_cast<std::int32_t>(p_.size());
-#pragma omp parallel for schedule(static) num_threads(c_.threads)
+#pragma omp parallel for schedule(static) num_threads(nl_.chunks)
   for (std::int32_t i = 0; i < n; ++i) {
     for (std::int32_t k = nl_.start[i]; k < nl_.start[i + 1]; ++k) {
       const double me = 1.0 / (p_.inv_m[i] + p_.inv_m[nl_.j[k]]);
@@ -66,15 +74,25 @@ void Engine::rebuild() {
 }
 
 void Engine::run(std::int64_t steps) {
-  const bool roll = c_.pp.mu_roll > 0.0 || c_.pw.mu_roll > 0.0;
+  const bool roll = rolling();
   const bool rot = !c_.lock_rotation;
-  // Compile-time dispatch, once per call (DESIGN.md: dispatch per scene, not per pair).
+  // Compile-time dispatch, once per call (DESIGN.md: dispatch per scene, not per pair). A scene
+  // without rolling resistance runs the kRoll = false kernels: the same machine code as a build
+  // with SILO_DEM_NO_ROLLING, which leaves the rolling kernels out (bench/dem_pay_for_what_is_asked.sh).
+#ifdef SILO_DEM_NO_ROLLING
+  if (roll)
+    throw InputError("dem.contact.pp/pw.rolling_friction > 0, but this silo was built with SILO_DEM_NO_ROLLING "
+                     "(no rolling-resistance code): set it to 0 or use a build without that option");
+  constexpr bool kRollOn = false;
+#else
+  constexpr bool kRollOn = true;
+#endif
   if (c_.law == ContactLaw::kLinear) {
-    if (roll) run_impl<ContactLaw::kLinear, true, true>(steps);
+    if (roll) run_impl<ContactLaw::kLinear, kRollOn, true>(steps);
     else if (rot) run_impl<ContactLaw::kLinear, false, true>(steps);
     else run_impl<ContactLaw::kLinear, false, false>(steps);
   } else {
-    if (roll) run_impl<ContactLaw::kHertzMindlin, true, true>(steps);
+    if (roll) run_impl<ContactLaw::kHertzMindlin, kRollOn, true>(steps);
     else if (rot) run_impl<ContactLaw::kHertzMindlin, false, true>(steps);
     else run_impl<ContactLaw::kHertzMindlin, false, false>(steps);
   }
@@ -145,7 +163,7 @@ void Engine::kick_drift() {
   const double* x0 = nl_.x0.data(); const double* y0 = nl_.y0.data();
   const double dt = c_.dt, half = 0.5 * c_.dt;
   for (auto& sc : scratch_) sc.max_disp2 = 0.0;
-#pragma omp parallel num_threads(c_.threads)
+#pragma omp parallel num_threads(nl_.chunks)
   {
     double md = 0.0;
 #pragma omp for schedule(static) nowait
@@ -190,7 +208,7 @@ void Engine::forces(Kick kick) {
   const double* x0 = nl_.x0.data(); const double* y0 = nl_.y0.data();
   for (auto& sc : scratch_) sc = ThreadScratch{};
 
-#pragma omp parallel num_threads(c_.threads)
+#pragma omp parallel num_threads(nl_.chunks)
   {
     double worst = 0.0, md = 0.0;
     std::int32_t worst_i = -1, worst_j = -1;
@@ -541,7 +559,7 @@ std::size_t Engine::remove_particles(const std::vector<char>& gone) {
         const auto ks = static_cast<std::size_t>(k);
         nl_.wseg[o] = nl_.wseg[ks];
         nl_.wxi[o] = nl_.wxi[ks];
-        nl_.wroll[o] = nl_.wroll[ks];
+        if (!nl_.wroll.empty()) nl_.wroll[o] = nl_.wroll[ks];
         if (nl_.wfx.size() > ks) {
           nl_.wfx[o] = nl_.wfx[ks];
           nl_.wfy[o] = nl_.wfy[ks];
@@ -554,7 +572,7 @@ std::size_t Engine::remove_particles(const std::vector<char>& gone) {
     }
     nl_.wseg.resize(o);
     nl_.wxi.resize(o);
-    nl_.wroll.resize(o);
+    if (!nl_.wroll.empty()) nl_.wroll.resize(o);
     for (auto* v : {&nl_.wfx, &nl_.wfy, &nl_.wcx, &nl_.wcy})
       if (v->size() > o) v->resize(o);
     nl_.wstart = std::move(wstart);

@@ -9,7 +9,7 @@
 namespace silo::dem {
 
 void NeighborList::build(const Particles& p, const std::vector<WallSegment>& walls, double skin,
-                         int threads) {
+                         int threads, bool track_roll) {
   const std::int32_t n = static_cast<std::int32_t>(p.size());
   // Keep the old lists to look up history.
   std::swap(old_start_, start);
@@ -119,13 +119,13 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
           for (std::int32_t o = old_start_[i]; o < old_start_[i + 1]; ++o) {
             if (old_j_[o] == ch.j[q]) {
               h_xi = old_xi_[o];
-              h_roll = old_roll_.empty() ? 0.0 : old_roll_[o];
+              if (track_roll && !old_roll_.empty()) h_roll = old_roll_[o];
               break;
             }
           }
         }
         ch.xi.push_back(h_xi);
-        ch.roll.push_back(h_roll);
+        if (track_roll) ch.roll.push_back(h_roll);
       }
       for (std::int32_t s = 0; s < static_cast<std::int32_t>(walls.size()); ++s) {
         const WallSegment& w = walls[s];
@@ -137,14 +137,14 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
           for (std::int32_t o = old_wstart_[i]; o < old_wstart_[i + 1]; ++o) {
             if (old_wseg_[o] == s) {
               h_xi = old_wxi_[o];
-              h_roll = old_wroll_[o];
+              if (track_roll && !old_wroll_.empty()) h_roll = old_wroll_[o];
               break;
             }
           }
         }
         ch.wseg.push_back(s);
         ch.wxi.push_back(h_xi);
-        ch.wroll.push_back(h_roll);
+        if (track_roll) ch.wroll.push_back(h_roll);
         ++wcount_[i];
       }
     }
@@ -157,21 +157,22 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
   }
   const std::size_t np = static_cast<std::size_t>(start[n]);
   const std::size_t nw = static_cast<std::size_t>(wstart[n]);
-  j.resize(np); xi.resize(np); roll.resize(np);
+  // Without rolling resistance the rolling history is not kept at all (empty arrays).
+  j.resize(np); xi.resize(np); roll.resize(track_roll ? np : 0);
   // Not cleared: the step writes react[k] of every cross pair before (C) reads it.
   react.resize(np);
-  wseg.resize(nw); wxi.resize(nw); wroll.resize(nw);
+  wseg.resize(nw); wxi.resize(nw); wroll.resize(track_roll ? nw : 0);
   wfx.assign(nw, 0.0); wfy.assign(nw, 0.0); wcx.assign(nw, 0.0); wcy.assign(nw, 0.0);
   std::size_t off = 0, woff = 0;
   for (int t = 0; t < threads; ++t) {
     const Chunk& ch = chunks_[t];
     std::copy(ch.j.begin(), ch.j.end(), j.begin() + off);
     std::copy(ch.xi.begin(), ch.xi.end(), xi.begin() + off);
-    std::copy(ch.roll.begin(), ch.roll.end(), roll.begin() + off);
+    if (track_roll) std::copy(ch.roll.begin(), ch.roll.end(), roll.begin() + off);
     off += ch.j.size();
     std::copy(ch.wseg.begin(), ch.wseg.end(), wseg.begin() + woff);
     std::copy(ch.wxi.begin(), ch.wxi.end(), wxi.begin() + woff);
-    std::copy(ch.wroll.begin(), ch.wroll.end(), wroll.begin() + woff);
+    if (track_roll) std::copy(ch.wroll.begin(), ch.wroll.end(), wroll.begin() + woff);
     woff += ch.wseg.size();
   }
   // Chunks (one per thread) and the cross pairs of each, ordered by (j, k).

@@ -14,7 +14,7 @@
 namespace silo::dem {
 namespace {
 
-std::uint64_t run_box(int threads, bool rolling) {
+std::uint64_t run_box(int threads, bool rolling, int min_particles_per_thread = 0) {
   EngineConfig c;
   c.pp.kn = 1e6; c.pp.ks = 1e5; c.pp.mu = 0.43;
   c.pw = c.pp;
@@ -26,6 +26,7 @@ std::uint64_t run_box(int threads, bool rolling) {
   c.skin = 0.2 * d;
   c.dt = 0.15 * std::sqrt(m_min / 1e6);
   c.threads = threads;
+  c.min_particles_per_thread = min_particles_per_thread;
   const double hw = 0.1;
   Engine eng(c, polyline({{-hw, 1.0}, {-hw, 0.0}, {hw, 0.0}, {hw, 1.0}}, WallTag::kOther));
   SizeDistribution sd{d, 0.05, 2.0};
@@ -45,6 +46,22 @@ TEST(Determinism, SameHashForRepeatsAndThreadCounts) {
     EXPECT_EQ(a1, b1);
     EXPECT_EQ(a2, b2);
   }
+}
+
+// Threads chosen by particle count: 400 discs with at most two threads and one thread per 1000
+// discs run on one thread, bit for bit the one-thread state; one per 100 gives two threads, the
+// two-thread state.
+TEST(Determinism, ThreadsChosenByParticleCount) {
+  EXPECT_EQ(run_box(2, false, 1000), run_box(1, false));
+  EXPECT_EQ(run_box(2, false, 100), run_box(2, false));
+  EngineConfig c;
+  c.threads = 4;
+  c.min_particles_per_thread = 1000;
+  Engine eng(c, {});
+  EXPECT_EQ(eng.threads_for(0), 1);
+  EXPECT_EQ(eng.threads_for(1999), 1);
+  EXPECT_EQ(eng.threads_for(2000), 2);
+  EXPECT_EQ(eng.threads_for(100000), 4);
 }
 
 TEST(SizeDistribution, TruncatedNormalMomentsAndBounds) {

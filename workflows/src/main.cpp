@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    ctx.threads_forced = ctx.threads > 0;
     ctx.threads = ctx.threads > 0 ? ctx.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (*seed_opt) ctx.seed = seed;
     if (*schema) {

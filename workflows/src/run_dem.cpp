@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <ostream>
 #include <sstream>
@@ -91,6 +92,15 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   prov.threads = std::max(1, ctx.threads);
   prov.command = ctx.command;
   o.engine.threads = prov.threads;
+  if (!ctx.threads_forced) {
+    // Without --threads: a thread per kMinParticlesPerThread particles (at most all cores),
+    // chosen again at each list rebuild; a small scene is faster on one thread than paying
+    // the synchronisation of two at every step.
+    constexpr int kMinParticlesPerThread = 1000;
+    o.engine.min_particles_per_thread = kMinParticlesPerThread;
+    log << fmt::format("dem: threads chosen by particle count: one per {} particles, at most {} "
+                       "(--threads N forces N)\n", kMinParticlesPerThread, prov.threads);
+  }
   o.engine.failure_dump = ctx.output.string() + ".failed.csv";
 
   log << fmt::format(
@@ -109,6 +119,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
 
   dem::Engine eng(o.engine, dem::build_silo_walls(o.silo));
   WallClock clock;
+  const std::clock_t cpu_start = std::clock();  // CPU time of all threads: A/B on a busy machine
   dem::FillSummary fill;
   // Series and snapshots, recorded after each feed batch and settling check.
   std::vector<double> s_time, s_count, s_ke, s_overlap;
@@ -180,6 +191,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
     }
   }
   const double sim_wall = clock.seconds();
+  const double sim_cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double ns_pps = eng.particle_steps() > 0 ? sim_wall * 1e9 / static_cast<double>(eng.particle_steps()) : 0.0;
   log << fmt::format("dem: {} steps, {} particle-steps in {:.2f} s: {:.1f} ns per particle-step on {} thread(s); "
                      "{} list rebuilds; largest overlap {:.3g} d\n",
@@ -197,6 +209,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   scalar("particle_steps", static_cast<double>(eng.particle_steps()), "", "sum over steps of the particle count");
   scalar("simulation_time_s", sim_wall, "s", "wall time of the time loop (filling, settling, steps)");
   scalar("ns_per_particle_step", ns_pps, "ns", "wall time of the time loop per particle-step");
+  scalar("simulation_cpu_s", sim_cpu, "s", "CPU time of all threads in the time loop (filling, settling, steps)");
   scalar("rebuilds", static_cast<double>(eng.rebuilds()), "", "Verlet-list rebuilds");
   scalar("dt", o.engine.dt, "s", "time step");
   scalar("dt_critical", o.dt_critical, "s", "sqrt(m_min/k_max)");

@@ -17,6 +17,7 @@ namespace silo::cli {
 struct RunContext {
   std::filesystem::path output;         ///< result file to write
   int threads = 1;
+  bool threads_forced = false;          ///< --threads given: use exactly that many
   std::optional<std::uint64_t> seed;    ///< --seed overrides the scene's scene.seed
   int seeds = 1;                        ///< ensemble members (--seeds N)
   std::string command;                  ///< the command line, for provenance

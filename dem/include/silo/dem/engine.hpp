@@ -30,6 +30,10 @@ struct EngineConfig {
   double gravity = 9.81;     ///< m/s^2, acting along -y
   double skin = 0.002;       ///< Verlet skin, m; usually 0.2 mean diameters
   int threads = 1;
+  /// > 0: use only as many of the `threads` as there are multiples of this many particles (at
+  /// least one), chosen again at each list rebuild, so that a small scene does not pay the
+  /// thread synchronisation of every step; 0: always `threads`. Typical 1000.
+  int min_particles_per_thread = 0;
   ContactLaw law = ContactLaw::kLinear;
   bool lock_rotation = false;  ///< true: angular velocities stay 0 (tests, rolling off)
   PairProperties pp;           ///< particle-particle
@@ -74,6 +78,8 @@ class Engine {
   double time() const { return static_cast<double>(step_) * c_.dt; }
   std::int64_t particle_steps() const { return particle_steps_; }
   std::int64_t rebuilds() const { return nl_.builds; }
+  /// Threads the engine uses for n particles (config threads and min_particles_per_thread).
+  int threads_for(std::size_t n) const;
   const EngineConfig& config() const { return c_; }
   const std::vector<WallSegment>& walls() const { return walls_; }
   std::vector<WallSegment>& mutable_walls() { invalidate(); return walls_; }
@@ -116,6 +122,7 @@ class Engine {
   template <ContactLaw L, bool kRoll, bool kRot> void forces(Kick kick);
   template <bool kRot> void kick_drift();
   void rebuild();
+  bool rolling() const;  ///< rolling resistance asked for (particle-particle or wall)
   [[noreturn]] void fail(const std::string& what) const;
   void check_health();
 

@@ -16,8 +16,10 @@ namespace silo::dem {
 class NeighborList {
  public:
   /// Rebuilds the lists; `threads` OpenMP threads; vectors keep their capacity, so after the
-  /// first few builds no memory is allocated.
-  void build(const Particles& p, const std::vector<WallSegment>& walls, double skin, int threads);
+  /// first few builds no memory is allocated. track_roll false: roll and wroll stay empty (a
+  /// scene without rolling resistance keeps no rolling history).
+  void build(const Particles& p, const std::vector<WallSegment>& walls, double skin, int threads,
+             bool track_roll = true);
 
   // Particle pairs (i < j), row i in [start[i], start[i+1]).
   std::vector<std::int32_t> start, j;
