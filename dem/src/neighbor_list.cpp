@@ -94,19 +94,26 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
     const std::int32_t lo = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * t / nt);
     const std::int32_t hi = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (t + 1) / nt);
     Chunk& ch = chunks_[t];
+    // Raw pointers: through the members the compiler reloads them after every push_back.
+    const double* sx = cell_x_.data();
+    const double* sy = cell_y_.data();
+    const double* sr = cell_r_.data();
+    const std::int32_t* items = cell_items_.data();
+    const std::int32_t* cstart = cell_start_.data();
+    const std::int32_t* cell_of = cell_of_.data();
     ch.j.clear(); ch.xi.clear(); ch.roll.clear(); ch.wseg.clear(); ch.wxi.clear(); ch.wroll.clear();
     for (std::int32_t i = lo; i < hi; ++i) {
       const double xi_ = p.x[i], yi_ = p.y[i], ri = p.r[i];
-      const std::int32_t c = cell_of_[i];
+      const std::int32_t c = cell_of[i];
       const std::int32_t cx = c % cx_n, cy = c / cx_n;
       const std::size_t row_begin = ch.j.size();
       const std::int32_t x_lo = std::max(0, cx - 1), x_hi = std::min(cx_n - 1, cx + 1);
       for (std::int32_t yy = std::max(0, cy - 1); yy <= std::min(cy_n - 1, cy + 1); ++yy) {
         // The three cells of a grid row are contiguous in cell order: one range.
-        const std::int32_t s_end = cell_start_[yy * cx_n + x_hi + 1];
-        for (std::int32_t s = cell_start_[yy * cx_n + x_lo]; s < s_end; ++s) {
-          const double dx = cell_x_[s] - xi_, dy = cell_y_[s] - yi_, cut = ri + cell_r_[s] + skin;
-          if (dx * dx + dy * dy < cut * cut && cell_items_[s] > i) ch.j.push_back(cell_items_[s]);
+        const std::int32_t s_end = cstart[yy * cx_n + x_hi + 1];
+        for (std::int32_t s = cstart[yy * cx_n + x_lo]; s < s_end; ++s) {
+          const double dx = sx[s] - xi_, dy = sy[s] - yi_, cut = ri + sr[s] + skin;
+          if (dx * dx + dy * dy < cut * cut && items[s] > i) ch.j.push_back(items[s]);
         }
       }
       // Row order: cells in a fixed order, ascending index within a cell. It depends only on
