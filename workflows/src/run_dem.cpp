@@ -193,9 +193,10 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   const double sim_wall = clock.seconds();
   const double sim_cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double ns_pps = eng.particle_steps() > 0 ? sim_wall * 1e9 / static_cast<double>(eng.particle_steps()) : 0.0;
-  log << fmt::format("dem: {} steps, {} particle-steps in {:.2f} s: {:.1f} ns per particle-step on {} thread(s); "
+  log << fmt::format("dem: {} steps, {} particle-steps in {:.2f} s: {:.1f} ns per particle-step on {} thread(s){}; "
                      "{} list rebuilds; largest overlap {:.3g} d\n",
-                     eng.step(), eng.particle_steps(), sim_wall, ns_pps, prov.threads, eng.rebuilds(),
+                     eng.step(), eng.particle_steps(), sim_wall, ns_pps, eng.threads_for(eng.particles().size()),
+                     ctx.threads_forced ? "" : " (chosen by particle count, at the end)", eng.rebuilds(),
                      eng.largest_overlap_fraction());
   if (eng.warning_steps() > 0)
     log << fmt::format("dem: WARNING overlap above dem.safety.overlap_warn = {} d in {} steps (first at step {})\n",
