@@ -9,7 +9,7 @@
 namespace silo::dem {
 
 void NeighborList::build(const Particles& p, const std::vector<WallSegment>& walls, double skin,
-                         int threads) {
+                         int threads, bool track_roll) {
   const std::int32_t n = static_cast<std::int32_t>(p.size());
   // Keep the old lists to look up history.
   std::swap(old_start_, start);
@@ -63,9 +63,19 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
   }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   cell_items_.resize(n);
+  cell_x_.resize(n);
+  cell_y_.resize(n);
+  cell_r_.resize(n);
   {
     count_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::int32_t i = 0; i < n; ++i) cell_items_[count_[cell_of_[i]]++] = i;  // ascending i per cell
+    for (std::int32_t i = 0; i < n; ++i) {  // ascending i per cell
+      const std::int32_t s = count_[cell_of_[i]]++;
+      cell_items_[s] = i;
+      // A copy in cell order, so that the search streams through memory instead of gathering.
+      cell_x_[s] = p.x[i];
+      cell_y_[s] = p.y[i];
+      cell_r_[s] = p.r[i];
+    }
   }
 
   // Rows in parallel: each thread fills its own chunk for a contiguous range of i, then the
@@ -84,21 +94,26 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
     const std::int32_t lo = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * t / nt);
     const std::int32_t hi = static_cast<std::int32_t>(static_cast<std::int64_t>(n) * (t + 1) / nt);
     Chunk& ch = chunks_[t];
+    // Raw pointers: through the members the compiler reloads them after every push_back.
+    const double* sx = cell_x_.data();
+    const double* sy = cell_y_.data();
+    const double* sr = cell_r_.data();
+    const std::int32_t* items = cell_items_.data();
+    const std::int32_t* cstart = cell_start_.data();
+    const std::int32_t* cell_of = cell_of_.data();
     ch.j.clear(); ch.xi.clear(); ch.roll.clear(); ch.wseg.clear(); ch.wxi.clear(); ch.wroll.clear();
     for (std::int32_t i = lo; i < hi; ++i) {
       const double xi_ = p.x[i], yi_ = p.y[i], ri = p.r[i];
-      const std::int32_t c = cell_of_[i];
+      const std::int32_t c = cell_of[i];
       const std::int32_t cx = c % cx_n, cy = c / cx_n;
       const std::size_t row_begin = ch.j.size();
+      const std::int32_t x_lo = std::max(0, cx - 1), x_hi = std::min(cx_n - 1, cx + 1);
       for (std::int32_t yy = std::max(0, cy - 1); yy <= std::min(cy_n - 1, cy + 1); ++yy) {
-        for (std::int32_t xx = std::max(0, cx - 1); xx <= std::min(cx_n - 1, cx + 1); ++xx) {
-          const std::int32_t cc = yy * cx_n + xx;
-          for (std::int32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s) {
-            const std::int32_t k = cell_items_[s];
-            if (k <= i) continue;
-            const double dx = p.x[k] - xi_, dy = p.y[k] - yi_, cut = ri + p.r[k] + skin;
-            if (dx * dx + dy * dy < cut * cut) ch.j.push_back(k);
-          }
+        // The three cells of a grid row are contiguous in cell order: one range.
+        const std::int32_t s_end = cstart[yy * cx_n + x_hi + 1];
+        for (std::int32_t s = cstart[yy * cx_n + x_lo]; s < s_end; ++s) {
+          const double dx = sx[s] - xi_, dy = sy[s] - yi_, cut = ri + sr[s] + skin;
+          if (dx * dx + dy * dy < cut * cut && items[s] > i) ch.j.push_back(items[s]);
         }
       }
       // Row order: cells in a fixed order, ascending index within a cell. It depends only on
@@ -111,13 +126,13 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
           for (std::int32_t o = old_start_[i]; o < old_start_[i + 1]; ++o) {
             if (old_j_[o] == ch.j[q]) {
               h_xi = old_xi_[o];
-              h_roll = old_roll_.empty() ? 0.0 : old_roll_[o];
+              if (track_roll && !old_roll_.empty()) h_roll = old_roll_[o];
               break;
             }
           }
         }
         ch.xi.push_back(h_xi);
-        ch.roll.push_back(h_roll);
+        if (track_roll) ch.roll.push_back(h_roll);
       }
       for (std::int32_t s = 0; s < static_cast<std::int32_t>(walls.size()); ++s) {
         const WallSegment& w = walls[s];
@@ -129,14 +144,14 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
           for (std::int32_t o = old_wstart_[i]; o < old_wstart_[i + 1]; ++o) {
             if (old_wseg_[o] == s) {
               h_xi = old_wxi_[o];
-              h_roll = old_wroll_[o];
+              if (track_roll && !old_wroll_.empty()) h_roll = old_wroll_[o];
               break;
             }
           }
         }
         ch.wseg.push_back(s);
         ch.wxi.push_back(h_xi);
-        ch.wroll.push_back(h_roll);
+        if (track_roll) ch.wroll.push_back(h_roll);
         ++wcount_[i];
       }
     }
@@ -149,20 +164,22 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
   }
   const std::size_t np = static_cast<std::size_t>(start[n]);
   const std::size_t nw = static_cast<std::size_t>(wstart[n]);
-  j.resize(np); xi.resize(np); roll.resize(np);
-  react.assign(np, Reaction{});
-  wseg.resize(nw); wxi.resize(nw); wroll.resize(nw);
+  // Without rolling resistance the rolling history is not kept at all (empty arrays).
+  j.resize(np); xi.resize(np); roll.resize(track_roll ? np : 0);
+  // Not cleared: the step writes react[k] of every cross pair before (C) reads it.
+  react.resize(np);
+  wseg.resize(nw); wxi.resize(nw); wroll.resize(track_roll ? nw : 0);
   wfx.assign(nw, 0.0); wfy.assign(nw, 0.0); wcx.assign(nw, 0.0); wcy.assign(nw, 0.0);
   std::size_t off = 0, woff = 0;
   for (int t = 0; t < threads; ++t) {
     const Chunk& ch = chunks_[t];
     std::copy(ch.j.begin(), ch.j.end(), j.begin() + off);
     std::copy(ch.xi.begin(), ch.xi.end(), xi.begin() + off);
-    std::copy(ch.roll.begin(), ch.roll.end(), roll.begin() + off);
+    if (track_roll) std::copy(ch.roll.begin(), ch.roll.end(), roll.begin() + off);
     off += ch.j.size();
     std::copy(ch.wseg.begin(), ch.wseg.end(), wseg.begin() + woff);
     std::copy(ch.wxi.begin(), ch.wxi.end(), wxi.begin() + woff);
-    std::copy(ch.wroll.begin(), ch.wroll.end(), wroll.begin() + woff);
+    if (track_roll) std::copy(ch.wroll.begin(), ch.wroll.end(), wroll.begin() + woff);
     woff += ch.wseg.size();
   }
   // Chunks (one per thread) and the cross pairs of each, ordered by (j, k).

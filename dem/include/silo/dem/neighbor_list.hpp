@@ -16,8 +16,10 @@ namespace silo::dem {
 class NeighborList {
  public:
   /// Rebuilds the lists; `threads` OpenMP threads; vectors keep their capacity, so after the
-  /// first few builds no memory is allocated.
-  void build(const Particles& p, const std::vector<WallSegment>& walls, double skin, int threads);
+  /// first few builds no memory is allocated. track_roll false: roll and wroll stay empty (a
+  /// scene without rolling resistance keeps no rolling history).
+  void build(const Particles& p, const std::vector<WallSegment>& walls, double skin, int threads,
+             bool track_roll = true);
 
   // Particle pairs (i < j), row i in [start[i], start[i+1]).
   std::vector<std::int32_t> start, j;
@@ -48,6 +50,7 @@ class NeighborList {
  private:
   // Scratch reused between builds.
   std::vector<std::int32_t> cell_of_, cell_start_, cell_items_, count_, wcount_;
+  std::vector<double> cell_x_, cell_y_, cell_r_;  // positions and radii in cell order
   std::vector<std::int32_t> old_start_, old_j_, old_wstart_, old_wseg_;
   std::vector<double> old_xi_, old_roll_, old_wxi_, old_wroll_;
   struct Chunk {
