@@ -139,13 +139,8 @@ TEST(FeedHopper, DiscsThrownSidewaysLeaveThroughTheSlot) {
 // the most crowded stream): after every batch every disc in the hopper's height is inside it,
 // the stream just below the slot is within the slot's width, and the fill settles.
 TEST(FeedHopper, FillStreamLeavesThroughTheSlotAndSettles) {
-  EngineConfig c;
-  c.pp.kn = 1e6; c.pp.ks = 1e5; c.pp.mu = 0.43; c.pp.cn = 150.0;
-  c.pw.kn = 1.5e6; c.pw.ks = 1.5e5; c.pw.mu = 0.33; c.pw.cn = 380.0;
+  const EngineConfig c = testing::table2_rod_config();
   const SizeDistribution sd{0.01, 0.05, 2.0};
-  const double m_min = 1190.0 * std::numbers::pi * std::pow(sd.min_diameter(), 2) / 4.0;
-  c.dt = 0.15 * critical_time_step(c, m_min, 0.5 * sd.min_diameter());
-  c.skin = 0.3 * sd.mean_diameter;
   Engine eng(c, build_silo_walls(SiloGeometry{0.12, kSlotZ, 0.0, 0.0}));
   FillOptions f;
   f.slot_width = kSlot;
