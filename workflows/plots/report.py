@@ -29,6 +29,8 @@ class Result:
             if text(f.attrs.get("format", "")) != "silo-result":
                 raise SystemExit(f"{path}: not a silo result file")
             self.scene = {k: text(v) for k, v in f["scene"].attrs.items()} if "scene" in f else {}
+            if "kind" not in self.scene and "calibration" in f:
+                self.scene["kind"] = "calibration"  # a calibration result keeps its scene as one text
             self.prov = {k: (text(v) if isinstance(v, (bytes, str)) else float(v))
                          for k, v in f["provenance"].attrs.items()} if "provenance" in f else {}
             self.scalars, self.units = {}, {}
