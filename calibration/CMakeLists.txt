@@ -6,6 +6,7 @@ add_library(silo_calibration
   src/dilatancy_fit.cpp
   src/elastic_fit.cpp
   src/k0_fit.cpp
+  src/bulk_density_fit.cpp
   src/wall_friction_fit.cpp
   src/macro_fit.cpp
   src/material_io.cpp

@@ -26,6 +26,7 @@ MacroMaterial material_from_outputs(const std::vector<std::string>& names, const
     if (n == "phi_w") m.phi_wall_deg = y[i];
     if (n == "phi_r") m.phi_repose_deg = y[i];
     if (n == "k0") m.k0 = y[i];
+    if (n == "density" && y[i] > 0.0) m.density = y[i];  // 0: the lab's curve had no solid fraction
     if (n == "psi") m.psi_deg = std::max(0.0, y[i]);
     if (n == "poisson") m.poisson = y[i];
     if (n == "janbu_number") m.janbu_n_number = y[i];
@@ -38,6 +39,10 @@ VirtualLabPlan plan_from_scene(const Scene& sc, int parallel_tests) {
   VirtualLabPlan p;
   p.confining_stresses = sc.number_list("calibration.confining_stresses");
   p.oedometer_stress = sc.number("calibration.oedometer_stress");
+  p.density_stress = sc.number("calibration.density_stress");
+  if (p.oedometer_stress > 0.0 && p.density_stress > p.oedometer_stress)
+    throw sc.error("calibration.density_stress", fmt::format("at most calibration.oedometer_stress = {} Pa",
+                                                             p.oedometer_stress));
   p.wall_normal_stresses = sc.number_list("calibration.wall_normal_stresses");
   p.heap = sc.boolean("calibration.heap");
   p.biaxial.mohr_coulomb.fit_cohesion = sc.boolean("calibration.fit_cohesion");
@@ -160,6 +165,15 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
     sd[i] = k_seeds > 1 ? std::sqrt(ss / (k_seeds - 1)) : 0.0;
   }
   res.material = material_from_outputs(names, mean, base);
+  // The weight the FEM gets: a measured bulk density of the user's wins over the lab's.
+  if (sc.has("calibration.bulk_density")) {
+    res.material.density = sc.number("calibration.bulk_density");
+    if (st.log) *st.log << fmt::format("bulk density {} kg/m^3 from calibration.bulk_density\n", res.material.density);
+  } else if (std::find(names.begin(), names.end(), "density") == names.end()) {
+    if (st.log)
+      *st.log << fmt::format("warning: the bulk density is not measured (no oedometer) and calibration.bulk_density "
+                             "is not set: the material keeps density = {} kg/m^3\n", res.material.density);
+  }
   // Fits of the first seed when this process ran it (a cached point is not run again: a DEM lab
   // point costs minutes; the seed means above are the material either way).
   if (lab_model) {

@@ -39,6 +39,13 @@ void add_calibration_schema(Schema& s) {
           "biaxial confining stresses sigma_3 (at least 3 with fit_cohesion, else at least 1)");
   s.number("calibration.oedometer_stress", 200e3).unit(D::kPressure).non_negative().help(
       "oedometer: largest vertical stress (0: no oedometer)");
+  s.number("calibration.density_stress", 0.0).unit(D::kPressure).non_negative().help(
+      "oedometer stress at which the material's bulk density (particle density x solid fraction) is "
+      "measured, at most oedometer_stress (0: the first loading point, about 0.05 oedometer_stress: "
+      "a poured silo fill is loose, its low-stress state is the honest one)");
+  s.number("calibration.bulk_density", std::nullopt).unit(D::kDensity).positive().max(2.0e4).optional().help(
+      "a measured bulk density that replaces the virtual lab's in the material written (kg/m^3; "
+      "unset: the oedometer's value)");
   s.number_list("calibration.wall_normal_stresses", std::vector<double>{25e3, 50e3, 100e3})
       .unit(D::kPressure).positive().help("wall shear: normal stresses on the strip (at least 1)");
   s.boolean("calibration.heap", true).help("run the heap (angle of repose) test");

@@ -294,7 +294,7 @@ void DemVirtualLab::set_stats(const DemLabStats& s) {
 }
 
 std::string DemVirtualLab::identity() const {
-  return fmt::format("dem-lab/2 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
+  return fmt::format("dem-lab/3 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
                      "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={} comp={} tol={} unload={} "
                      "peak_stop={},{} roll={},{} heap_floor=mu",
                      o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
@@ -398,6 +398,11 @@ OedometerCurve DemVirtualLab::oedometer(const std::vector<double>& micro, double
   const double dy = 0.5 * rate * h0 * dtc;
   OedometerCurve out;
   out.inertial_number = inertial(rate, o_, seat);
+  // Solid fraction = sum of the disc areas / box area (the bulk density is rho_s times it; the
+  // overlaps, below 1e-3 d at the seating stress, are not subtracted).
+  out.particle_density = o_.density;
+  for (std::size_t i = 0; i < e.particles().size(); ++i)
+    out.solids_area += std::numbers::pi * e.particles().r[i] * e.particles().r[i];
   // Loading at constant rate to sigma_v_max, then unloading to unload_fraction of it; the
   // lateral walls stay fixed (rigid box).
   int dir = 1, count = 0;
@@ -413,6 +418,7 @@ OedometerCurve DemVirtualLab::oedometer(const std::vector<double>& micro, double
       out.sigma_v.push_back(L.syy());
       out.sigma_h.push_back(L.sxx());
       out.axial_strain.push_back(1.0 - sp.box.height() / h0);
+      out.solid_fraction.push_back(out.solids_area / (sp.box.width() * sp.box.height()));
     }
     if (dir > 0 && L.syy() >= sigma_v_max) dir = -1;
     if (dir < 0 && L.syy() <= o_.unload_fraction * sigma_v_max) break;

@@ -122,6 +122,7 @@ MacroMaterial build_macro_material(const MacroFitSummary& f, const MacroMaterial
   if (f.oedometer) m.k0 = f.oedometer->k0_loading.value;
   if (f.wall) m.phi_wall_deg = (f.use_peak_wall_friction ? f.wall->peak : f.wall->steady).phi_wall_deg.value;
   if (f.repose_deg) m.phi_repose_deg = f.repose_deg->value;
+  if (f.bulk_density) m.density = f.bulk_density->value;
   return m;
 }
 
@@ -155,6 +156,7 @@ std::string format_fit_report(const MacroFitSummary& f) {
     }
     if (f.oedometer->constrained_modulus.value != 0.0)
       line(os, "constrained modulus", f.oedometer->constrained_modulus, "Pa");
+    if (f.bulk_density) line(os, "bulk density", *f.bulk_density, "kg/m^3");
   }
   if (f.wall) {
     os << "wall shear (" << f.wall->normal_stress.size() << " normal stresses)\n";

@@ -95,7 +95,10 @@ OedometerCurve synthetic_oedometer(const SyntheticMaterial& m, double sv_max, do
     c.sigma_v.push_back(sv);
     c.sigma_h.push_back(sh);
     c.axial_strain.push_back(eps);
+    // Rigid box: the box area is A0 (1 - eps), the particle area is conserved.
+    c.solid_fraction.push_back(m.solid_fraction / (1.0 - eps));
   };
+  c.particle_density = m.particle_density;
   for (int i = 0; i <= 40; ++i) push(sv_max * i / 40.0, m.k0 * sv_max * i / 40.0, sv_max * i / 40.0 / mod);
   const double eps_max = sv_max / mod;
   for (int i = 1; i <= 20; ++i) {

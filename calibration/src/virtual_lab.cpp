@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "silo/calibration/bulk_density_fit.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
@@ -32,7 +33,8 @@ std::string VirtualLabPlan::description() const {
                    biaxial.stiffness.hyperbola_fraction_of_peak,
                    biaxial.stiffness.volumetric_fraction_of_peak, biaxial.p_atm,
                    biaxial.mohr_coulomb.fit_cohesion);
-  s += fmt::format(" oedometer={} seating={} wall[", oedometer_stress, k0.seating_fraction);
+  s += fmt::format(" oedometer={} seating={} density_at={} wall[", oedometer_stress, k0.seating_fraction,
+                   density_stress);
   for (double v : wall_normal_stresses) s += fmt::format("{},", v);
   s += fmt::format("] steady={} adhesion={} heap={}", wall.steady_fraction, wall.fit_adhesion, heap);
   return s;
@@ -52,6 +54,9 @@ void check_plan(const VirtualLabPlan& plan) {
     if (!(v > 0.0)) throw InputError(fmt::format("virtual lab: wall normal stress {} Pa (allowed: > 0)", v));
   if (!(plan.oedometer_stress >= 0.0))
     throw InputError(fmt::format("virtual lab: oedometer_stress {} Pa (allowed: >= 0)", plan.oedometer_stress));
+  if (!(plan.density_stress >= 0.0) || (plan.oedometer_stress > 0.0 && plan.density_stress > plan.oedometer_stress))
+    throw InputError(fmt::format("virtual lab: density_stress {} Pa (allowed: 0 to the oedometer_stress {} Pa)",
+                                 plan.density_stress, plan.oedometer_stress));
   if (plan.parallel_tests < 1)
     throw InputError(fmt::format("virtual lab: parallel_tests = {} (allowed: >= 1)", plan.parallel_tests));
 }
@@ -142,6 +147,7 @@ std::vector<MacroFitSummary> run_virtual_lab(VirtualLab& lab, const VirtualLabPl
     if (plan.oedometer_stress > 0.0) {
       note_inertia(s, plan, c.oedometer.inertial_number, "oedometer");
       s.oedometer = fit_k0(c.oedometer, plan.k0);
+      if (has_bulk_density(c.oedometer)) s.bulk_density = Estimate{bulk_density_at(c.oedometer, plan.density_stress), 0.0};
     }
     if (!ws.empty()) {
       for (std::size_t i = 0; i < ws.size(); ++i)
@@ -165,7 +171,7 @@ VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<st
     if (n == "phi_i" || n == "phi_cs" || n == "psi" || n == "poisson" || n == "janbu_number" ||
         n == "janbu_exponent")
       biaxial = true;
-    else if (n == "k0")
+    else if (n == "k0" || n == "density")
       oedometer = true;
     else if (n == "phi_w" || n == "phi_w_peak")
       wall = true;
@@ -173,7 +179,7 @@ VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<st
       heap = true;
     else if (n != "inertial_number")
       throw InputError(fmt::format("virtual lab: output '{}' (allowed: phi_i, phi_cs, psi, poisson, "
-                                   "janbu_number, janbu_exponent, k0, phi_w, phi_w_peak, phi_r)", n));
+                                   "janbu_number, janbu_exponent, k0, density, phi_w, phi_w_peak, phi_r)", n));
   }
   VirtualLabPlan p = full;
   if (!biaxial) p.confining_stresses.clear();
@@ -206,7 +212,7 @@ std::vector<std::string> VirtualLabModel::output_names() const {
     n.insert(n.end(), {"phi_i", "phi_cs", "psi", "poisson"});
     if (plan_.confining_stresses.size() >= 3) n.insert(n.end(), {"janbu_number", "janbu_exponent"});
   }
-  if (plan_.oedometer_stress > 0.0) n.push_back("k0");
+  if (plan_.oedometer_stress > 0.0) n.insert(n.end(), {"k0", "density"});
   if (!plan_.wall_normal_stresses.empty()) n.insert(n.end(), {"phi_w", "phi_w_peak"});
   if (plan_.heap) n.push_back("phi_r");
   n.push_back("inertial_number");
@@ -226,7 +232,10 @@ std::vector<double> VirtualLabModel::outputs_of(const MacroFitSummary& s) const 
       y.push_back(b.janbu.exponent.value);
     }
   }
-  if (s.oedometer) y.push_back(s.oedometer->k0_loading.value);
+  if (s.oedometer) {
+    y.push_back(s.oedometer->k0_loading.value);
+    y.push_back(s.bulk_density ? s.bulk_density->value : 0.0);
+  }
   if (s.wall) {
     y.push_back(s.wall->steady.phi_wall_deg.value);
     y.push_back(s.wall->peak.phi_wall_deg.value);

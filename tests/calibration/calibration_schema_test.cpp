@@ -174,6 +174,54 @@ TEST(CalibrationRun, ForwardSceneMeasuresTheMaterialOfTheLab) {
   EXPECT_EQ(again.material.phi_deg, r.material.phi_deg);
 }
 
+// The material written carries the bulk density the oedometer measured (particle density x
+// solid fraction at its first loading point), not the MacroMaterial default (1417, Table 1);
+// calibration.bulk_density, a user's measured value, replaces it; a density stress above the
+// oedometer's is refused.
+TEST(CalibrationRun, MaterialCarriesTheMeasuredBulkDensityOrTheScenes) {
+  const auto s = schema();
+  const auto data = std::filesystem::path(SILO_SOURCE_DIR) / "data" / "calibration";
+  const auto out = std::filesystem::path(SILO_BINARY_DIR) / "test_output" / "calibration" / "density";
+  std::filesystem::remove_all(out);
+  const std::vector<std::string> two = {"calibration.seeds_per_point=2", "calibration.max_forward_runs=2"};
+  CalibrationRunSettings st;
+  st.output = out / "cobbles.h5";
+  st.dem_lab = [](const Scene&) { return std::make_unique<SyntheticVirtualLab>(0.0); };
+  const auto r = run_calibration(Scene::from_file(data / "table3_cobbles_forward.toml", s, two), st);
+  const auto m = SyntheticVirtualLab::material({1.0, 0.5, 0.0, 1e7});
+  // The synthetic oedometer's first point is at zero strain: nu = nu0 exactly.
+  const double expected = m.particle_density * m.solid_fraction;
+  EXPECT_NE(expected, MacroMaterial{}.density);
+  EXPECT_NEAR(r.material.density, expected, 1e-9 * expected);
+  EXPECT_NEAR(read_macro_material_toml(r.material_file).density, expected, 1e-9 * expected);
+  ResultReader rd(st.output);
+  EXPECT_NEAR(read_macro_material(rd).density, expected, 1e-9 * expected);
+  const auto sc = rd.scalars();
+  ASSERT_TRUE(sc.count("point_density"));
+  EXPECT_NEAR(sc.at("point_density").value, expected, 1e-9 * expected);
+  EXPECT_EQ(sc.at("point_density_sd").value, 0.0);  // noise-free lab: no scatter over seeds
+
+  // Read at 100 kPa on the loading branch: denser by 1 / (1 - eps(100 kPa)) (rigid box).
+  auto at = two;
+  at.push_back("calibration.density_stress=100e3");
+  st.output = out / "at100.h5";
+  const auto r100 = run_calibration(Scene::from_file(data / "table3_cobbles_forward.toml", s, at), st);
+  EXPECT_GT(r100.material.density, expected);
+  EXPECT_LT(r100.material.density, expected / (1.0 - 0.05));  // strain at 100 kPa well below 5 %
+
+  auto user = two;
+  user.push_back("calibration.bulk_density=1335");
+  st.output = out / "user.h5";
+  const auto ru = run_calibration(Scene::from_file(data / "table3_cobbles_forward.toml", s, user), st);
+  EXPECT_EQ(ru.material.density, 1335.0);
+  EXPECT_EQ(read_macro_material_toml(ru.material_file).density, 1335.0);
+
+  auto high = two;
+  high.push_back("calibration.density_stress=300e3");  // above oedometer_stress = 200 kPa
+  st.output = out / "high.h5";
+  EXPECT_THROW(run_calibration(Scene::from_file(data / "table3_cobbles_forward.toml", s, high), st), InputError);
+}
+
 // `calibration.search = "decoupled"` through run_calibration, the synthetic lab standing in for
 // the DEM one: block 0 (friction) reaches phi_i with the biaxial alone, block 1 (wall
 // friction) phi_w with the wall shear alone; the material is then measured with the full plan.

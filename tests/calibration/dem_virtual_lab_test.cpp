@@ -12,6 +12,7 @@
 #include <numbers>
 #include <string>
 
+#include "silo/calibration/bulk_density_fit.hpp"
 #include "silo/calibration/k0_fit.hpp"
 #include "silo/calibration/macro_fit.hpp"
 #include "silo/calibration/mohr_coulomb_fit.hpp"
@@ -92,6 +93,35 @@ TEST(DemVirtualLab, K0OfAFrictionlessDiscPackingIsNearJakyOfItsResidualFriction)
   const auto k0_f = fit_k0(small.oedometer(micro(0.5), 200e3, 5));
   EXPECT_LT(k0_f.k0_loading.value, k0.k0_loading.value - 0.1);
   EXPECT_GT(k0_f.k0_loading.value, 0.3);
+}
+
+// The solid fraction of the oedometer specimen is the sum of its disc areas over the box area:
+// the disc areas are those of the sampled diameters (same seed), the box keeps its width (rigid
+// lateral walls), so nu (1 - eps) is the same at every point; the bulk density is rho_s nu.
+TEST(DemVirtualLab, OedometerSolidFractionIsTheDiscAreaOverTheBoxArea) {
+  auto o = small_lab();
+  o.specimen_particles = 100;
+  DemVirtualLab lab(o);
+  const std::uint64_t seed = 3;
+  const auto c = lab.oedometer(micro(0.5), 100e3, seed);
+  double area = 0.0;
+  for (double d : dem::sample_diameters(o.sizes, 100, seed)) area += std::numbers::pi * d * d / 4.0;
+  EXPECT_NEAR(c.solids_area, area, 1e-12 * area);
+  ASSERT_EQ(c.solid_fraction.size(), c.sigma_v.size());
+  ASSERT_GT(c.solid_fraction.size(), 3u);
+  // The box area is solids / nu, and A0 (1 - eps) with A0 after the consolidation.
+  const double a0 = c.solids_area / c.solid_fraction[0] / (1.0 - c.axial_strain[0]);
+  for (std::size_t i = 0; i < c.solid_fraction.size(); ++i)
+    EXPECT_NEAR(c.solids_area / c.solid_fraction[i], a0 * (1.0 - c.axial_strain[i]), 1e-12 * a0) << i;
+  // A consolidated polydisperse disc packing lies between random loose (about 0.77) and the
+  // hexagonal crystal pi / (2 sqrt 3) = 0.907 (e.g. Andreotti, Forterre & Pouliquen 2013, ch. 2).
+  EXPECT_GT(c.solid_fraction[0], 0.75);
+  EXPECT_LT(c.solid_fraction[0], 0.907);
+  EXPECT_EQ(c.particle_density, o.density);
+  EXPECT_DOUBLE_EQ(bulk_density_at(c, 0.0), o.density * c.solid_fraction[0]);
+  // Loading compacts: the density read higher on the branch is not lower.
+  EXPECT_GE(bulk_density_at(c, 90e3), bulk_density_at(c, 0.0));
+  EXPECT_THROW(bulk_density_at(c, 1e9), InputError);
 }
 
 TEST(DemVirtualLab, WallShearNeverExceedsTheContactFrictionOfTheStrip) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "silo/calibration/bulk_density_fit.hpp"
 #include "silo/core/error.hpp"
 #include "synthetic_curves.hpp"
 
@@ -82,6 +83,32 @@ TEST(MacroFit, NeedsThreeConfiningStresses) {
   testing::SyntheticMaterial m;
   EXPECT_THROW(fit_biaxial_series({testing::biaxial_curve(m, 1e5), testing::biaxial_curve(m, 2e5)}),
                InputError);
+}
+
+// Bulk density = particle density x solid fraction: the first loading point at and below its
+// stress, linear between the points around a stress of the loading branch, the unloading branch
+// ignored; the material gets it in place of the default.
+TEST(MacroFit, BulkDensityIsParticleDensityTimesTheSolidFractionAtTheStress) {
+  OedometerCurve c;
+  c.particle_density = 1607.0;
+  c.sigma_v = {10e3, 50e3, 100e3, 200e3, 100e3, 50e3};
+  c.sigma_h = {5e3, 25e3, 50e3, 100e3, 60e3, 40e3};
+  c.solid_fraction = {0.80, 0.82, 0.83, 0.84, 0.90, 0.95};  // unloading values: never read
+  EXPECT_DOUBLE_EQ(bulk_density_at(c, 0.0), 1607.0 * 0.80);
+  EXPECT_DOUBLE_EQ(bulk_density_at(c, 10e3), 1607.0 * 0.80);
+  EXPECT_NEAR(bulk_density_at(c, 75e3), 1607.0 * 0.825, 1e-9);
+  EXPECT_NEAR(bulk_density_at(c, 150e3), 1607.0 * 0.835, 1e-9);
+  EXPECT_DOUBLE_EQ(bulk_density_at(c, 200e3), 1607.0 * 0.84);
+  EXPECT_THROW(bulk_density_at(c, 201e3), InputError);
+  OedometerCurve none = c;
+  none.solid_fraction.clear();
+  EXPECT_FALSE(has_bulk_density(none));
+  EXPECT_THROW(bulk_density_at(none, 0.0), InputError);
+
+  MacroFitSummary f;
+  f.bulk_density = Estimate{bulk_density_at(c, 0.0), 0.0};
+  EXPECT_DOUBLE_EQ(build_macro_material(f, MacroMaterial{}).density, 1607.0 * 0.80);
+  EXPECT_EQ(build_macro_material(MacroFitSummary{}, MacroMaterial{}).density, MacroMaterial{}.density);
 }
 
 }  // namespace

@@ -30,6 +30,11 @@ struct OedometerCurve {
   std::vector<double> sigma_h;        ///< horizontal stress, Pa
   std::vector<double> axial_strain;   ///< vertical strain (= volumetric strain), optional
   double inertial_number = 0.0;       ///< as BiaxialCurve::inertial_number
+  /// Solid fraction (sum of the particle areas / box area; 2D, typical 0.83 for discs) at each
+  /// point, for the bulk density; empty when not measured.
+  std::vector<double> solid_fraction;
+  double solids_area = 0.0;           ///< sum of the particle areas, m^2 per m (0: not measured)
+  double particle_density = 0.0;      ///< kg/m^3 of the particles (typical 1607; 0: not measured)
 };
 
 /// One wall-shear test: the specimen sheared over a wall strip at constant normal stress.

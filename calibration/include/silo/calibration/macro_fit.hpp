@@ -56,6 +56,10 @@ struct MacroFitSummary {
   std::optional<K0Fit> oedometer;
   std::optional<WallFrictionFit> wall;
   std::optional<Estimate> repose_deg;  ///< angle of repose from a heap test, degrees
+  /// Bulk density of the oedometer specimen at VirtualLabPlan::density_stress, kg/m^3 (typical
+  /// 1335 for the Table 3 cobbles; bulk_density_fit.hpp); se 0 for one specimen (the scatter
+  /// is over seeds).
+  std::optional<Estimate> bulk_density;
   bool use_peak_friction = true;       ///< phi of the material: peak (true) or critical state
   bool use_peak_wall_friction = false; ///< phi_w of the material: peak or steady (default)
   double max_inertial_number = 0.0;    ///< largest inertial number of the curves (0: unknown)

@@ -25,6 +25,8 @@ struct SyntheticMaterial {
   double k0_alpha = 0.5;       ///< Mayne-Kulhawy unloading exponent
   double phi_wall_peak_deg = 21.0, phi_wall_deg = 18.0;
   double repose_deg = 33.0;
+  double particle_density = 2650.0;  ///< kg/m^3 (quartz)
+  double solid_fraction = 0.55;      ///< oedometer at zero strain; nu0 / (1 - eps) after
 };
 
 /// Mohr-Coulomb failure deviator at sigma3: q = 2 (s3 sin phi + c cos phi)/(1 - sin phi).

@@ -57,6 +57,11 @@ struct VirtualLabPlan {
   /// (biaxial.mohr_coulomb.fit_cohesion), else at least 1; Janbu N, n need 3.
   std::vector<double> confining_stresses = {50e3, 100e3, 200e3};
   double oedometer_stress = 200e3;          ///< Pa; 0: no oedometer
+  /// Vertical stress of the oedometer's loading branch at which the bulk density (output
+  /// `density`) is read, Pa; 0 (default): its first loading point, at about the seating stress
+  /// 0.05 oedometer_stress (a poured silo fill is loose: the low-stress state is its own).
+  /// At most oedometer_stress.
+  double density_stress = 0.0;
   std::vector<double> wall_normal_stresses = {25e3, 50e3, 100e3};  ///< Pa; empty: no wall test
   bool heap = true;                         ///< run the heap test
   /// Quasi-static check: a curve whose inertial number exceeds this adds a warning.
@@ -84,13 +89,14 @@ std::vector<MacroFitSummary> run_virtual_lab(VirtualLab& lab, const VirtualLabPl
                                              const std::vector<std::uint64_t>& seeds);
 
 /// The plan reduced to the tests that measure `outputs` (names as VirtualLabModel::output_names:
-/// phi_i, phi_cs, psi, poisson, janbu_* need the biaxial; k0 the oedometer; phi_w, phi_w_peak
+/// phi_i, phi_cs, psi, poisson, janbu_* need the biaxial; k0, density the oedometer; phi_w, phi_w_peak
 /// the wall shear; phi_r the heap). Throws InputError for an unknown name.
 VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<std::string>& outputs);
 
 /// The virtual lab as a forward model. Outputs, as the plan measures them: phi_i (peak friction,
 /// deg), phi_cs, psi, poisson, janbu_number, janbu_exponent (biaxial; Janbu with 3 or more
-/// confining stresses); k0 (oedometer); phi_w
+/// confining stresses); k0, density (oedometer; bulk density in kg/m^3, 0 if the lab's curve
+/// has no solid fraction); phi_w
 /// (steady), phi_w_peak (wall shear); phi_r (heap); inertial_number (largest of all curves).
 class VirtualLabModel : public ForwardModel {
  public:
