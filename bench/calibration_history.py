@@ -22,6 +22,8 @@ def outputs_of(identity):
             names += ["janbu_number", "janbu_exponent"]
     if " oedometer=0 " not in plan:
         names.append("k0")
+        if " density_at=" in plan:  # the bulk density output (plans since dem-lab/3)
+            names.append("density")
     if "wall[]" not in plan:
         names += ["phi_w", "phi_w_peak"]
     if "heap=true" in plan:
