@@ -193,7 +193,10 @@ TEST(K0Fit, ElasticUnloadingSlopeIsNuOverOneMinusNu) {
   EXPECT_NEAR(fit.k0_loading.value, k, 1e-12);
   EXPECT_NEAR(fit.unloading_slope.value, k, 1e-9);
   EXPECT_NEAR(fit.mayne_kulhawy_alpha.value, 0.0, 1e-9);
-  EXPECT_THROW(fit_k0(OedometerCurve{{1.0, 2.0}, {0.5, 1.0}, {}}), InputError);
+  OedometerCurve too_short;
+  too_short.sigma_v = {1.0, 2.0};
+  too_short.sigma_h = {0.5, 1.0};
+  EXPECT_THROW(fit_k0(too_short), InputError);
 }
 
 WallShearCurve wall_curve(double sn, double mu_peak, double mu_steady) {
