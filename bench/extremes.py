@@ -534,8 +534,12 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
         # The case already follows the message's advice (more, smaller gate increments than the
         # base scene's 10).
         return "failed", "still no convergence with more gate steps, as the message advises: " + msg, dt
+    # A stop that names one of the case's own keys (a case changes one or two) and its limit is
+    # a refusal too: e.g. the FEM discharge's held gate pulling beyond the tensile strength of a
+    # phi = 60 deg solid names solid.phi_i, whatever the case's headline key.
+    own = any(o.split("=", 1)[0] in msg for o in overrides)
     if p.returncode == 1 and ("dem.safety" in msg or "dem.settle" in msg or "fem.discharge.steps" in msg
-                              or key in msg) and names_limit(msg):
+                              or key in msg or own) and names_limit(msg):
         # A run-time limit (overlap, blow-up) that names its parameter and limit is a refusal.
         return "refused", "at run time: " + msg, dt
     if p.returncode != 0:

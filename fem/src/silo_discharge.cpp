@@ -65,6 +65,39 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
     if (std::abs(mesh.nodes[nd].x()) < half_b * (1.0 - 1e-9)) res.outlet_nodes.push_back(nd);
   if (res.outlet_nodes.empty())
     throw InputError("fem.mesh.nx = " + std::to_string(fill.mesh.nx) + ": no mesh node inside the outlet; refine the mesh");
+  // The element row over the gate must be resolved: the gate sheds its load onto an arch over
+  // the outlet, which spans B between the shear bands rising from the outlet edges and rises
+  // about B/2 (the arch of an active trapdoor, Terzaghi 1943, Theoretical Soil Mechanics,
+  // sec. 67). A B-bar Q4 row interpolates u linearly in height, so a row taller than B holds the
+  // whole arch in one element: the solid over the gate can only move as a strip stuck to it,
+  // and the load shed is hung from the held gate in tension. Measured (bench/extremes_report.md):
+  // with rows of 1.39 B (6 x 18) the gate pulled 1.03e4 N/m on the solid, 14 times what the
+  // solid can carry (c cot phi B/2), and every hopper read as funnel flow; with rows of 0.42 B
+  // (6 x 60) the gate never pulls and the 5 deg hopper is in mass flow.
+  {
+    const int rows = mesh.node_rows;
+    double h_gate = 0.0;
+    for (int nd : res.outlet_nodes)
+      if (rows > 1 && nd % rows + 1 < rows) h_gate = std::max(h_gate, mesh.nodes[nd + 1].y() - mesh.nodes[nd].y());
+    if (h_gate > fill.mesh.outlet_width * (1.0 + 1e-9)) {
+      const int ny_min = static_cast<int>(std::ceil(fill.mesh.ny * h_gate / fill.mesh.outlet_width));
+      throw InputError("fem.mesh.ny = " + std::to_string(fill.mesh.ny) + ": the element row over the outlet gate is " +
+                       std::to_string(h_gate) + " m high, more than the outlet width B = " +
+                       std::to_string(fill.mesh.outlet_width) +
+                       " m, too coarse to resolve the arch over the outlet (the gate would hang the solid in "
+                       "tension); allowed: a row height <= B, i.e. fem.mesh.ny >= " + std::to_string(ny_min));
+    }
+  }
+  // What the held gate may pull on the solid: the tensile strength of the Mohr-Coulomb solid,
+  // the apex of its yield surface c cot(phi) (Chen & Han 1988, Plasticity for Structural
+  // Engineers, sec. 5.3), over the gate (B/2 on the half model). A larger pull is a solid held
+  // up by a tension it cannot carry: it would tear off the gate, which a held gate cannot
+  // represent (and the released gate has no static solution, see the header), so the discharge
+  // stops there and says so.
+  const double c_dis = std::isnan(o.cohesion) ? fill.cohesion : o.cohesion;
+  res.gate_pull_limit = fill.model == MaterialModel::kElastic || fill.phi <= 0.0
+                            ? std::numeric_limits<double>::infinity()
+                            : c_dis / std::tan(fill.phi) * (fill.mesh.half ? half_b : 2.0 * half_b);
   if ((!std::isnan(o.psi) || !std::isnan(o.cohesion)) && fill.model != MaterialModel::kElastic) {
     const double psi = std::isnan(o.psi) ? fill.psi : std::min(o.psi, fill.phi);
     const double c = std::isnan(o.cohesion) ? fill.cohesion : o.cohesion;
@@ -129,6 +162,7 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
     const double goal = o.outlet_displacement * (static_cast<double>(k) * k) / (static_cast<double>(o.steps) * o.steps);
     double step = goal - done;
     DischargeStep st;
+    bool backtrack_only = false;
     while (done < goal - 1e-12 * goal) {
       const double target = std::min(goal, done + step);
       u = model.displacement();
@@ -140,8 +174,21 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
         model.set_wall_offset(c, gate_offset[c - first_gate] + target);
       if (!o.unilateral_gate)
         for (int nd : res.outlet_nodes) u(2 * nd + 1) = u_fill(2 * nd + 1) - target;
-      const SolveSummary s = solve_step(model, lin, u, fill.solver);
+      // An increment the watchdog Newton does not converge is retried with backtracking at every
+      // iteration before it is cut back. Measured (bench/extremes_report.md): with the watchdog
+      // alone, the points yielding and unloading over the outlet edge make the full steps
+      // wander, and the base scene with a gate of 0.01 m, nu = 0.499 or a 10 m gate in 40
+      // steps stopped after 6 cut-backs; backtracking converges them, while the watchdog is
+      // what carries the 16 x 48 hopper (tests/fem/silo_discharge_test.cpp).
+      NonlinearOptions solver = fill.solver;
+      if (backtrack_only) solver.watchdog = 0;
+      const SolveSummary s = solve_step(model, lin, u, solver);
       st.iterations += s.iterations;
+      if (!s.converged && !backtrack_only && fill.solver.watchdog > 0) {
+        backtrack_only = true;
+        continue;
+      }
+      backtrack_only = false;
       if (s.converged) {
         previous = u - model.displacement();
         prev_step = target - done;
@@ -173,6 +220,14 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
       *log << "  gate lowered " << done << " m: reaction " << st.reaction << " N/m, " << st.iterations
            << " iterations" << (st.cutbacks ? " (" + std::to_string(st.cutbacks) + " cut-backs)" : std::string())
            << ", equilibrium error " << st.equilibrium_error << "\n";
+    if (-st.reaction > res.gate_pull_limit) {
+      ok = false;
+      res.gate_tension_exceeded = true;
+      res.message = "gate displacement " + std::to_string(done) + " m: the held gate pulls the solid down by " +
+                    std::to_string(-st.reaction) + " N/m, more than its tensile strength c cot(phi) can carry over the gate (" +
+                    std::to_string(res.gate_pull_limit) + " N/m): the solid would tear off the gate";
+      break;
+    }
   }
   res.converged = ok;
   collect_state(model, res.discharged);

@@ -321,6 +321,13 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
     log << "fem: the run did not converge: " << r.message << " (result written with converged = 0)\n";
     return 1;
   }
+  if (discharge && dr.gate_tension_exceeded) {
+    log << "fem: the discharge stopped: " << dr.message << " (result written with discharge_converged = 0); limit: "
+        << "the gate may pull at most c cot(solid.phi_i) over the gate = " << dr.gate_pull_limit
+        << " N/m (solid.phi_i = " << scene.number("solid.phi_i") << " deg, fem.material.cohesion); the held gate "
+        << "of fem/silo_discharge.hpp is not valid for this solid\n";
+    return 1;
+  }
   if (discharge && !dr.converged) {
     // The gate increments grow as k^2 (fem/silo_discharge.hpp): the last ones, and the first of
     // a run with few steps, are the largest; smaller ones are the usual cure.

@@ -87,6 +87,13 @@ struct DischargeResult {
   FillResult discharged;  ///< the last converged discharge step (flow initiation when reached)
   bool converged = false;       ///< every increment converged
   bool flow_initiated = false;  ///< the gate reaction reached its residual (see options)
+  /// The held gate pulled on the solid by more than gate_pull_limit: the discharge stopped
+  /// there (not converged), the solid would tear off the gate.
+  bool gate_tension_exceeded = false;
+  /// Largest pull of the gate on the solid, c cot(phi) times the modelled gate width (B/2 on
+  /// the half model), N/m (typical 714 for c = 1 kPa, phi = 35 deg, B = 1 m); infinite for an
+  /// elastic solid.
+  double gate_pull_limit = std::numeric_limits<double>::infinity();
   std::string message;
   std::vector<int> outlet_nodes;      ///< gate nodes, |x| < B/2
   std::vector<DischargeStep> steps;   ///< steps[0]: the filled state (displacement 0)
@@ -124,7 +131,9 @@ struct DischargePressures {
 DischargePressures discharge_pressures(const DischargeResult& r, const SiloMeshOptions& mesh);
 
 /// Runs the filling of `fill` and then the discharge. Throws InputError for bad options (a
-/// frictional base, no outlet); a filling or step that does not converge is reported.
+/// frictional base, no outlet, an element row over the gate taller than the outlet width B,
+/// see fem.mesh.ny); a filling or step that does not converge is reported, and so is a gate
+/// that pulls on the solid beyond its tensile strength (gate_tension_exceeded).
 DischargeResult run_discharge(const FillOptions& fill, const DischargeOptions& o, std::ostream* log = nullptr);
 
 /// Jenike's mass-flow limit of the hopper half-angle, rad, for a conical hopper,
