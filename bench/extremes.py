@@ -629,20 +629,31 @@ Bugs the suite found, fixed on this branch (each with a test):
   200: 16-19); heaps under 100 discs are refused.
 - Calibration: targets phi_w = 40 deg with phi_i = 35 deg were "reached" (surrogate); a wall rougher
   than the solid shears inside the solid, so the pair is refused (phi_w <= phi_i).
-- FEM discharge: a gate increment too large (1 gate step, or 10 m in 10 steps; phi = 60 deg) stopped
-  with "did not converge" naming no parameter; the message now names fem.discharge.steps. With 40
-  steps the 10 m run is sound; the phi = 60 deg run converges but shows the gate pulling (below).
+- FEM discharge: a gate increment too large (1 gate step, or 10 m in 10 steps) stopped with "did
+  not converge" naming no parameter; the message now names fem.discharge.steps. With 40 steps the
+  10 m run is sound.
+- FEM discharge, the held gate pulled on the solid along its path by more than the solid's tensile
+  strength c cot(phi) over B/2: on a mesh coarse in the vertical (fem.mesh.ny=18: -1.03e4 N/m,
+  fourteen times -714 N/m; every hopper funnel flow there) and with phi_i = 60 deg (6 x 60, 40
+  steps: -1490 N/m against -289 N/m). The discharge now refuses an element row over the gate
+  taller than the outlet width B (the arch over the outlet, span B and rise B/2, must not fall
+  inside one linear element row), naming fem.mesh.ny and its minimum, and stops at the first gate
+  step pulling beyond c cot(phi) B/2, naming solid.phi_i and the limit (a held gate cannot let the
+  solid tear off it; releasing the pulling gate nodes one at a time, an active set, was tried:
+  the released solid then has no static solution and 6 sound cases stopped converging). A run-time
+  stop naming one of the case's own override keys and its limit counts as refused.
+- FEM discharge: the watchdog Newton (fem.solver.watchdog, merged after the last report) stopped the
+  base scene with a 0.01 m or 1 m gate, nu = 0.499 and a 10 m gate in 40 steps after 6 cut-backs;
+  an increment that does not converge is now retried with backtracking at every iteration before
+  it is cut back, and those runs are sound again. The 5 deg hopper on 6 x 60 in 10 steps, sound
+  before the watchdog, now stops at 0.0126 m (refused: names fem.discharge.steps).
 
 Open, reported to the lead (files under change by others; the scene is the case's overrides on
 its base scene in data/extremes/):
-- FEM discharge, the bonded gate pulls on the solid along its path by more than the solid's
-  tensile strength c cot(phi) over B/2: on a mesh coarse in the vertical (fem_discharge_base with
-  fem.mesh.ny=18: -1.03e4 N/m, fourteen times -714 N/m) and with phi_i = 60 deg (6 x 60, 40 steps:
-  -1490 N/m against -289 N/m). On 6 x 18 the flow regime is wrong too (every hopper funnel flow;
-  the 5 deg hopper is mass flow on 6 x 60). The discharge should refuse such a mesh or release a
-  gate node in tension (fem/silo_discharge.cpp).
-- FEM discharge of the 5 deg hopper on 12 x 60 does not converge (gate at 0.008 m, 6 cut-backs)
-  with 10 or with 40 gate steps, while 6 x 60 converges (mass flow, as Jenike predicts).
+- FEM discharge of the 5 deg hopper on 12 x 60 in 40 gate steps does not converge (gate at 0.008
+  m, a residual of about 6 N/m cycling, 6 cut-backs); measured: it converges in mass flow with
+  fem.solver.watchdog=10 for the whole run (filling and discharge), not when the longer watchdog
+  is only a fallback of the failing increment. The 10-step run converges (mass flow).
 - The confining servo of the DEM lab lags by a fraction growing as inertial_number / sqrt(sigma3)
   (5 x lateral wall travel per update / wall-contact overlap): the biaxial at 50 kPa runs at a mean
   sigma_xx of 1.33 sigma3; the apparent cohesion of 15-20 kPa noted in

@@ -90,6 +90,9 @@ void add_fem_schema(Schema& s) {
   s.number("fem.discharge.cohesion", std::nullopt).unit(D::kPressure).optional().non_negative().help(
       "cohesion during the discharge; absent: fem.material.cohesion (changing it at the switch can make the "
       "first increment diverge)");
+  s.boolean("fem.discharge.stop_on_gate_tension", false).help(
+      "stop the discharge (reported, not converged) when the held gate pulls on the solid by more than "
+      "its tensile strength c cot(phi_i) over the gate; false: warn and flag it (gate_tension_exceeded)");
   s.number("fem.discharge.residual_tolerance", 0.02).positive().max(1).help(
       "flow initiated: the gate reaction changed by less than this fraction of the filled gate load "
       "over the last quarter of the steps");

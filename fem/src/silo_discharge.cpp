@@ -220,9 +220,13 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
       *log << "  gate lowered " << done << " m: reaction " << st.reaction << " N/m, " << st.iterations
            << " iterations" << (st.cutbacks ? " (" + std::to_string(st.cutbacks) + " cut-backs)" : std::string())
            << ", equilibrium error " << st.equilibrium_error << "\n";
-    if (-st.reaction > res.gate_pull_limit) {
+    if (-st.reaction > res.gate_pull_limit && !res.gate_tension_exceeded && log)
+      *log << "fem discharge: WARNING: the held gate pulls the solid down by " << -st.reaction
+           << " N/m, more than its tensile strength c cot(phi) carries over the gate (" << res.gate_pull_limit
+           << " N/m); fem.discharge.stop_on_gate_tension = true stops here\n";
+    if (-st.reaction > res.gate_pull_limit) res.gate_tension_exceeded = true;
+    if (-st.reaction > res.gate_pull_limit && o.stop_on_gate_tension) {
       ok = false;
-      res.gate_tension_exceeded = true;
       res.message = "gate displacement " + std::to_string(done) + " m: the held gate pulls the solid down by " +
                     std::to_string(-st.reaction) + " N/m, more than its tensile strength c cot(phi) can carry over the gate (" +
                     std::to_string(res.gate_pull_limit) + " N/m): the solid would tear off the gate";

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include <gtest/gtest.h>
 
+#include "silo/core/error.hpp"
 #include "silo/fem/silo_discharge.hpp"
 
 namespace silo::fem {
@@ -154,6 +156,72 @@ TEST(SiloDischarge, RefinedHopperConvergesInMassFlow) {
   expect_equilibrium_at_every_step(r);
   EXPECT_TRUE(r.mass_flow);
   EXPECT_TRUE(r.flow_initiated);
+}
+
+// The extremes suite's FEM discharge base (data/extremes/fem_discharge_base.toml): the sand of
+// sand(false) on the coarse 6 x 60 half mesh with the schema's column grading of 3.
+FillOptions extremes_base() {
+  FillOptions o = sand(false);
+  o.mesh.nx = 6;
+  o.mesh.ny = 60;
+  o.mesh.grading = 3.0;
+  return o;
+}
+
+TEST(SiloDischarge, RefusesAnElementRowOverTheGateTallerThanTheOutlet) {
+  // 12 rows over a fill of about 19.5 m: rows of 1.6 m over a 1 m outlet (the suite's 6 x 18
+  // case, rows of 1.08 m, pulled 1.03e4 N/m on the solid).
+  FillOptions o = sand(false);
+  o.mesh.ny = 12;
+  try {
+    (void)run_discharge(o, DischargeOptions{}, nullptr);
+    FAIL() << "a 12-row mesh over a 1 m outlet ran";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("fem.mesh.ny = 12"), std::string::npos) << m;
+    EXPECT_NE(m.find("fem.mesh.ny >= "), std::string::npos) << m;
+  }
+}
+
+TEST(SiloDischarge, HeldGateNeverPullsBeyondTheTensileStrength) {
+  // phi = 60 deg, c = 1 kPa: the solid carries at most c cot(phi) = 577.4 Pa in tension, over
+  // the half gate B/2 = 0.5 m: 288.7 N/m (closed form). On the base mesh in 40 gate steps the
+  // held gate used to pull 1490 N/m along its path (bench/extremes_report.md); the discharge
+  // now stops at the first step beyond the limit and says so, and no step it reports pulls more.
+  FillOptions o = extremes_base();
+  o.phi = o.psi = 60.0 * kDeg;
+  DischargeOptions d;
+  d.steps = 40;
+  d.stop_on_gate_tension = true;
+  const DischargeResult r = run_discharge(o, d, nullptr);
+  ASSERT_TRUE(r.filled.converged) << r.message;
+  EXPECT_NEAR(r.gate_pull_limit, 1000.0 / std::tan(60.0 * kDeg) * 0.5, 1e-9);
+  EXPECT_TRUE(r.gate_tension_exceeded) << r.message;
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("tensile strength"), std::string::npos) << r.message;
+  ASSERT_GE(r.steps.size(), 2u);
+  for (std::size_t k = 0; k + 1 < r.steps.size(); ++k)
+    EXPECT_GE(r.steps[k].reaction, -r.gate_pull_limit) << "step " << k;
+  EXPECT_LT(r.steps.back().reaction, -r.gate_pull_limit);  // the step it stopped at
+  // Without the stop the same run goes on and flags the pull.
+  d.stop_on_gate_tension = false;
+  const DischargeResult warned = run_discharge(o, d, nullptr);
+  EXPECT_TRUE(warned.gate_tension_exceeded);
+  EXPECT_GT(warned.steps.size(), r.steps.size());
+}
+
+TEST(SiloDischarge, SandOnTheBaseMeshConvergesWithinItsTensileStrength) {
+  // The same mesh with phi = 35 deg and a gate lowered 0.01 m in 10 steps: with the watchdog
+  // Newton alone it stopped after 6 cut-backs at 6 mm; retried with backtracking, every
+  // increment converges, in equilibrium, and the gate stays within c cot(phi) B/2 = 714 N/m.
+  DischargeOptions d;
+  d.steps = 10;
+  d.outlet_displacement = 0.01;
+  const DischargeResult r = run_discharge(extremes_base(), d, nullptr);
+  expect_equilibrium_at_every_step(r);
+  EXPECT_NEAR(r.gate_pull_limit, 1000.0 / std::tan(35.0 * kDeg) * 0.5, 1e-9);
+  for (const auto& st : r.steps) EXPECT_GE(st.reaction, -r.gate_pull_limit) << "gate at " << st.displacement << " m";
+  EXPECT_FALSE(r.gate_tension_exceeded);
 }
 
 }  // namespace

@@ -69,6 +69,8 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
   const fem::FillResult& f = dr.filled;
   const fem::FillResult& d = dr.discharged;
   out.write_scalar("discharge_converged", {dr.converged ? 1.0 : 0.0, "", "1: every gate increment converged"});
+  out.write_scalar("gate_tension_exceeded", {dr.gate_tension_exceeded ? 1.0 : 0.0, "",
+                                             "1: the held gate pulled beyond c cot(phi) over the gate"});
   out.write_scalar("flow_initiated", {dr.flow_initiated ? 1.0 : 0.0, "", "1: the gate reaction reached its residual"});
   out.write_scalar("mass_flow", {dr.mass_flow ? 1.0 : 0.0, "", "1: every element beside the wall flows"});
   out.write_scalar("effective_transition_height", {dr.effective_transition_height, "m",
@@ -321,7 +323,7 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
     log << "fem: the run did not converge: " << r.message << " (result written with converged = 0)\n";
     return 1;
   }
-  if (discharge && dr.gate_tension_exceeded) {
+  if (discharge && dr.gate_tension_exceeded && !dr.converged) {
     log << "fem: the discharge stopped: " << dr.message << " (result written with discharge_converged = 0); limit: "
         << "the gate may pull at most c cot(solid.phi_i) over the gate = " << dr.gate_pull_limit
         << " N/m (solid.phi_i = " << scene.number("solid.phi_i") << " deg, fem.material.cohesion); the held gate "

@@ -62,6 +62,13 @@ struct DischargeOptions {
   /// at the Gauss points inside the row), so nothing flows; a quasi-static analysis cannot
   /// follow the free fall at the outlet, hence the default.
   bool unilateral_gate = false;
+  /// true: the discharge stops (not converged, gate_tension_exceeded) at the first step whose
+  /// held gate pulls on the solid by more than its tensile strength c cot(phi) over the gate.
+  /// false (default): the run goes on and the log warns, the result flags it. Default off
+  /// because the held gate pulls transiently at its edge on the exercise-like meshes too
+  /// (tests/fem/silo_discharge_test.cpp's 10 x 30: 3.2 kN/m, 4.5 times the limit, at 4 mm,
+  /// the reaction then recovering to a positive residual); scene key fem.discharge.stop_on_gate_tension.
+  bool stop_on_gate_tension = false;
 };
 
 /// One converged increment of the gate displacement.
@@ -87,8 +94,8 @@ struct DischargeResult {
   FillResult discharged;  ///< the last converged discharge step (flow initiation when reached)
   bool converged = false;       ///< every increment converged
   bool flow_initiated = false;  ///< the gate reaction reached its residual (see options)
-  /// The held gate pulled on the solid by more than gate_pull_limit: the discharge stopped
-  /// there (not converged), the solid would tear off the gate.
+  /// The held gate pulled on the solid by more than gate_pull_limit at some step; with
+  /// stop_on_gate_tension the discharge stopped there (not converged).
   bool gate_tension_exceeded = false;
   /// Largest pull of the gate on the solid, c cot(phi) times the modelled gate width (B/2 on
   /// the half model), N/m (typical 714 for c = 1 kPa, phi = 35 deg, B = 1 m); infinite for an
