@@ -657,6 +657,9 @@ its base scene in data/extremes/):
   m, a residual of about 6 N/m cycling, 6 cut-backs); measured: it converges in mass flow with
   fem.solver.watchdog=10 for the whole run (filling and discharge), not when the longer watchdog
   is only a fallback of the failing increment. The 10-step run converges (mass flow).
+- DEM virtual lab, heap of 100 discs: phi_r 11.2 deg in this run (148506 steps), below the 12-25 deg
+  band; the previous report (before the 'demspeed' merge) had 15.4 deg in 141972 steps. Not
+  investigated (calibration/dem_virtual_lab.cpp, dem/).
 - The confining servo of the DEM lab lags by a fraction growing as inertial_number / sqrt(sigma3)
   (5 x lateral wall travel per update / wall-contact overlap): the biaxial at 50 kPa runs at a mean
   sigma_xx of 1.33 sigma3; the apparent cohesion of 15-20 kPa noted in
