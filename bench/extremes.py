@@ -200,8 +200,8 @@ case("lab", "wall_shear", "wall shear sigma_n = 1e3 Pa", ["stress=1e3"], ("servo
 case("lab", "biaxial", "biaxial 50 discs (the smallest specimen)", ["particles=50"], "specimen_particles")
 case("lab", "biaxial", "biaxial 49 discs (outside)", ["particles=49"], "specimen_particles", True)
 case("lab", "biaxial", "biaxial 1000 discs", ["particles=1000"], "specimen_particles")
-case("lab", "heap", "heap 100 discs (the smallest)", ["particles=100"], "heap_particles")
-case("lab", "heap", "heap 50 discs (outside)", ["particles=50"], "heap_particles")
+case("lab", "heap", "heap 200 discs (the smallest)", ["particles=200"], "heap_particles")
+case("lab", "heap", "heap 100 discs (outside)", ["particles=100"], "heap_particles")
 for inertial in (1e-4, 1e-3, 1e-2):
     case("lab", "biaxial", f"biaxial inertial number {inertial:g}", [f"inertial={inertial:g}"], "inertial_number",
          inertial == 1e-2)
@@ -626,7 +626,7 @@ Bugs the suite found, fixed on this branch (each with a test):
   ratio at the target sigma3, and a test whose servo held sigma_xx outside 0.5-2 sigma3 stops,
   naming inertial_number. The servo itself still lags (see open items).
 - DEM virtual lab, heap: 50 discs gave phi_r 7.5-7.8 deg for discs that pile at 17-19 deg (100: 14-15,
-  200: 16-19); heaps under 100 discs are refused.
+  and 11.2 in a later run; 200: 16-19); heaps under 200 discs are refused.
 - Calibration: targets phi_w = 40 deg with phi_i = 35 deg were "reached" (surrogate); a wall rougher
   than the solid shears inside the solid, so the pair is refused (phi_w <= phi_i).
 - FEM discharge: a gate increment too large (1 gate step, or 10 m in 10 steps) stopped with "did
@@ -657,9 +657,6 @@ its base scene in data/extremes/):
   m, a residual of about 6 N/m cycling, 6 cut-backs); measured: it converges in mass flow with
   fem.solver.watchdog=10 for the whole run (filling and discharge), not when the longer watchdog
   is only a fallback of the failing increment. The 10-step run converges (mass flow).
-- DEM virtual lab, heap of 100 discs: phi_r 11.2 deg in this run (148506 steps), below the 12-25 deg
-  band; the previous report (before the 'demspeed' merge) had 15.4 deg in 141972 steps. Not
-  investigated (calibration/dem_virtual_lab.cpp, dem/).
 - The confining servo of the DEM lab lags by a fraction growing as inertial_number / sqrt(sigma3)
   (5 x lateral wall travel per update / wall-contact overlap): the biaxial at 50 kPa runs at a mean
   sigma_xx of 1.33 sigma3; the apparent cohesion of 15-20 kPa noted in

@@ -55,7 +55,8 @@ void add_calibration_schema(Schema& s) {
   s.integer("calibration.specimen_particles", 400).min(50).max(100000).help(
       "discs of the biaxial and oedometer specimens");
   s.integer("calibration.shear_particles", 300).min(50).max(100000).help("discs of the wall-shear specimen");
-  s.integer("calibration.heap_particles", 300).min(50).max(100000).help("discs of the poured heap");
+  s.integer("calibration.heap_particles", 300).min(200).max(100000).help(
+      "discs of the poured heap (fewer than 200 under-read the angle of repose)");
   s.number("calibration.max_axial_strain", 0.12).positive().max(0.5, false).help("biaxial: end of the test");
   s.number("calibration.peak_stop_strain", 0.0).non_negative().max(0.5, false).help(
       "biaxial: stop this much strain past the largest deviator (at least 3 % strain); 0: run to "

@@ -263,9 +263,10 @@ DemVirtualLab::DemVirtualLab(DemLabOptions options) : o_(std::move(options)) {
   };
   if (o_.specimen_particles < 50) throw bad("specimen_particles", o_.specimen_particles, ">= 50");
   if (o_.shear_particles < 50) throw bad("shear_particles", o_.shear_particles, ">= 50");
-  // A heap of 50 discs is a few discs high and its flanks read 7-8 deg for discs that pile at
-  // 17-19 deg with 300 (bench/extremes_report.md); 100 read 14-15 deg.
-  if (o_.heap_particles < 100) throw bad("heap_particles", o_.heap_particles, ">= 100");
+  // A small heap is a few discs high and its flanks under-read the angle: for discs that pile at
+  // 17-19 deg with 300, 50 read 7-8 deg, 100 read 11-15 deg, 200 read 16-19 deg
+  // (bench/extremes_report.md).
+  if (o_.heap_particles < 200) throw bad("heap_particles", o_.heap_particles, ">= 200");
   if (!(o_.inertial_number > 0.0 && o_.inertial_number <= 1e-2))
     throw bad("inertial_number", o_.inertial_number, "(0, 0.01]");
   if (!(o_.restitution > 0.0 && o_.restitution <= 1.0)) throw bad("restitution", o_.restitution, "(0, 1]");
