@@ -12,7 +12,7 @@ namespace silo::dem {
 
 namespace {
 
-constexpr char kTag[8] = {'s', 'i', 'l', 'o', 'd', 'e', 'm', '1'};
+constexpr char kTag[8] = {'s', 'i', 'l', 'o', 'd', 'e', 'm', '2'};  // 2: with the reaches
 
 template <class T>
 void put(std::ostream& o, const T& v) {
@@ -44,7 +44,7 @@ void each_array(Particles& p, NeighborList& nl, Fn&& fn) {
   for (auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.w, &p.fx, &p.fy, &p.tq, &p.r, &p.m, &p.inv_m, &p.inv_i}) fn(*v);
   for (auto* v : {&nl.start, &nl.j, &nl.bound, &nl.cross_start, &nl.cross_k, &nl.cross_j, &nl.wstart, &nl.wseg}) fn(*v);
   for (auto* v : {&nl.xi, &nl.roll, &nl.meff, &nl.cn, &nl.wxi, &nl.wroll, &nl.wfx, &nl.wfy, &nl.wcx,
-                  &nl.wcy, &nl.x0, &nl.y0})
+                  &nl.wcy, &nl.x0, &nl.y0, &nl.reach2})
     fn(*v);
   fn(nl.react);
 }
@@ -75,7 +75,7 @@ void save_checkpoint(const Engine& e, std::ostream& out) {
 void load_checkpoint(Engine& e, std::istream& in) {
   char tag[sizeof kTag];
   if (!in.read(tag, sizeof tag) || std::memcmp(tag, kTag, sizeof tag) != 0)
-    throw InputError("checkpoint: not a silo DEM checkpoint (format silodem1)");
+    throw InputError("checkpoint: not a silo DEM checkpoint (format silodem2)");
   double dt = 0;
   get(in, dt);
   if (dt != e.c_.dt)

@@ -55,7 +55,7 @@ int Engine::threads_for(std::size_t n) const {
 bool Engine::rolling() const { return c_.pp.mu_roll > 0.0 || c_.pw.mu_roll > 0.0; }
 
 void Engine::rebuild() {
-  nl_.build(p_, walls_, c_.skin, threads_for(p_.size()), rolling());
+  nl_.build(p_, walls_, c_.skin, threads_for(p_.size()), rolling(), c_.adaptive_skin);
   const std::size_t np = nl_.j.size();
   nl_.meff.resize(np);
   nl_.cn.resize(np);
@@ -109,13 +109,12 @@ void Engine::run_impl(std::int64_t steps) {
     forces<L, kRoll, kRot>(Kick::kNone);
     forces_valid_ = true;
   }
-  const double half_skin2 = 0.25 * c_.skin * c_.skin;
   kick_drift<kRot>();
   for (std::int64_t s = 0; s < steps; ++s) {
     const std::int32_t n = static_cast<std::int32_t>(p_.size());
     double md = 0.0;
     for (const auto& sc : scratch_) md = std::max(md, sc.max_disp2);
-    if (dirty_ || md > half_skin2) rebuild();
+    if (dirty_ || md > 0.0) rebuild();  // some particle moved farther than its reach
     // All but the last step end with the next step's half kick and drift fused in (one pass
     // over the particles less); the last one leaves velocities at the full step.
     forces<L, kRoll, kRot>(s + 1 < steps ? Kick::kFused : Kick::kHalf);
@@ -161,6 +160,7 @@ void Engine::kick_drift() {
   const double* fx = p_.fx.data(); const double* fy = p_.fy.data(); const double* tq = p_.tq.data();
   const double* im = p_.inv_m.data(); const double* ii = p_.inv_i.data();
   const double* x0 = nl_.x0.data(); const double* y0 = nl_.y0.data();
+  const double* reach2 = nl_.reach2.data();
   const double dt = c_.dt, half = 0.5 * c_.dt;
   for (auto& sc : scratch_) sc.max_disp2 = 0.0;
 #pragma omp parallel num_threads(nl_.chunks)
@@ -174,7 +174,7 @@ void Engine::kick_drift() {
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
       const double dx = x[i] - x0[i], dy = y[i] - y0[i];
-      md = std::max(md, dx * dx + dy * dy);
+      md = std::max(md, dx * dx + dy * dy - reach2[i]);
     }
     scratch_[omp_get_thread_num()].max_disp2 = md;
   }
@@ -206,6 +206,7 @@ void Engine::forces(Kick kick) {
   double* xm = p_.x.data(); double* ym = p_.y.data();
   double* vxm = p_.vx.data(); double* vym = p_.vy.data(); double* wm = p_.w.data();
   const double* x0 = nl_.x0.data(); const double* y0 = nl_.y0.data();
+  const double* reach2 = nl_.reach2.data();
   for (auto& sc : scratch_) sc = ThreadScratch{};
 
 #pragma omp parallel num_threads(nl_.chunks)
@@ -349,7 +350,7 @@ void Engine::forces(Kick kick) {
           xm[jj] += dt * vxm[jj];
           ym[jj] += dt * vym[jj];
           const double ddx = xm[jj] - x0[jj], ddy = ym[jj] - y0[jj];
-          md = std::max(md, ddx * ddx + ddy * ddy);
+          md = std::max(md, ddx * ddx + ddy * ddy - reach2[jj]);
         }
       }
     }

@@ -9,7 +9,7 @@
 namespace silo::dem {
 
 void NeighborList::build(const Particles& p, const std::vector<WallSegment>& walls, double skin,
-                         int threads, bool track_roll) {
+                         int threads, bool track_roll, bool adaptive) {
   const std::int32_t n = static_cast<std::int32_t>(p.size());
   // Keep the old lists to look up history.
   std::swap(old_start_, start);
@@ -25,6 +25,35 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
 
   start.assign(n + 1, 0);
   wstart.assign(n + 1, 0);
+  // Reach of each particle. A pair not listed is at least s_i + s_j apart at the build, and
+  // closes by at most |dr_i| + |dr_j| < s_i + s_j before the next one: no contact is missed
+  // whatever the s_i; they only set how long the list lasts (about s_i / |v_i|) and its size.
+  const double half = 0.5 * skin, reach_max = 4.0 * half;
+  reach_.assign(n, half);
+  wide_i_.clear();
+  if (adaptive && n > 0) {
+    speed2_.resize(n);
+    for (std::int32_t i = 0; i < n; ++i) speed2_[i] = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+    const double vmax2 = *std::max_element(speed2_.begin(), speed2_.end());
+    std::nth_element(speed2_.begin(), speed2_.begin() + n / 2, speed2_.end());
+    // v_ref = max(v_max / 4, 4 v_median) (squared): the fastest lasts as long as a particle at
+    // v_ref (the cap of 4 skin/2 makes a lower v_ref useless), and the bulk, up to four times
+    // the median speed, keeps skin/2, so that a settled bed does not pay for longer lists.
+    const double vref2 = std::max(vmax2 / 16.0, 16.0 * speed2_[n / 2]);
+    for (std::int32_t i = 0; i < n; ++i) {
+      const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+      if (!(v2 > vref2)) continue;
+      // Same lifetime as a particle at v_ref: s_i / |v_i| = (skin/2) / v_ref.
+      const double s_i = std::min(reach_max, half * std::sqrt(v2 / vref2));
+      if (s_i > half) {
+        reach_[i] = s_i;
+        wide_i_.push_back(i);
+      }
+    }
+  }
+  wide = static_cast<std::int64_t>(wide_i_.size());
+  reach2.resize(n);
+  for (std::int32_t i = 0; i < n; ++i) reach2[i] = reach_[i] * reach_[i];
   x0.assign(p.x.begin(), p.x.end());
   y0.assign(p.y.begin(), p.y.end());
   if (n == 0) {
@@ -66,6 +95,7 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
   cell_x_.resize(n);
   cell_y_.resize(n);
   cell_r_.resize(n);
+  cell_wide_.resize(n);
   {
     count_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::int32_t i = 0; i < n; ++i) {  // ascending i per cell
@@ -75,12 +105,57 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
       cell_x_[s] = p.x[i];
       cell_y_[s] = p.y[i];
       cell_r_[s] = p.r[i];
+      cell_wide_[s] = reach_[i] > half ? 1 : 0;
     }
+  }
+
+  // Pairs with a wide particle: found by the one with the larger (s, index), which searches
+  // the cells within 2 r_max + 2 s_i (enough, since the other's reach is not larger), and
+  // stored as (lower index, higher index) in the row of the lower one, after its other pairs.
+  threads = std::max(1, threads);
+  extra_start_.assign(n + 1, 0);
+  extra_j_.clear();
+  if (!wide_i_.empty()) {
+    if (static_cast<int>(extra_chunk_.size()) < threads) extra_chunk_.resize(threads);
+    for (auto& e : extra_chunk_) e.clear();
+    const std::int32_t nw_i = static_cast<std::int32_t>(wide_i_.size());
+#pragma omp parallel num_threads(threads)
+    {
+      const int t = omp_get_thread_num();
+      const int nt = omp_get_num_threads();
+      auto& out = extra_chunk_[t];
+      for (std::int32_t q = nw_i * t / nt; q < nw_i * (t + 1) / nt; ++q) {
+        const std::int32_t i = wide_i_[q];
+        const double xi_ = p.x[i], yi_ = p.y[i], ri = p.r[i], si = reach_[i];
+        const std::int32_t c = cell_of_[i];
+        const std::int32_t cx = c % cx_n, cy = c / cx_n;
+        const auto ring = static_cast<std::int32_t>(std::ceil((2.0 * rmax + 2.0 * si) * inv_h));
+        const std::int32_t x_lo = std::max(0, cx - ring), x_hi = std::min(cx_n - 1, cx + ring);
+        for (std::int32_t yy = std::max(0, cy - ring); yy <= std::min(cy_n - 1, cy + ring); ++yy) {
+          const std::int32_t s_end = cell_start_[yy * cx_n + x_hi + 1];
+          for (std::int32_t s = cell_start_[yy * cx_n + x_lo]; s < s_end; ++s) {
+            const std::int32_t jj = cell_items_[s];
+            const double sj = reach_[jj];
+            if (jj == i || sj > si || (sj == si && jj > i)) continue;  // the other one owns it
+            const double dx = cell_x_[s] - xi_, dy = cell_y_[s] - yi_, cut = ri + cell_r_[s] + si + sj;
+            if (dx * dx + dy * dy < cut * cut) out.push_back({std::min(i, jj), std::max(i, jj)});
+          }
+        }
+      }
+    }
+    extra_.clear();
+    for (int t = 0; t < threads; ++t) extra_.insert(extra_.end(), extra_chunk_[t].begin(), extra_chunk_[t].end());
+    std::sort(extra_.begin(), extra_.end());  // rows ascending j: independent of the threads
+    extra_j_.resize(extra_.size());
+    for (std::size_t q = 0; q < extra_.size(); ++q) {
+      ++extra_start_[extra_[q].first + 1];
+      extra_j_[q] = extra_[q].second;
+    }
+    for (std::int32_t i = 0; i < n; ++i) extra_start_[i + 1] += extra_start_[i];
   }
 
   // Rows in parallel: each thread fills its own chunk for a contiguous range of i, then the
   // chunks are joined in thread order, so the lists do not depend on timing.
-  threads = std::max(1, threads);
   if (static_cast<int>(chunks_.size()) < threads) chunks_.resize(threads);
   for (auto& ch : chunks_) {  // a runtime may give fewer threads than asked: no stale chunks
     ch.j.clear(); ch.xi.clear(); ch.roll.clear(); ch.wseg.clear(); ch.wxi.clear(); ch.wroll.clear();
@@ -101,23 +176,31 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
     const std::int32_t* items = cell_items_.data();
     const std::int32_t* cstart = cell_start_.data();
     const std::int32_t* cell_of = cell_of_.data();
+    const char* cwide = cell_wide_.data();
+    const std::int32_t* xs = extra_start_.data();
+    const std::int32_t* xj = extra_j_.data();
     ch.j.clear(); ch.xi.clear(); ch.roll.clear(); ch.wseg.clear(); ch.wxi.clear(); ch.wroll.clear();
     for (std::int32_t i = lo; i < hi; ++i) {
       const double xi_ = p.x[i], yi_ = p.y[i], ri = p.r[i];
       const std::int32_t c = cell_of[i];
       const std::int32_t cx = c % cx_n, cy = c / cx_n;
       const std::size_t row_begin = ch.j.size();
-      const std::int32_t x_lo = std::max(0, cx - 1), x_hi = std::min(cx_n - 1, cx + 1);
-      for (std::int32_t yy = std::max(0, cy - 1); yy <= std::min(cy_n - 1, cy + 1); ++yy) {
-        // The three cells of a grid row are contiguous in cell order: one range.
-        const std::int32_t s_end = cstart[yy * cx_n + x_hi + 1];
-        for (std::int32_t s = cstart[yy * cx_n + x_lo]; s < s_end; ++s) {
-          const double dx = sx[s] - xi_, dy = sy[s] - yi_, cut = ri + sr[s] + skin;
-          if (dx * dx + dy * dy < cut * cut && items[s] > i) ch.j.push_back(items[s]);
+      const double si = reach_[i];
+      if (!(si > half)) {  // pairs of two particles of reach skin/2; a wide one found its own
+        const std::int32_t x_lo = std::max(0, cx - 1), x_hi = std::min(cx_n - 1, cx + 1);
+        for (std::int32_t yy = std::max(0, cy - 1); yy <= std::min(cy_n - 1, cy + 1); ++yy) {
+          // The three cells of a grid row are contiguous in cell order: one range.
+          const std::int32_t s_end = cstart[yy * cx_n + x_hi + 1];
+          for (std::int32_t s = cstart[yy * cx_n + x_lo]; s < s_end; ++s) {
+            const double dx = sx[s] - xi_, dy = sy[s] - yi_, cut = ri + sr[s] + skin;
+            if (dx * dx + dy * dy < cut * cut && items[s] > i && !cwide[s]) ch.j.push_back(items[s]);
+          }
         }
       }
-      // Row order: cells in a fixed order, ascending index within a cell. It depends only on
-      // the positions, not on the thread count, so the force sums do not either.
+      for (std::int32_t q = xs[i]; q < xs[i + 1]; ++q) ch.j.push_back(xj[q]);
+      // Row order: cells in a fixed order, ascending index within a cell, then the pairs with
+      // wide particles by ascending j. It depends only on the state, not on the thread count,
+      // so the force sums do not either.
       count_[i] = static_cast<std::int32_t>(ch.j.size() - row_begin);
       // History from the old row of i (indices are stable: particles are only appended).
       for (std::size_t q = row_begin; q < ch.j.size(); ++q) {
@@ -138,7 +221,7 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
         const WallSegment& w = walls[s];
         if (!w.active) continue;
         double qx, qy, wnx, wny, ov;
-        if (!wall_contact(w, xi_, yi_, ri + skin, wnx, wny, ov, qx, qy)) continue;
+        if (!wall_contact(w, xi_, yi_, si > half ? ri + si + half : ri + skin, wnx, wny, ov, qx, qy)) continue;
         double h_xi = 0.0, h_roll = 0.0;
         if (i < n_old) {
           for (std::int32_t o = old_wstart_[i]; o < old_wstart_[i + 1]; ++o) {

@@ -29,6 +29,10 @@ struct EngineConfig {
   double dt = 1e-5;          ///< time step, s (a stated fraction of critical_time_step())
   double gravity = 9.81;     ///< m/s^2, acting along -y
   double skin = 0.002;       ///< Verlet skin, m; usually 0.2 mean diameters
+  /// Per-particle reach (NeighborList): particles much faster than the median get a
+  /// proportionally wider skin (at most 4 times), so that a falling stream does not set off a rebuild every few
+  /// steps. Exact either way; false: the textbook skin/2 criterion for all.
+  bool adaptive_skin = true;
   int threads = 1;
   /// > 0: use only as many of the `threads` as there are multiples of this many particles (at
   /// least one), chosen again at each list rebuild, so that a small scene does not pay the
@@ -85,7 +89,7 @@ class Engine {
   std::vector<WallSegment>& mutable_walls() { invalidate(); return walls_; }
   /// The walls, for moves that keep the neighbour lists valid: every point of a wall moved by
   /// less than skin/4 in total since the last invalidate() (the lists hold the particle-wall
-  /// pairs within the skin, and particles alone may close half of it before a rebuild). The
+  /// pairs within s_i + skin/2, and a particle alone closes at most its reach s_i). The
   /// caller keeps count; used by the servo walls of calibration/.
   std::vector<WallSegment>& walls_within_skin() { return walls_; }
 
@@ -138,7 +142,7 @@ class Engine {
   std::int64_t warn_steps_ = 0, first_warn_step_ = -1;
   // Per-thread scratch, padded against false sharing.
   struct alignas(64) ThreadScratch {
-    double max_disp2 = 0.0;
+    double max_disp2 = 0.0;  ///< max of |dr_i|^2 - s_i^2 (m^2): > 0 means rebuild
     double max_overlap = 0.0;
     std::int32_t worst_i = -1, worst_j = -1;
   };

@@ -1,7 +1,12 @@
 #pragma once
-/// Verlet lists built from cell lists (Allen & Tildesley 1987, sections 5.3-5.4): pairs closer
-/// than r_i + r_j + skin are kept until some particle has moved more than skin/2 since the
-/// build, so that no contact can appear unseen. Contact history lives with the pair and is
+/// Verlet lists built from cell lists (Allen & Tildesley 1987, sections 5.3-5.4) with a reach
+/// s_i per particle: pairs closer than r_i + r_j + s_i + s_j are kept until some particle has
+/// moved more than its own s_i since the build, so that no contact can appear unseen (a pair
+/// not listed is at least s_i + s_j apart, and it closes by at most the sum of the two
+/// displacements). s_i = skin/2 for all (the textbook list), unless `adaptive`: then a particle
+/// faster than v_ref = max(v_max / 4, 4 v_median) gets s_i = skin/2 |v_i| / v_ref (at most
+/// 2 skin), so that the fast ones of a falling stream last as long as the bulk instead of
+/// setting off a rebuild every few steps. Contact history lives with the pair and is
 /// carried across rebuilds. Pairs are stored once (j > i), row by row (CSR), plus a transposed
 /// index by j so that the force on j is gathered without atomics.
 #include <cstdint>
@@ -18,8 +23,9 @@ class NeighborList {
   /// Rebuilds the lists; `threads` OpenMP threads; vectors keep their capacity, so after the
   /// first few builds no memory is allocated. track_roll false: roll and wroll stay empty (a
   /// scene without rolling resistance keeps no rolling history).
+  /// adaptive: per-particle reach from the velocities (see above); false: s_i = skin/2.
   void build(const Particles& p, const std::vector<WallSegment>& walls, double skin, int threads,
-             bool track_roll = true);
+             bool track_roll = true, bool adaptive = false);
 
   // Particle pairs (i < j), row i in [start[i], start[i+1]).
   std::vector<std::int32_t> start, j;
@@ -45,6 +51,11 @@ class NeighborList {
   std::vector<double> wfx, wfy;      ///< force of the wall on the particle, N per m (0 if apart)
   std::vector<double> wcx, wcy;      ///< contact point, m
   std::vector<double> x0, y0;        ///< positions at the build
+  /// Square of each particle's reach s_i (m^2, typically (0.25 d)^2): the list stays valid while
+  /// every particle is closer than s_i to where it was at the build. Wall candidates lie within
+  /// r_i + s_i + skin/2 (walls may move up to skin/4 between rebuilds).
+  std::vector<double> reach2;
+  std::int64_t wide = 0;             ///< particles with s_i > skin/2 at the last build
   std::int64_t builds = 0;
 
  private:
@@ -59,6 +70,11 @@ class NeighborList {
   };
   std::vector<Chunk> chunks_;
   std::vector<std::pair<std::int32_t, std::int32_t>> cross_scratch_;
+  std::vector<char> cell_wide_;      // s_i > skin/2, in cell order
+  std::vector<double> speed2_, reach_;
+  std::vector<std::int32_t> wide_i_, extra_start_, extra_j_;
+  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> extra_chunk_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> extra_;
 };
 
 }  // namespace silo::dem
