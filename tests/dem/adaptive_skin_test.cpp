@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <set>
 #include <utility>
@@ -20,6 +21,7 @@ namespace silo::dem {
 namespace {
 
 constexpr double kRho = 1190.0, kD = 0.01;
+constexpr int kBed = 160;  // discs of the bed; the stream follows
 
 std::vector<WallSegment> tall_box(double hw) {
   return polyline({{-hw, 0.6}, {-hw, 0.0}, {hw, 0.0}, {hw, 0.6}}, WallTag::kOther);
@@ -91,7 +93,7 @@ TEST(AdaptiveSkin, FastStreamOntoABedMissesNoContactByBruteForce) {
       for (int col = 0; col < 16; ++col)
         eng->add_particle(-hw + 0.0065 + 0.0124 * col, 0.0062 + 0.0124 * row, kD * rng.uniform(0.9, 1.1), kRho);
     for (int q = 0; q < 40; ++q)  // stream at 4-10 m/s down, aimed at the bed
-      eng->add_particle(rng.uniform(-0.06, 0.06), 0.16 + 0.008 * q, kD * rng.uniform(0.9, 1.1), kRho,
+      eng->add_particle(rng.uniform(-0.06, 0.06), 0.14 + 0.005 * q, kD * rng.uniform(0.9, 1.1), kRho,
                         rng.uniform(-0.5, 0.5), -rng.uniform(4.0, 10.0));
     return eng;
   };
@@ -99,7 +101,7 @@ TEST(AdaptiveSkin, FastStreamOntoABedMissesNoContactByBruteForce) {
   const Particles& p = eng->particles();
   const int n = static_cast<int>(p.size());
   std::vector<double> bx(n), by(n), scale(n);
-  std::int64_t contacts_seen = 0;
+  std::int64_t stream_contacts = 0;  // contact-steps of a stream disc
   const int steps = 6000;
   for (int s = 0; s < steps; ++s) {
     eng->run(1);
@@ -115,6 +117,7 @@ TEST(AdaptiveSkin, FastStreamOntoABedMissesNoContactByBruteForce) {
         const double d2 = dx * dx + dy * dy;
         if (d2 >= rs * rs) continue;
         ++touching;
+        if (k >= kBed) ++stream_contacts;
         const double d = std::sqrt(d2), fn = c.pp.kn * (rs - d);
         bx[i] -= fn * dx / d; by[i] -= fn * dy / d;
         bx[k] += fn * dx / d; by[k] += fn * dy / d;
@@ -130,17 +133,19 @@ TEST(AdaptiveSkin, FastStreamOntoABedMissesNoContactByBruteForce) {
       }
     }
     ASSERT_EQ(eng->contact_count(), touching) << "a touching pair is not in the list at step " << s + 1;
-    contacts_seen += static_cast<std::int64_t>(touching);
     for (int i = 0; i < n; ++i) {
       ASSERT_NEAR(p.fx[i], bx[i], 1e-9 * scale[i]) << "disc " << i << " at step " << s + 1;
       ASSERT_NEAR(p.fy[i], by[i], 1e-9 * scale[i]) << "disc " << i << " at step " << s + 1;
     }
   }
-  EXPECT_GT(contacts_seen, 100 * steps) << "the stream never reached the bed";
+  // A contact lasts about pi sqrt(m_eff / k_n) = 50 steps: at least 20 impacts of the stream.
+  EXPECT_GT(stream_contacts, 20 * 50) << "the stream hardly reached the bed";
   // The point of the wider reaches: the stream no longer sets the rebuild rate.
   auto plain = make(false);
   plain->run(steps);
   EXPECT_LT(eng->rebuilds(), plain->rebuilds());
+  std::cout << "stream contact-steps " << stream_contacts << ", rebuilds " << eng->rebuilds()
+            << " (textbook skin/2 criterion: " << plain->rebuilds() << ")\n";
 }
 
 }  // namespace
