@@ -36,10 +36,12 @@ void NeighborList::build(const Particles& p, const std::vector<WallSegment>& wal
     for (std::int32_t i = 0; i < n; ++i) speed2_[i] = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
     const double vmax2 = *std::max_element(speed2_.begin(), speed2_.end());
     std::nth_element(speed2_.begin(), speed2_.begin() + n / 2, speed2_.end());
-    // v_ref = max(v_max / 4, 4 v_median) (squared): the fastest lasts as long as a particle at
-    // v_ref (the cap of 4 skin/2 makes a lower v_ref useless), and the bulk, up to four times
-    // the median speed, keeps skin/2, so that a settled bed does not pay for longer lists.
-    const double vref2 = std::max(vmax2 / 16.0, 16.0 * speed2_[n / 2]);
+    // v_ref = max(v_max / 4, 2 v_median) (squared): the fastest lasts as long as a particle at
+    // v_ref (the cap of 4 skin/2 makes a lower v_ref useless), and the bulk, up to twice the
+    // median speed, keeps skin/2, so that a settled bed does not pay for longer lists (ex2
+    // settled packing: 1 v_median costs 4% more CPU, 2 and 4 v_median nothing; ex2 filling,
+    // first 12 s: 4635 rebuilds with 4 v_median, 4251 with 2, 3402 with 1).
+    const double vref2 = std::max(vmax2 / 16.0, 4.0 * speed2_[n / 2]);
     for (std::int32_t i = 0; i < n; ++i) {
       const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
       if (!(v2 > vref2)) continue;

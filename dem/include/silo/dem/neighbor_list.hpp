@@ -4,7 +4,7 @@
 /// moved more than its own s_i since the build, so that no contact can appear unseen (a pair
 /// not listed is at least s_i + s_j apart, and it closes by at most the sum of the two
 /// displacements). s_i = skin/2 for all (the textbook list), unless `adaptive`: then a particle
-/// faster than v_ref = max(v_max / 4, 4 v_median) gets s_i = skin/2 |v_i| / v_ref (at most
+/// faster than v_ref = max(v_max / 4, 2 v_median) gets s_i = skin/2 |v_i| / v_ref (at most
 /// 2 skin), so that the fast ones of a falling stream last as long as the bulk instead of
 /// setting off a rebuild every few steps. Contact history lives with the pair and is
 /// carried across rebuilds. Pairs are stored once (j > i), row by row (CSR), plus a transposed
