@@ -111,6 +111,7 @@ DemOptions dem_options(const Scene& s) {
   e.speed_limit = s.has("dem.safety.speed_limit") ? s.number("dem.safety.speed_limit")
                                                    : 10.0 * (v_fall + s.number("dem.fill.inlet_speed"));
   e.skin = s.number("dem.neighbor.skin") * o.sizes.mean_diameter;
+  e.adaptive_skin = s.boolean("dem.neighbor.adaptive_skin");
 
   const double d_min = o.sizes.min_diameter();
   o.dt_critical = critical_time_step(e, disc_mass(o.density, d_min), 0.5 * d_min);
