@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <sstream>
 #include <memory>
 #include <set>
 #include <utility>
 
+#include "silo/dem/checkpoint.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/linear_spring_dashpot.hpp"
 #include "silo/dem/neighbor_list.hpp"
@@ -72,31 +74,41 @@ TEST(AdaptiveSkin, ListHoldsExactlyThePairsWithinTheSumOfTheReaches) {
   }
 }
 
-TEST(AdaptiveSkin, FastStreamOntoABedMissesNoContactByBruteForce) {
-  // Frictionless, undamped discs: the force on each disc is then a function of the positions
-  // alone (linear spring f_n = k_n overlap, linear_spring_dashpot.hpp), so after every step it must
-  // equal the all-pairs sum up to rounding (1e-9 of the largest contact force on the disc).
+// Frictionless, undamped discs: the force on each disc is then a function of the positions
+// alone (linear spring f_n = k_n overlap, linear_spring_dashpot.hpp).
+EngineConfig stream_config(bool adaptive, int threads) {
   EngineConfig c;
   c.pp.kn = 1e7; c.pp.ks = 1e6; c.pp.mu = 0.0; c.pp.cn = 0.0; c.pp.cs = 0.0;
   c.pw = c.pp;
   c.skin = 0.2 * kD;
   const double m_min = kRho * 3.14159 * 0.81 * kD * kD / 4.0;
   c.dt = 0.05 * std::sqrt(m_min / c.pp.kn);
-  const double hw = 0.1;
-  const auto walls = tall_box(hw);
-  auto make = [&](bool adaptive) {
-    EngineConfig cc = c;
-    cc.adaptive_skin = adaptive;
-    auto eng = std::make_unique<Engine>(cc, walls);
-    Random rng(5);
-    for (int row = 0; row < 10; ++row)  // bed at rest, 160 discs
-      for (int col = 0; col < 16; ++col)
-        eng->add_particle(-hw + 0.0065 + 0.0124 * col, 0.0062 + 0.0124 * row, kD * rng.uniform(0.9, 1.1), kRho);
-    for (int q = 0; q < 40; ++q)  // stream at 4-10 m/s down, aimed at the bed
-      eng->add_particle(rng.uniform(-0.06, 0.06), 0.14 + 0.005 * q, kD * rng.uniform(0.9, 1.1), kRho,
-                        rng.uniform(-0.5, 0.5), -rng.uniform(4.0, 10.0));
-    return eng;
-  };
+  c.adaptive_skin = adaptive;
+  c.threads = threads;
+  return c;
+}
+
+constexpr double kHw = 0.1;
+
+// A bed of 160 discs at rest and a stream of 40 at 4-10 m/s aimed at it.
+std::unique_ptr<Engine> stream_onto_bed(bool adaptive, int threads = 1) {
+  auto eng = std::make_unique<Engine>(stream_config(adaptive, threads), tall_box(kHw));
+  Random rng(5);
+  for (int row = 0; row < 10; ++row)
+    for (int col = 0; col < 16; ++col)
+      eng->add_particle(-kHw + 0.0065 + 0.0124 * col, 0.0062 + 0.0124 * row, kD * rng.uniform(0.9, 1.1), kRho);
+  for (int q = 0; q < 40; ++q)
+    eng->add_particle(rng.uniform(-0.06, 0.06), 0.14 + 0.005 * q, kD * rng.uniform(0.9, 1.1), kRho,
+                      rng.uniform(-0.5, 0.5), -rng.uniform(4.0, 10.0));
+  return eng;
+}
+
+TEST(AdaptiveSkin, FastStreamOntoABedMissesNoContactByBruteForce) {
+  // After every step the force on each disc must equal the all-pairs sum up to rounding (1e-9
+  // of the largest contact force on the disc).
+  const EngineConfig c = stream_config(true, 1);
+  const auto walls = tall_box(kHw);
+  auto make = [](bool adaptive) { return stream_onto_bed(adaptive); };
   auto eng = make(true);
   const Particles& p = eng->particles();
   const int n = static_cast<int>(p.size());
@@ -146,6 +158,28 @@ TEST(AdaptiveSkin, FastStreamOntoABedMissesNoContactByBruteForce) {
   EXPECT_LT(eng->rebuilds(), plain->rebuilds());
   std::cout << "stream contact-steps " << stream_contacts << ", rebuilds " << eng->rebuilds()
             << " (textbook skin/2 criterion: " << plain->rebuilds() << ")\n";
+}
+
+TEST(AdaptiveSkin, SameStateForRepeatsAndAcrossACheckpoint) {
+  // The reaches depend only on the state, and they travel in the checkpoint: for one thread
+  // count, a repeat and a run resumed halfway give the same state bit for bit (across thread
+  // counts the order of a few force sums differs, as for the plain lists: not promised).
+  for (int threads : {1, 2}) {
+    auto whole = stream_onto_bed(true, threads);
+    whole->run(3000);
+    auto again = stream_onto_bed(true, threads);
+    again->run(3000);
+    EXPECT_EQ(whole->state_hash(), again->state_hash()) << threads << " threads";
+    auto first = stream_onto_bed(true, threads);
+    first->run(1500);
+    std::stringstream buf;
+    save_checkpoint(*first, buf);
+    Engine resumed(stream_config(true, threads), tall_box(kHw));
+    load_checkpoint(resumed, buf);
+    resumed.run(1500);
+    EXPECT_EQ(resumed.state_hash(), whole->state_hash()) << threads << " threads";
+    EXPECT_EQ(resumed.rebuilds(), whole->rebuilds()) << threads << " threads";
+  }
 }
 
 }  // namespace
