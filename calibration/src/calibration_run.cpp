@@ -165,6 +165,18 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
     sd[i] = k_seeds > 1 ? std::sqrt(ss / (k_seeds - 1)) : 0.0;
   }
   res.material = material_from_outputs(names, mean, base);
+  // The FEM fills with an elastic-plastic solid whose lateral ratio below yield is the elastic
+  // uniaxial-strain one, K0 = nu / (1 - nu) (REFERENCES.md, K0 of a linear-elastic fill): a nu taken
+  // from the biaxial's initial slope (0.06 for the cobbles, against K0 = 0.59) would give the FEM a
+  // K0 of 0.06. So nu follows the measured K0 unless the scene asks for the biaxial's.
+  if (sc.string("calibration.poisson_from") == "k0" && res.material.k0 > 0.0 && res.material.k0 < 1.0) {
+    const double biaxial_nu = res.material.poisson;
+    res.material.poisson = res.material.k0 / (1.0 + res.material.k0);
+    if (st.log)
+      *st.log << fmt::format("Poisson's ratio {:.4g} = K0 / (1 + K0) from K0 = {:.4g} (the biaxial's initial slope "
+                             "gave {:.4g}; calibration.poisson_from = \"biaxial\" keeps that)\n",
+                             res.material.poisson, res.material.k0, biaxial_nu);
+  }
   // The weight the FEM gets: a measured bulk density of the user's wins over the lab's.
   if (sc.has("calibration.bulk_density")) {
     res.material.density = sc.number("calibration.bulk_density");

@@ -46,6 +46,10 @@ void add_calibration_schema(Schema& s) {
   s.number("calibration.bulk_density", std::nullopt).unit(D::kDensity).positive().max(2.0e4).optional().help(
       "a measured bulk density that replaces the virtual lab's in the material written (kg/m^3; "
       "unset: the oedometer's value)");
+  s.string("calibration.poisson_from", std::string("k0")).choices({"k0", "biaxial"}).help(
+      "Poisson's ratio of the material written: k0 = K0 / (1 + K0), so that the FEM's elastic "
+      "uniaxial strain reproduces the oedometer's K0 (used when the oedometer ran); biaxial = the "
+      "initial volumetric slope of the biaxial tests");
   s.number_list("calibration.wall_normal_stresses", std::vector<double>{25e3, 50e3, 100e3})
       .unit(D::kPressure).positive().help("wall shear: normal stresses on the strip (at least 1)");
   s.boolean("calibration.heap", true).help("run the heap (angle of repose) test");

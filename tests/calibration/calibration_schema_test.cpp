@@ -200,6 +200,15 @@ TEST(CalibrationRun, MaterialCarriesTheMeasuredBulkDensityOrTheScenes) {
   ASSERT_TRUE(sc.count("point_density"));
   EXPECT_NEAR(sc.at("point_density").value, expected, 1e-9 * expected);
   EXPECT_EQ(sc.at("point_density_sd").value, 0.0);  // noise-free lab: no scatter over seeds
+  // Poisson's ratio follows the measured K0 (K0 = nu / (1 - nu) in elastic uniaxial strain).
+  ASSERT_GT(r.material.k0, 0.0);
+  EXPECT_NEAR(r.material.poisson / (1.0 - r.material.poisson), r.material.k0, 1e-12);
+  auto biaxial_nu = two;
+  biaxial_nu.push_back("calibration.poisson_from=biaxial");
+  st.output = out / "biaxial_nu.h5";
+  const auto rb = run_calibration(Scene::from_file(data / "table3_cobbles_forward.toml", s, biaxial_nu), st);
+  EXPECT_NE(rb.material.poisson, r.material.poisson);
+  EXPECT_EQ(rb.material.k0, r.material.k0);
 
   // Read at 100 kPa on the loading branch: denser by 1 / (1 - eps(100 kPa)) (rigid box).
   auto at = two;
