@@ -67,9 +67,16 @@ def png(fig):
 
 
 def profile_figure(results, state, title):
-    fig, (ax_n, ax_s) = plt.subplots(1, 2, figsize=(12, 6.5), sharey=True)
+    fig, (ax_n, ax_s) = plt.subplots(1, 2, figsize=(12, 8.5), sharey=True)
+    # Twenty distinct colours: the default ten repeat once a report has more curves, and two
+    # stages would then share one colour.
+    colours = iter(plt.get_cmap("tab20").colors * 3)
+    stages = {r.stage for r in results}
     drawn = 0
     for r in results:
+        # A discharge result also holds its filled state, the same as its filling stage's.
+        if state == "filled" and r.stage.endswith("_discharge") and r.stage.replace("_discharge", "_fill") in stages:
+            continue
         for (st, src), p in sorted(r.profiles.items()):
             if st != state:
                 continue
@@ -78,7 +85,7 @@ def profile_figure(results, state, title):
             z, pn = p["z"], p["normal"] / 1e3
             thin = src.startswith("en1991_4")
             label = f"{r.stage}: {p['label']}"
-            line, = ax_n.plot(pn, z, lw=1.0 if thin else 2.0, ls=":" if thin else "-", label=label)
+            line, = ax_n.plot(pn, z, lw=1.0 if thin else 2.0, ls=":" if thin else "-", label=label, color=next(colours))
             lo, hi = [k for k in ("normal_p05", "normal_p95") if k in p], None
             if len(lo) == 2:
                 ax_n.fill_betweenx(z, p["normal_p05"] / 1e3, p["normal_p95"] / 1e3, color=line.get_color(), alpha=0.2,
@@ -95,9 +102,9 @@ def profile_figure(results, state, title):
     for ax in (ax_n, ax_s):
         ax.grid(True, alpha=0.3)
         ax.set_xlim(left=0)
-    ax_n.legend(fontsize=7)
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.22, 1, 1))
+    fig.legend(*ax_n.get_legend_handles_labels(), loc="lower center", ncol=3, fontsize=7, frameon=False)
     return png(fig)
 
 
