@@ -219,8 +219,8 @@ int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContex
   std::ostream& log = *ctx.log;
   const int n = ctx.seeds;
   const std::uint64_t base_seed = ctx.seed.value_or(static_cast<std::uint64_t>(scene.integer("scene.seed")));
-  const int jobs = std::max(1, std::min(n, ctx.threads));
-  const int threads_each = std::max(1, ctx.threads / jobs);
+  const int jobs = ensemble_jobs(n, ctx.threads);
+  const int threads_each = ensemble_threads_per_member(n, ctx.threads);
   WallClock clock;
 
   const fs::path dir = ctx.output.parent_path().empty() ? fs::path(".") : ctx.output.parent_path();

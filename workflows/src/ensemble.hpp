@@ -2,6 +2,7 @@
 /// Seed ensembles: `silo run SCENE --seeds N` runs N realisations (seeds s, s+1, ...) as child
 /// processes, in parallel where cores allow, and writes one result holding every member and
 /// the mean and band of every profile, series and scalar (DESIGN.md: the scatter is measured).
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -28,6 +29,13 @@ double quantile(std::vector<double> values, double q);
 /// with <name>_std, <name>_p05, <name>_p95 beside it and /ensemble/scalars/<name> the values.
 void aggregate_members(const std::vector<std::filesystem::path>& members, ResultWriter& out,
                        const EnsembleBand& band = {});
+
+/// Members run at once for `seeds` members on `threads` threads: min(seeds, threads), at least 1.
+inline int ensemble_jobs(int seeds, int threads) { return std::max(1, std::min(seeds, threads)); }
+/// Engine threads of each member (a DEM checkpoint can only be resumed with the same count).
+inline int ensemble_threads_per_member(int seeds, int threads) {
+  return std::max(1, threads / ensemble_jobs(seeds, threads));
+}
 
 /// Runs the ensemble of `scene` (read from `scene_path`) and writes ctx.output.
 int run_ensemble(const std::filesystem::path& scene_path, const Scene& scene, const RunContext& ctx);

@@ -1,6 +1,7 @@
 #include "pipeline.hpp"
 
 #include "child_run.hpp"
+#include "ensemble.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -300,7 +301,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     // A DEM run's numbers depend on its engine threads (the order of the force sums), so they
     // belong to its key; an ensemble gives each member threads / members of them (ensemble.cpp).
     const int total_threads = std::max(1, opt.threads);
-    const auto threads_per_member = [&](int seeds) { return std::max(1, total_threads / std::min(seeds, total_threads)); };
+    const auto threads_per_member = [&](int seeds) { return ensemble_threads_per_member(seeds, total_threads); };
     // The DEM discharge resumes the settled packings of the DEM filling instead of filling again,
     // when nothing that shapes the filled state differs (the discharge then equals a refill).
     const std::string fill_differs = st.name == "dem_discharge" && !fill_cached.empty()
