@@ -6,6 +6,7 @@
 // Sample runs:
 //   build/bench/fem_discharge_bench                   # writes bench/fem_discharge_results.md
 //   build/bench/fem_discharge_bench --quick out.md    # the two coarsest meshes
+//   build/bench/fem_discharge_bench --convergence out.md   # the two scenes' mesh-convergence tables only
 //   build/bench/fem_discharge_bench --single ex3_discharge_fem.toml 20 60   # one run, log on stderr
 //   build/bench/fem_discharge_bench --unilateral --single ex3_discharge_fem.toml 20 60   # compression-only gate
 // Times are wall-clock seconds on this machine (shared cores; the load is printed).
@@ -31,11 +32,112 @@ using namespace silo::fem;
 
 namespace {
 
+// --window L: the wall-window length of every run (m); NaN keeps the scene's.
+double g_window = std::nan("");
+
 std::string load() {
   std::ifstream f("/proc/loadavg");
   std::string a;
   f >> a;
   return a;
+}
+
+// Observed order p of a quantity f(h) from three meshes h1 > h2 > h3 (not a constant ratio):
+// the root of (f1 - f2) / (f2 - f3) = (h1^p - h2^p) / (h2^p - h3^p) for f = f0 + C h^p (Roache
+// 1998, Verification and Validation in Computational Science and Engineering, ch. 5), by
+// bisection on p in (0.05, 6); NaN where the differences change sign (no clean order) or no
+// root lies in the range.
+double observed_order(double h1, double h2, double h3, double f1, double f2, double f3) {
+  const double d12 = f1 - f2, d23 = f2 - f3;
+  if (d12 == 0.0 || d23 == 0.0 || (d12 > 0.0) != (d23 > 0.0)) return std::nan("");
+  const double q = d12 / d23;
+  auto g = [&](double p) { return (std::pow(h1, p) - std::pow(h2, p)) / (std::pow(h2, p) - std::pow(h3, p)) - q; };
+  double a = 0.05, b = 6.0;
+  if (g(a) * g(b) > 0.0) return std::nan("");
+  for (int it = 0; it < 80; ++it) {
+    const double m = 0.5 * (a + b);
+    (g(a) * g(m) <= 0.0 ? b : a) = m;
+  }
+  return 0.5 * (a + b);
+}
+
+// One quantity of the convergence table: its value on each mesh.
+struct Series {
+  std::string name;
+  std::vector<double> v;
+};
+
+// Convergence of the window means, the resultants and (labelled) the pointwise peaks over the
+// meshes of a table: the value per mesh, the change of the last refinement, the observed order
+// from the last three meshes and the Richardson estimate f3 + (f3 - f2) / ((h2/h3)^p - 1) where
+// that order is clean (0.5 <= p <= 4, from both triples of the last four meshes within 50%).
+void convergence_table(std::ostream& md, const std::vector<std::pair<int, int>>& meshes, const std::vector<Series>& qs) {
+  if (meshes.size() < 3) return;
+  md << "\n| quantity |";
+  for (const auto& [nx, ny] : meshes) md << fmt::format(" {} x {} |", nx, ny);
+  md << " last change % | order p (last 3) | order p (previous 3) | Richardson |\n|---|";
+  for (std::size_t k = 0; k < meshes.size(); ++k) md << "---|";
+  md << "---|---|---|---|\n";
+  const std::size_t n = meshes.size();
+  auto h = [&](std::size_t k) { return 1.0 / meshes[k].first; };  // element size ~ 1/nx (ny = 3 nx)
+  for (const auto& q : qs) {
+    if (q.v.size() != n) continue;
+    md << "| " << q.name << " |";
+    for (double x : q.v) md << fmt::format(" {:.4g} |", x);
+    const double last = q.v[n - 1] - q.v[n - 2];
+    const double p = observed_order(h(n - 3), h(n - 2), h(n - 1), q.v[n - 3], q.v[n - 2], q.v[n - 1]);
+    const double p_prev = n >= 4 ? observed_order(h(n - 4), h(n - 3), h(n - 2), q.v[n - 4], q.v[n - 3], q.v[n - 2]) : std::nan("");
+    const bool clean = std::isfinite(p) && std::isfinite(p_prev) && p >= 0.5 && p <= 4.0 &&
+                       std::abs(p - p_prev) <= 0.5 * std::max(p, p_prev);
+    std::string rich = "-";
+    if (clean) {
+      const double f_inf = q.v[n - 1] + (q.v[n - 1] - q.v[n - 2]) / (std::pow(h(n - 2) / h(n - 1), p) - 1.0);
+      rich = fmt::format("{:.4g}", f_inf);
+    }
+    const std::string pct = std::abs(q.v[n - 1]) > 1e-9 ? fmt::format("{:+.1f}", 100.0 * last / std::abs(q.v[n - 1])) : "-";
+    md << fmt::format(" {} | {} | {} | {} |\n", pct,
+                      std::isfinite(p) ? fmt::format("{:.2f}", p) : "-", std::isfinite(p_prev) ? fmt::format("{:.2f}", p_prev) : "-",
+                      rich);
+  }
+}
+
+// The quantities of the convergence table of one run (kPa, kN/m); `hopper` adds the transition
+// and outlet windows.
+std::vector<std::pair<std::string, double>> window_quantities(const DischargeResult& r, const DischargePressures& p, bool hopper) {
+  std::vector<std::pair<std::string, double>> q;
+  const std::string w = fmt::format("{:g} m", p.window);
+  q.emplace_back("max window rise kPa (" + w + ", vertical wall)", p.window_change_max / 1e3);
+  q.emplace_back("its window: lower end z m", p.window_change_z0);
+  // The first windows of the vertical wall, filled and discharge.
+  int shown = 0;
+  for (std::size_t k = 0; k < p.windows_discharge.size() && shown < 4; ++k) {
+    const WallWindow& a = p.windows_filled[k];
+    const WallWindow& b = p.windows_discharge[k];
+    if (b.kind != WallKind::kVertical) continue;
+    q.emplace_back(fmt::format("window {:.1f}-{:.1f} m: filled kPa", b.z0, b.z1), a.pressure() / 1e3);
+    q.emplace_back(fmt::format("window {:.1f}-{:.1f} m: discharge kPa", b.z0, b.z1), b.pressure() / 1e3);
+    ++shown;
+  }
+  if (hopper) {
+    q.emplace_back("transition, vertical-side window: discharge kPa", p.transition_vertical_discharge / 1e3);
+    q.emplace_back("transition, hopper-side window: filled kPa", p.transition_hopper_filled / 1e3);
+    q.emplace_back("transition, hopper-side window: discharge kPa", p.transition_hopper_discharge / 1e3);
+    q.emplace_back("outlet window: filled kPa", p.outlet_window_filled / 1e3);
+    q.emplace_back("outlet window: discharge kPa", p.outlet_window_discharge / 1e3);
+  }
+  for (std::size_t k = 0; k < p.resultants_discharge.size(); ++k) {
+    const char* part = p.resultants_discharge[k].kind == WallKind::kHopper ? "hopper" : "vertical";
+    q.emplace_back(fmt::format("{} wall normal force: filled kN/m", part), p.resultants_filled[k].normal_force / 1e3);
+    q.emplace_back(fmt::format("{} wall normal force: discharge kN/m", part), p.resultants_discharge[k].normal_force / 1e3);
+    q.emplace_back(fmt::format("{} wall vertical support: discharge kN/m", part), p.resultants_discharge[k].vertical_force / 1e3);
+  }
+  q.emplace_back("gate reaction R_end kN/m", r.steps.back().reaction / 1e3);
+  q.emplace_back("SINGULAR pointwise: max p rise kPa", p.change_max / 1e3);
+  if (hopper) {
+    q.emplace_back("SINGULAR pointwise: transition peak filled kPa", p.transition_peak_filled / 1e3);
+    q.emplace_back("SINGULAR pointwise: transition peak discharge kPa", p.transition_peak_discharge / 1e3);
+  }
+  return q;
 }
 
 // psi_deg: dilatancy angle of the discharge; NaN keeps the scene's. `thresholds`: also rerun the
@@ -49,6 +151,7 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
   const FillOptions base = fill_options(scene);
   DischargeOptions d = discharge_options(scene);
   if (!std::isnan(psi_deg)) d.psi = psi_deg * 3.14159265358979323846 / 180.0;
+  if (!std::isnan(g_window)) d.pressure_window = g_window;
   md << fmt::format("\n### {}, psi = {:g} deg (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(),
                     d.psi * 180.0 / 3.14159265358979323846, load());
   md << "| nx x ny | elements | converged | fill s | discharge s | iterations | fallback steps (bt / ptc) | R0 N/m | R_end N/m | R_min N/m |"
@@ -57,6 +160,8 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
   md << "\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
   if (hopper) md << "---|---|---|---|";
   md << "\n";
+  std::vector<Series> conv;
+  std::vector<std::pair<int, int>> conv_meshes;
   for (const auto& [nx, ny] : meshes) {
     FillOptions o = base;
     o.mesh.nx = nx;
@@ -81,6 +186,20 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
     md << "\n";
     std::cerr << "done " << scene_file << " " << nx << "x" << ny << "\n";
     md.flush();
+    if (r.converged) {
+      const auto q = window_quantities(r, p, hopper);
+      if (conv.empty())
+        for (const auto& [name, v] : q) conv.push_back({name, {}});
+      if (q.size() == conv.size()) {
+        for (std::size_t k = 0; k < q.size(); ++k) conv[k].v.push_back(q[k].second);
+        conv_meshes.emplace_back(nx, ny);
+      }
+    }
+  }
+  if (conv_meshes.size() >= 3) {
+    md << "\nMesh convergence (converged meshes; h ~ 1/nx; SINGULAR: nodal values next to a singularity, kept for\n"
+          "comparison):\n";
+    convergence_table(md, conv_meshes, conv);
   }
   if (!thresholds) return;
   // Flow-threshold sensitivity on the coarsest mesh (post-processing only, but rerun).
@@ -106,6 +225,17 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
+    else if (a == "--window" && i + 1 < argc) g_window = std::stod(argv[++i]);
+    else if (a == "--convergence" && i + 1 < argc) {
+      // The mesh-convergence tables of the two scenes only (their section of the results file).
+      std::ofstream md(argv[i + 1]);
+      const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
+      const std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
+      table(md, dir + "ex2_discharge_fem.toml", meshes, false, std::nan(""), false);
+      table(md, dir + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false);
+      std::cout << "wrote " << argv[i + 1] << "\n";
+      return 0;
+    }
     else if (a == "--unilateral") unilateral = true;
     else if (a == "--single" && i + 3 < argc) {
       // One discharge for profiling and A/B timings: no results file.

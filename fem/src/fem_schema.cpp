@@ -100,6 +100,11 @@ void add_fem_schema(Schema& s) {
       "flow initiated: the gate reaction changed by less than this fraction of the filled gate load "
       "over the last quarter of the steps");
 
+  s.number("fem.discharge.pressure_window", 1.0).unit(D::kLength).min(0.05).max(100).help(
+      "length of the wall windows over which the discharge outputs average the wall pressure (typical "
+      "1 m, about 0.2 W: mesh-objective, where a pointwise peak next to a singularity is not; "
+      "fem/wall_windows.hpp)");
+
   s.add_kind({"fem", {"scene", "geometry", "solid", "fem"},
               "plane-strain FEM filling of a silo (Mohr-Coulomb, Janbu, Coulomb walls; gravity or layers)"});
 }

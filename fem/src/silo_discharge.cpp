@@ -40,6 +40,8 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
   if (o.steps < 1) throw InputError("fem.discharge.steps = " + std::to_string(o.steps) + ": at least 1");
   if (!(o.outlet_displacement > 0.0))
     throw InputError("fem.discharge.outlet_displacement = " + std::to_string(o.outlet_displacement) + ": must be > 0 m");
+  if (!(o.pressure_window > 0.0))
+    throw InputError("fem.discharge.pressure_window = " + std::to_string(o.pressure_window) + ": must be > 0 m");
   if (fill_in.mesh.outlet_width <= 0.0)
     throw InputError("geometry.outlet_width = 0: a discharge needs an outlet (0 < outlet_width < width)");
   if (fill_in.base == BaseCondition::kFrictional)
@@ -48,6 +50,7 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
   FillOptions fill = fill_in;
   fill.mesh.outlet_column = true;
   DischargeResult res;
+  res.pressure_window = o.pressure_window;
   FillSession session;
   res.filled = run_fill_session(fill, log, &session);
   res.newton_iterations = res.filled.newton_iterations;
@@ -390,7 +393,49 @@ DischargePressures discharge_pressures(const DischargeResult& r, const SiloMeshO
       out.ratio_max_z = pd[k].z;
     }
   }
+  // Window means and resultants (wall_windows.hpp).
+  out.window = r.pressure_window;
+  out.windows_filled = wall_windows(pf, m, r.pressure_window);
+  out.windows_discharge = wall_windows(pd, m, r.pressure_window);
+  out.resultants_filled = wall_resultants(pf, m);
+  out.resultants_discharge = wall_resultants(pd, m);
+  if (out.windows_filled.size() == out.windows_discharge.size()) {
+    bool first = true;
+    for (std::size_t k = 0; k < out.windows_filled.size(); ++k) {
+      const WallWindow& a = out.windows_filled[k];
+      const WallWindow& b = out.windows_discharge[k];
+      if (a.kind != WallKind::kVertical) continue;
+      const double change = b.pressure() - a.pressure();
+      if (first || change > out.window_change_max) {
+        out.window_change_max = change;
+        out.window_change_z0 = b.z0;
+        out.window_change_z1 = b.z1;
+        first = false;
+      }
+      if (a.pressure() > floor && b.pressure() / a.pressure() > out.window_ratio_max) {
+        out.window_ratio_max = b.pressure() / a.pressure();
+        out.window_ratio_z0 = b.z0;
+        out.window_ratio_z1 = b.z1;
+      }
+    }
+  }
   if (!m.hopper) return out;
+  auto window_of = [&](const std::vector<WallWindow>& ws, WallKind kind, bool last) {
+    double v = 0.0;
+    bool found = false;
+    for (const auto& w : ws)
+      if (w.kind == kind && (last || !found)) {
+        v = w.pressure();
+        found = true;
+      }
+    return v;
+  };
+  out.transition_vertical_filled = window_of(out.windows_filled, WallKind::kVertical, false);
+  out.transition_vertical_discharge = window_of(out.windows_discharge, WallKind::kVertical, false);
+  out.transition_hopper_filled = window_of(out.windows_filled, WallKind::kHopper, false);
+  out.transition_hopper_discharge = window_of(out.windows_discharge, WallKind::kHopper, false);
+  out.outlet_window_filled = window_of(out.windows_filled, WallKind::kHopper, true);
+  out.outlet_window_discharge = window_of(out.windows_discharge, WallKind::kHopper, true);
   auto peak = [&](const std::vector<WallSample>& ps) {
     double v = 0.0;
     for (const auto& s : ps)

@@ -289,6 +289,7 @@ void collect_state(SolidModel& model, FillResult& res) {
     s.kind = wc.kind;
     s.side = wc.side;
     s.slipping = cs.slipping;
+    s.length = wc.weight;
     res.wall.push_back(s);
   }
   res.equilibrium_error = std::abs(res.weight - res.base_force - res.wall_force) / res.weight;

@@ -260,8 +260,14 @@ def discharge_rows(results):
                                    ("flow initiated", "flow_initiated", ""),
                                    ("effective transition", "effective_transition_height", "m"),
                                    ("mass flow (1) or funnel flow (0)", "mass_flow", ""),
-                                   ("largest wall pressure rise", "discharge_pressure_change_max", "Pa"),
-                                   ("at z", "discharge_pressure_change_max_z", "m")):
+                                   ("largest wall pressure rise (pointwise, mesh-dependent)", "discharge_pressure_change_max", "Pa"),
+                                   ("at z", "discharge_pressure_change_max_z", "m"),
+                                   ("largest window-mean wall pressure rise", "discharge_window_pressure_change_max", "Pa"),
+                                   ("its window from z", "discharge_window_pressure_change_z0", "m"),
+                                   ("to z", "discharge_window_pressure_change_z1", "m"),
+                                   ("window length", "pressure_window", "m"),
+                                   ("transition, hopper-side window mean", "transition_window_hopper_discharge", "Pa"),
+                                   ("outlet window mean", "outlet_window_pressure_discharge", "Pa")):
                 v = val(r, k, unit)
                 if v is not None:
                     rows.append((r.stage, label, v))

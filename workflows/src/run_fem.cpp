@@ -102,7 +102,7 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
   const fem::DischargePressures dp = fem::discharge_pressures(dr, o.mesh);
   out.write_scalar("discharge_pressure_ratio_max", {dp.ratio_max, "", "largest p_discharge / p_filled on the vertical wall"});
   out.write_scalar("discharge_pressure_ratio_max_z", {dp.ratio_max_z, "m", "where it occurs"});
-  out.write_scalar("discharge_pressure_change_max", {dp.change_max, "Pa", "largest rise of the wall pressure (right wall)"});
+  out.write_scalar("discharge_pressure_change_max", {dp.change_max, "Pa", "largest rise of the wall pressure (right wall), pointwise: mesh dependent next to a singularity"});
   out.write_scalar("discharge_pressure_change_max_z", {dp.change_max_z, "m", "where it occurs"});
   if (o.mesh.hopper) {
     out.write_scalar("transition_peak_filled", {dp.transition_peak_filled, "Pa", "largest wall pressure within h_t/4 of the transition, filled"});
@@ -112,6 +112,73 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
     if (dp.outlet_pressure_filled > 0.0)
       out.write_scalar("outlet_pressure_drop", {1.0 - dp.outlet_pressure_discharge / dp.outlet_pressure_filled, "", "1 - p_discharge / p_filled near the outlet"});
   }
+  // Mesh-objective figures (fem/wall_windows.hpp): window means of the wall pressure, filled and
+  // at flow initiation, their change, and the resultants per wall part. The pointwise ones
+  // above are kept for old readers; next to a singularity they do not converge with the mesh.
+  out.write_scalar("pressure_window", {dp.window, "m", "length of the wall windows of the window means (fem.discharge.pressure_window)"});
+  const auto write_windows = [&](const std::string& g, const std::vector<fem::WallWindow>& ws, const std::string& label) {
+    std::vector<double> z, z0, z1, cov, pn, ps, fn, kind;
+    for (const auto& w : ws) {
+      z.push_back(0.5 * (w.z0 + w.z1));
+      z0.push_back(w.z0);
+      z1.push_back(w.z1);
+      cov.push_back(w.covered);
+      pn.push_back(w.pressure());
+      ps.push_back(w.shear());
+      fn.push_back(w.normal_force);
+      kind.push_back(w.kind == fem::WallKind::kHopper ? 1.0 : 0.0);
+    }
+    out.write_vector(g + "/z", z, "m");
+    out.write_vector(g + "/normal", pn, "Pa");
+    out.write_vector(g + "/shear", ps, "Pa");
+    out.write_vector(g + "/z0", z0, "m");
+    out.write_vector(g + "/z1", z1, "m");
+    out.write_vector(g + "/covered", cov, "m");
+    out.write_vector(g + "/normal_force", fn, "N/m");
+    out.write_vector(g + "/hopper", kind);
+    out.set_attribute(g, "label", label);
+  };
+  const std::string wl = fmt::format("FEM right wall, {:g} m window means", dp.window);
+  write_windows("/profiles/filled/fem_right_windows", dp.windows_filled, wl);
+  write_windows("/profiles/discharge/fem_right_windows", dp.windows_discharge, wl + ", flow initiated");
+  if (dp.windows_filled.size() == dp.windows_discharge.size()) {
+    std::vector<double> z, dn, ratio;
+    for (std::size_t k = 0; k < dp.windows_filled.size(); ++k) {
+      const double a = dp.windows_filled[k].pressure(), b = dp.windows_discharge[k].pressure();
+      z.push_back(0.5 * (dp.windows_discharge[k].z0 + dp.windows_discharge[k].z1));
+      dn.push_back(b - a);
+      ratio.push_back(a > 0.0 ? b / a : 0.0);
+    }
+    out.write_vector("/profiles/discharge/fem_right_windows_change/z", z, "m");
+    out.write_vector("/profiles/discharge/fem_right_windows_change/normal_change", dn, "Pa");
+    out.write_vector("/profiles/discharge/fem_right_windows_change/ratio", ratio);
+    out.set_attribute("/profiles/discharge/fem_right_windows_change", "label", "discharge - filled, right wall, window means");
+  }
+  out.write_scalar("discharge_window_pressure_change_max", {dp.window_change_max, "Pa", "largest rise of a window-mean wall pressure, vertical wall (mesh-objective)"});
+  out.write_scalar("discharge_window_pressure_change_z0", {dp.window_change_z0, "m", "its window's lower end"});
+  out.write_scalar("discharge_window_pressure_change_z1", {dp.window_change_z1, "m", "its window's upper end"});
+  out.write_scalar("discharge_window_pressure_ratio_max", {dp.window_ratio_max, "", "largest ratio of window-mean wall pressures, discharge / filled, vertical wall"});
+  out.write_scalar("discharge_window_pressure_ratio_z0", {dp.window_ratio_z0, "m", "its window's lower end"});
+  if (o.mesh.hopper) {
+    out.write_scalar("transition_window_vertical_filled", {dp.transition_vertical_filled, "Pa", "window mean on the vertical wall just above the transition, filled"});
+    out.write_scalar("transition_window_vertical_discharge", {dp.transition_vertical_discharge, "Pa", "the same, flow initiated"});
+    out.write_scalar("transition_window_hopper_filled", {dp.transition_hopper_filled, "Pa", "window mean on the hopper wall just below the transition, filled"});
+    out.write_scalar("transition_window_hopper_discharge", {dp.transition_hopper_discharge, "Pa", "the same, flow initiated"});
+    out.write_scalar("outlet_window_pressure_filled", {dp.outlet_window_filled, "Pa", "window mean on the hopper wall at the outlet, filled"});
+    out.write_scalar("outlet_window_pressure_discharge", {dp.outlet_window_discharge, "Pa", "the same, flow initiated"});
+  }
+  const auto write_resultants = [&](const std::vector<fem::WallResultant>& rs, const char* state) {
+    for (const auto& w : rs) {
+      const std::string part = w.kind == fem::WallKind::kHopper ? "hopper" : "vertical";
+      const std::string k = fmt::format("wall_resultant_{}_", part), what = fmt::format("right {} wall, {}", part, state);
+      out.write_scalar(k + "normal_" + state, {w.normal_force, "N/m", "normal force on the " + what});
+      out.write_scalar(k + "shear_" + state, {w.shear_force, "N/m", "friction force along the wall on the solid, upward, " + what});
+      out.write_scalar(k + "vertical_" + state, {w.vertical_force, "N/m", "vertical support of the solid by the " + what});
+      out.write_scalar(k + "normal_height_" + state, {w.normal_height, "m", "height of the normal force's line of action, " + what});
+    }
+  };
+  write_resultants(dp.resultants_filled, "filled");
+  write_resultants(dp.resultants_discharge, "discharge");
   // Gate reaction against the imposed gate displacement. The abscissa is named "t" for the
   // ensemble and report tools; it is the displacement (a pseudo-time), not a time.
   std::vector<double> t, reaction, eq, iters;

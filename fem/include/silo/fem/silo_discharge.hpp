@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 
 #include "silo/fem/silo_fill.hpp"
+#include "silo/fem/wall_windows.hpp"
 
 namespace silo::fem {
 
@@ -75,6 +76,12 @@ struct DischargeOptions {
   /// (tests/fem/silo_discharge_test.cpp's 10 x 30: 3.2 kN/m, 4.5 times the limit, at 4 mm,
   /// the reaction then recovering to a positive residual); scene key fem.discharge.stop_on_gate_tension.
   bool stop_on_gate_tension = false;
+  /// Length of the windows over which the wall pressures are averaged (wall_windows.hpp), m.
+  /// Typical 1 m: about 0.2 W on the exercise silos (W = 5 m), EN 1991-4's patch band
+  /// pi d_c / 16 (REFERENCES.md 2.7), and the outlet width B; measured
+  /// (bench/fem_discharge_results.md): the window means converge with the mesh where the
+  /// pointwise peaks do not. Scene key fem.discharge.pressure_window.
+  double pressure_window = 1.0;
 };
 
 /// One converged increment of the gate displacement.
@@ -128,22 +135,43 @@ struct DischargeResult {
   bool mass_flow = false;             ///< the solid slides along the whole hopper wall (below
                                       ///< the transition node)
   std::vector<Eigen::Vector2d> channel_boundary;  ///< per element row, where the flow ends (x, z), m
+  double pressure_window = 1.0;       ///< DischargeOptions::pressure_window, m
   int newton_iterations = 0;
   double wall_time_s = 0.0;           ///< filling and discharge, s
   double discharge_time_s = 0.0;      ///< discharge only, s
 };
 
-/// Wall-pressure figures of a discharge against its filled state (right wall).
+/// Wall-pressure figures of a discharge against its filled state (right wall). The pointwise
+/// figures (ratio_max, change_max, the transition peaks) are nodal values, which next to a
+/// stress singularity (the hopper's re-entrant transition corner, the outlet edge, a shear band
+/// meeting the wall) do not converge with the mesh; the window figures (wall_windows.hpp,
+/// windows of DischargeResult::pressure_window) and the resultants do.
 struct DischargePressures {
   double ratio_max = 0.0;        ///< largest p_discharge / p_filled on the vertical wall (where
-                                 ///< p_filled > 1% of the mean weight per height), -
+                                 ///< p_filled > 1% of the mean weight per height), - (pointwise)
   double ratio_max_z = 0.0;      ///< where, m
-  double change_max = 0.0;       ///< largest rise p_discharge - p_filled, Pa
+  double change_max = 0.0;       ///< largest rise p_discharge - p_filled, Pa (pointwise)
   double change_max_z = 0.0;     ///< where, m
-  double transition_peak_filled = 0.0;     ///< hopper: largest p within h_t/4 of the transition, Pa
+  double transition_peak_filled = 0.0;     ///< hopper: largest p within h_t/4 of the transition, Pa (pointwise, singular)
   double transition_peak_discharge = 0.0;  ///< the same at flow initiation, Pa
   double outlet_pressure_filled = 0.0;     ///< hopper: mean p over the lowest h_t/4, Pa
   double outlet_pressure_discharge = 0.0;  ///< the same at flow initiation, Pa
+  double window = 0.0;                     ///< window length, m
+  std::vector<WallWindow> windows_filled;     ///< right wall, vertical part then hopper
+  std::vector<WallWindow> windows_discharge;  ///< the same windows at flow initiation
+  /// Largest rise of a window mean on the vertical wall, p_discharge - p_filled, Pa (typical
+  /// 20-40 kPa on ex2), and the window's ends, m.
+  double window_change_max = 0.0, window_change_z0 = 0.0, window_change_z1 = 0.0;
+  /// Largest ratio of the window means on the vertical wall (windows with p_filled > 1% of the
+  /// mean weight per height), and where.
+  double window_ratio_max = 0.0, window_ratio_z0 = 0.0, window_ratio_z1 = 0.0;
+  /// Hopper: window means beside the transition (the vertical wall's first window above it,
+  /// the hopper wall's first below it) and at the outlet (the hopper's last window), Pa.
+  double transition_vertical_filled = 0.0, transition_vertical_discharge = 0.0;
+  double transition_hopper_filled = 0.0, transition_hopper_discharge = 0.0;
+  double outlet_window_filled = 0.0, outlet_window_discharge = 0.0;
+  std::vector<WallResultant> resultants_filled;     ///< per wall part (vertical, hopper)
+  std::vector<WallResultant> resultants_discharge;  ///< the same at flow initiation
 };
 DischargePressures discharge_pressures(const DischargeResult& r, const SiloMeshOptions& mesh);
 

@@ -50,6 +50,8 @@ struct WallSample {
   WallKind kind = WallKind::kVertical;
   int side = 1;              ///< +1 right, -1 left, 0 base
   bool slipping = false;
+  double length = 0.0;       ///< tributary length of the node along the wall, m (its force is
+                             ///< pressure * length, the lumped interface of wall_interface.hpp)
 };
 
 struct StageReport {
