@@ -9,6 +9,7 @@
 //   build/bench/fem_discharge_bench --convergence out.md   # the two scenes' mesh-convergence tables only
 //   build/bench/fem_discharge_bench --single ex3_discharge_fem.toml 20 60   # one run, log on stderr
 //   build/bench/fem_discharge_bench --unilateral --single ex3_discharge_fem.toml 20 60   # compression-only gate
+//   build/bench/fem_discharge_bench --psi 0 --single ex3_discharge_fem.toml 20 60   # another dilatancy angle
 // Times are wall-clock seconds on this machine (shared cores; the load is printed).
 #include <algorithm>
 #include <cmath>
@@ -34,6 +35,8 @@ namespace {
 
 // --window L: the wall-window length of every run (m); NaN keeps the scene's.
 double g_window = std::nan("");
+// --psi DEG: the dilatancy angle of a --single run; NaN keeps the scene's.
+double g_psi = std::nan("");
 
 std::string load() {
   std::ifstream f("/proc/loadavg");
@@ -226,6 +229,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--window" && i + 1 < argc) g_window = std::stod(argv[++i]);
+    else if (a == "--psi" && i + 1 < argc) g_psi = std::stod(argv[++i]);
     else if (a == "--convergence" && i + 1 < argc) {
       // The mesh-convergence tables of the two scenes only (their section of the results file).
       std::ofstream md(argv[i + 1]);
@@ -248,6 +252,7 @@ int main(int argc, char** argv) {
       o.mesh.ny = std::stoi(argv[i + 3]);
       DischargeOptions d = discharge_options(scene);
       d.unilateral_gate = unilateral;
+      if (!std::isnan(g_psi)) d.psi = g_psi * 3.14159265358979323846 / 180.0;
       const DischargeResult r = run_discharge(o, d, &std::cerr);
       double rmin = r.steps.front().reaction;
       for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);

@@ -252,3 +252,35 @@ TEST(SiloDischarge, OneGateStepConvergesThroughThePseudoTransientFallback) {
 
 }  // namespace
 }  // namespace silo::fem
+
+namespace silo::fem {
+namespace {
+
+TEST(SiloDischarge, CyclingIncrementStopsEarlyAndSaysWhy) {
+  // The psi = 0 hopper on the scene's 20 x 60 mesh (bench/fem_discharge_results.md): at the
+  // first gate increment the Newton iterates cycle at the re-entrant corner and their residual
+  // halves with the increment, so the 6 cut-backs cannot reach the tolerance (15 more halvings
+  // needed, measured). The discharge must stop at the first halved increment that shows it,
+  // naming the cycle, instead of spending all cut-backs (each with its Newton variants). The
+  // pseudo-transient fallback is off to keep the test short; it does not pass this increment
+  // either (measured: 400 iterations at each of the 7 increments).
+  FillOptions o = sand(true);
+  o.mesh.nx = 20;
+  o.mesh.ny = 60;
+  o.mesh.grading = 3.0;
+  o.gravity_steps = 10;
+  o.solver.fallback_iterations = 0;
+  DischargeOptions d;
+  d.psi = 0.0;
+  const DischargeResult r = run_discharge(o, d, nullptr);
+  ASSERT_TRUE(r.filled.converged) << r.filled.message;
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.cycle_detected) << r.message;
+  EXPECT_NE(r.message.find("in proportion to the increment"), std::string::npos) << r.message;
+  // Two increments (the first and its half), each with the watchdog Newton and backtracking.
+  const int its = r.newton_iterations - r.filled.newton_iterations;
+  EXPECT_LE(its, 2 * 2 * o.solver.max_iterations);
+}
+
+}  // namespace
+}  // namespace silo::fem

@@ -118,6 +118,10 @@ struct DischargeResult {
   /// the half model), N/m (typical 714 for c = 1 kPa, phi = 35 deg, B = 1 m); infinite for an
   /// elastic solid.
   double gate_pull_limit = std::numeric_limits<double>::infinity();
+  /// The discharge stopped early (not converged) at an increment whose Newton residual halved
+  /// with the increment while more halvings were needed than cut-backs were left: the iterates
+  /// cycle between plastic or contact states (see run_discharge and the message).
+  bool cycle_detected = false;
   std::string message;
   std::vector<int> outlet_nodes;      ///< gate nodes, |x| < B/2
   std::vector<DischargeStep> steps;   ///< steps[0]: the filled state (displacement 0)
