@@ -8,7 +8,8 @@
 //   build/bench/fem_discharge_bench --quick out.md    # the two coarsest meshes
 //   build/bench/fem_discharge_bench --convergence out.md   # the two scenes' mesh-convergence tables only
 //   build/bench/fem_discharge_bench --single ex3_discharge_fem.toml 20 60   # one run, log on stderr
-//   build/bench/fem_discharge_bench --unilateral --single ex3_discharge_fem.toml 20 60   # compression-only gate
+//   build/bench/fem_discharge_bench --unilateral --single ex2_discharge_fem.toml 20 60   # compression-only gate
+//   build/bench/fem_discharge_bench --held --single ex3_discharge_fem.toml 20 60   # held gate (the ex3 scene's is compression-only)
 //   build/bench/fem_discharge_bench --psi 0 --single ex3_discharge_fem.toml 20 60   # another dilatancy angle
 // Times are wall-clock seconds on this machine (shared cores; the load is printed).
 #include <algorithm>
@@ -37,6 +38,8 @@ namespace {
 double g_window = std::nan("");
 // --psi DEG: the dilatancy angle of a --single run; NaN keeps the scene's.
 double g_psi = std::nan("");
+// --active-set: the unilateral gate by the active-set iteration (DischargeOptions::gate_active_set).
+bool g_active_set = false;
 
 std::string load() {
   std::ifstream f("/proc/loadavg");
@@ -155,8 +158,8 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
   DischargeOptions d = discharge_options(scene);
   if (!std::isnan(psi_deg)) d.psi = psi_deg * 3.14159265358979323846 / 180.0;
   if (!std::isnan(g_window)) d.pressure_window = g_window;
-  md << fmt::format("\n### {}, psi = {:g} deg (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(),
-                    d.psi * 180.0 / 3.14159265358979323846, load());
+  md << fmt::format("\n### {}, psi = {:g} deg, {} gate (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(),
+                    d.psi * 180.0 / 3.14159265358979323846, d.unilateral_gate ? "compression-only" : "held", load());
   md << "| nx x ny | elements | converged | fill s | discharge s | iterations | fallback steps (bt / ptc) | R0 N/m | R_end N/m | R_min N/m |"
         " z_eff m | stagnant m^2 | mass flow | max p rise kPa (z m) | max p ratio (z m) |";
   if (hopper) md << " peak filled kPa | peak discharge kPa | outlet p filled kPa | outlet p discharge kPa |";
@@ -223,13 +226,14 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, unilateral = false;
+  bool quick = false, unilateral = false, held = false;
   std::string out = std::string(SILO_SOURCE_DIR) + "/bench/fem_discharge_results.md";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--window" && i + 1 < argc) g_window = std::stod(argv[++i]);
     else if (a == "--psi" && i + 1 < argc) g_psi = std::stod(argv[++i]);
+    else if (a == "--active-set") g_active_set = true;
     else if (a == "--convergence" && i + 1 < argc) {
       // The mesh-convergence tables of the two scenes only (their section of the results file).
       std::ofstream md(argv[i + 1]);
@@ -241,6 +245,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     else if (a == "--unilateral") unilateral = true;
+    else if (a == "--held") held = true;
     else if (a == "--single" && i + 3 < argc) {
       // One discharge for profiling and A/B timings: no results file.
       Schema schema;
@@ -251,7 +256,9 @@ int main(int argc, char** argv) {
       o.mesh.nx = std::stoi(argv[i + 2]);
       o.mesh.ny = std::stoi(argv[i + 3]);
       DischargeOptions d = discharge_options(scene);
-      d.unilateral_gate = unilateral;
+      if (unilateral) d.unilateral_gate = true;
+      if (held) d.unilateral_gate = false;
+      d.gate_active_set = g_active_set;
       if (!std::isnan(g_psi)) d.psi = g_psi * 3.14159265358979323846 / 180.0;
       const DischargeResult r = run_discharge(o, d, &std::cerr);
       double rmin = r.steps.front().reaction;
@@ -317,30 +324,32 @@ int main(int argc, char** argv) {
         md.flush();
       }
   }
-  // Compression-only gate (DischargeOptions::unilateral_gate: a frictionless contact lowered with
-  // the gate) against the held gate of the tables above, at each scene's psi.
-  md << "\n### Compression-only gate (machine load " << load() << ")\n\n"
-        "| scene | nx x ny | converged | discharge s | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass flow |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+  // The held gate against the compression-only gate (fem.discharge.gate) on both scenes, at
+  // each scene's psi: cost, the reaction's sign and the flow pattern.
+  md << "\n### Held against compression-only gate (machine load " << load() << ")\n\n"
+        "| scene | nx x ny | gate | converged | discharge s | iterations | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass flow | solid hangs |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : {"ex2_discharge_fem.toml", "ex3_discharge_fem.toml"}) {
     Schema schema;
     add_core_schema(schema);
     add_fem_schema(schema);
     const Scene scene = Scene::from_file(dir + name, schema);
-    for (const auto& [nx, ny] : fine) {
-      FillOptions o = fill_options(scene);
-      o.mesh.nx = nx;
-      o.mesh.ny = ny;
-      DischargeOptions d = discharge_options(scene);
-      d.unilateral_gate = true;
-      const DischargeResult r = run_discharge(o, d, nullptr);
-      double rmin = r.steps.front().reaction;
-      for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
-      md << fmt::format("| {} | {} x {} | {} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {} |\n", name, nx, ny,
-                        r.converged ? "yes" : "NO", r.discharge_time_s, r.steps.back().reaction, rmin,
-                        r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no");
-      md.flush();
-    }
+    for (const auto& [nx, ny] : fine)
+      for (bool compression_only : {false, true}) {
+        FillOptions o = fill_options(scene);
+        o.mesh.nx = nx;
+        o.mesh.ny = ny;
+        DischargeOptions d = discharge_options(scene);
+        d.unilateral_gate = compression_only;
+        const DischargeResult r = run_discharge(o, d, nullptr);
+        double rmin = r.steps.front().reaction;
+        for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
+        md << fmt::format("| {} | {} x {} | {} | {} | {:.2f} | {} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {} | {} |\n", name, nx, ny,
+                          compression_only ? "compression-only" : "held", r.converged ? "yes" : "NO", r.discharge_time_s,
+                          r.newton_iterations - r.filled.newton_iterations, r.steps.back().reaction, rmin,
+                          r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no", r.solid_hangs ? "yes" : "no");
+        md.flush();
+      }
   }
   md << "\n## Reading the tables\n\n"
         "- Flat bottom (ex2, psi = 0): funnel flow with a stagnant zone in the base corner beside the outlet.\n"

@@ -127,6 +127,7 @@ DischargeOptions discharge_options(const Scene& s) {
   d.psi = s.angle_rad("fem.discharge.psi");
   d.stop_on_gate_tension = s.boolean("fem.discharge.stop_on_gate_tension");
   d.pressure_window = s.number("fem.discharge.pressure_window");
+  d.unilateral_gate = s.string("fem.discharge.gate") == "compression_only";
   if (s.has("fem.discharge.cohesion")) d.cohesion = s.number("fem.discharge.cohesion");
   if (d.psi > s.angle_rad("solid.phi_i") + 1e-12)
     throw s.error("fem.discharge.psi", "0 <= psi <= phi_i = " + num(s.number("solid.phi_i")) + " deg");

@@ -100,6 +100,12 @@ void add_fem_schema(Schema& s) {
       "flow initiated: the gate reaction changed by less than this fraction of the filled gate load "
       "over the last quarter of the steps");
 
+  s.string("fem.discharge.gate", std::string("held"))
+      .choices({"held", "compression_only"})
+      .help("held: the gate nodes follow the lowered gate (fast; may pull on the solid, flagged by "
+            "gate_tension_exceeded); compression_only: a frictionless unilateral contact lowered with the "
+            "gate, which never pulls (on coarse meshes the solid may hang over the outlet, flagged by "
+            "discharge_solid_hangs; bench/fem_discharge_results.md compares them)");
   s.number("fem.discharge.pressure_window", 1.0).unit(D::kLength).min(0.05).max(100).help(
       "length of the wall windows over which the discharge outputs average the wall pressure (typical "
       "1 m, about 0.2 W: mesh-objective, where a pointwise peak next to a singularity is not; "

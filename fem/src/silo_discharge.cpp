@@ -155,6 +155,65 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
   if (log) *log << "fem discharge: gate of " << res.outlet_nodes.size() << " nodes carries " << r0 << " N/m\n";
   const Eigen::VectorXd u_fill = model.displacement();
 
+  // One solve of an increment. With the unilateral gate and gate_active_set, a primal-dual
+  // active-set iteration on the gate contacts (Hintermueller, Ito & Kunisch 2002, SIAM J.
+  // Optim. 13:865-888; for contact, Hueeber & Wohlmuth 2005, Comput. Methods Appl. Mech. Eng.
+  // 194:3147-3166): each pass fixes every gate contact closed (a penalty spring on either
+  // side) or open and solves the increment with the material and wall nonlinearity only; a
+  // closed contact that pulls (p < 0) is then opened, an open one that penetrates the gate is
+  // closed, until no contact changes. Why: inside one Newton solve a unilateral gate node may
+  // open and close from one iterate to the next, each flip releasing or re-supporting the
+  // solid over it. Passes that do not settle fall back to the unilateral solve.
+  const auto gate_gap = [&](const Eigen::VectorXd& x, std::size_t c) {
+    const WallContact& wc = model.contacts()[c];
+    return x.segment<2>(2 * wc.node).dot(wc.normal) - wc.wall_offset;
+  };
+  const auto solve = [&](Eigen::VectorXd& x, bool pseudo_transient, const NonlinearOptions& solver) {
+    const auto one = [&](Eigen::VectorXd& y) {
+      return pseudo_transient ? solve_step_pseudo_transient(model, lin, y, solver) : solve_step(model, lin, y, solver);
+    };
+    if (!o.unilateral_gate || !o.gate_active_set || first_gate == model.contacts().size()) return one(x);
+    std::vector<int> mode(model.contacts().size() - first_gate);
+    for (std::size_t c = first_gate; c < model.contacts().size(); ++c)
+      mode[c - first_gate] = gate_gap(x, c) >= 0.0 ? 1 : -1;
+    SolveSummary total;
+    bool settled = false;
+    const Eigen::VectorXd x0 = x;
+    for (int pass = 0; pass < 8; ++pass) {
+      for (std::size_t c = first_gate; c < model.contacts().size(); ++c) model.set_contact_mode(c, mode[c - first_gate]);
+      const SolveSummary s = one(x);
+      const int its = total.iterations + s.iterations;
+      total = s;
+      total.iterations = its;
+      if (!s.converged) break;
+      int changes = 0;
+      for (std::size_t c = first_gate; c < model.contacts().size(); ++c) {
+        const double gap = gate_gap(x, c);
+        int& m = mode[c - first_gate];
+        if (m > 0 && gap < 0.0) { m = -1; ++changes; }       // pulls: open it
+        else if (m < 0 && gap > 0.0) { m = 1; ++changes; }   // penetrates: close it
+      }
+      if (changes == 0) {
+        settled = true;
+        break;
+      }
+    }
+    for (std::size_t c = first_gate; c < model.contacts().size(); ++c) model.set_contact_mode(c, 0);
+    if (settled) {
+      // Consistent set: the unilateral residual equals the fixed set's at x; the trial states
+      // are re-evaluated as unilateral for the commit.
+      Eigen::VectorXd r;
+      model.evaluate(x, r, false);
+      return total;
+    }
+    x = x0;
+    const SolveSummary s = one(x);
+    const int its = total.iterations + s.iterations;
+    total = s;
+    total.iterations = its;
+    return total;
+  };
+
   Eigen::VectorXd u, previous = Eigen::VectorXd::Zero(model.dof_count()), before_last = u_fill;
   double prev_step = 0.0, done = 0.0;
   // Increments grow as k^2: the gate load is relieved within about the elastic settlement of
@@ -203,8 +262,7 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
       if (stage == Stage::kPseudoTransient && resume.size() == u.size()) u = resume;
       NonlinearOptions solver = fill.solver;
       if (stage == Stage::kBacktracking) solver.watchdog = 0;
-      const SolveSummary s = stage == Stage::kPseudoTransient ? solve_step_pseudo_transient(model, lin, u, solver)
-                                                               : solve_step(model, lin, u, solver);
+      const SolveSummary s = solve(u, stage == Stage::kPseudoTransient, solver);
       st.iterations += s.iterations;
       const bool last_stage = stage == Stage::kPseudoTransient ||
                               (stage == Stage::kBacktracking && fill.solver.fallback_iterations <= 0);
@@ -355,6 +413,21 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
       }
       res.stagnant_area += 0.5 * std::abs(a);
     }
+  }
+  if (o.unilateral_gate) {
+    // The bottom row over the outlet: the solid there follows the gate, or hangs above it.
+    const int rows_e = mesh.node_rows - 1;
+    bool any = false, flows = false;
+    for (std::size_t e = 0; e < ne; e += static_cast<std::size_t>(rows_e))
+      if (std::abs(mesh.centroid(static_cast<int>(e)).x()) < half_b) {
+        any = true;
+        flows = flows || res.flowing[e];
+      }
+    res.solid_hangs = any && !flows;
+    if (res.solid_hangs && log)
+      *log << "fem discharge: WARNING: the solid hangs over the outlet (no element of the bottom row over the "
+              "compression-only gate flows): the mesh is too coarse for the free surface over the outlet; refine "
+              "fem.mesh.nx/ny or use fem.discharge.gate = \"held\"\n";
   }
   // Wall slip of the last increment, right wall, sorted by height. The fixed outlet-edge node
   // (held, no contact force of its own) is left out.

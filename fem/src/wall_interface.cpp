@@ -1,5 +1,6 @@
 #include "silo/fem/wall_interface.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace silo::fem {
@@ -11,11 +12,11 @@ ContactResponse wall_contact_response(const WallContact& c, const ContactState& 
   const double gap = u.dot(c.normal) - c.wall_offset;  // penetration into the wall, m
   // Closed at zero gap (the initial state of a node on the wall), so that a body resting on a
   // frictional base is supported from the first iteration.
-  const bool touching = gap >= 0.0;
+  const bool touching = c.mode == 0 ? gap >= 0.0 : c.mode > 0;
   const double p = touching ? c.normal_stiffness * gap : 0.0;
   const double ut = u.dot(c.tangent);
   const double trial = converged.shear + c.tangential_stiffness * (ut - converged.tangential_u);
-  const double limit = c.mu * p;
+  const double limit = c.mu * std::max(p, 0.0);  // a closed contact in tension (mode 1) holds no friction
   double tau = trial;
   Eigen::Matrix2d k = Eigen::Matrix2d::Zero();
   if (touching) k += c.normal_stiffness * c.normal * c.normal.transpose();

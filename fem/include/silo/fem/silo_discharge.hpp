@@ -67,8 +67,12 @@ struct DischargeOptions {
   /// at the Gauss points inside the row), so nothing flows; a quasi-static analysis cannot
   /// follow the free fall at the outlet, hence the default. With the pseudo-transient fallback
   /// the finer meshes do flow (ex2 from 16 x 48, ex3 from 20 x 60: bench/fem_discharge_results.md,
-  /// the gate never pulling), at up to 20 times the cost of the held gate.
+  /// the gate never pulling), at up to 20 times the cost of the held gate; the result flags a
+  /// solid that hangs (solid_hangs). Scene key fem.discharge.gate = "compression_only".
   bool unilateral_gate = false;
+  /// With unilateral_gate: solve each increment by a primal-dual active-set iteration on the
+  /// gate contacts (run_discharge) rather than with the unilateral contacts inside Newton.
+  bool gate_active_set = false;
   /// true: the discharge stops (not converged, gate_tension_exceeded) at the first step whose
   /// held gate pulls on the solid by more than its tensile strength c cot(phi) over the gate.
   /// false (default): the run goes on and the log warns, the result flags it. Default off
@@ -122,6 +126,9 @@ struct DischargeResult {
   /// with the increment while more halvings were needed than cut-backs were left: the iterates
   /// cycle between plastic or contact states (see run_discharge and the message).
   bool cycle_detected = false;
+  /// Compression-only gate: no element of the bottom row over the outlet flows at the end (the
+  /// solid hangs as an arch over the outlet, see DischargeOptions::unilateral_gate).
+  bool solid_hangs = false;
   std::string message;
   std::vector<int> outlet_nodes;      ///< gate nodes, |x| < B/2
   std::vector<DischargeStep> steps;   ///< steps[0]: the filled state (displacement 0)

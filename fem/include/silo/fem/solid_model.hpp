@@ -39,6 +39,8 @@ class SolidModel {
   void release(int dof) { held_[dof] = 0; }
   /// Move the wall of contact c along its normal, m (see WallContact::wall_offset).
   void set_wall_offset(std::size_t c, double offset) { contacts_[c].wall_offset = offset; }
+  /// Fix contact c open or closed for the next solves, or make it unilateral again (WallContact::mode).
+  void set_contact_mode(std::size_t c, int mode) { contacts_[c].mode = mode; }
   bool is_held(int dof) const { return held_[dof] != 0 || !node_active_[dof / 2]; }
   void add_contact(const WallContact& c);
   const std::vector<WallContact>& contacts() const { return contacts_; }

@@ -23,6 +23,10 @@ struct WallContact {
   int side = 1;                       ///< +1 right wall, -1 left wall, 0 base
   double wall_offset = 0.0;           ///< displacement of the wall along `normal`, m (a gate
                                       ///< being lowered); the gap is u.n - wall_offset
+  /// 0 (default): unilateral, touching where u.n >= wall_offset. An active-set iteration may
+  /// fix it for one solve: 1 closed (the penalty spring acts on either side, carrying tension
+  /// too), -1 open (no force).
+  int mode = 0;
 };
 
 /// Converged history of one contact.
