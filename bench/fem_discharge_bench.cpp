@@ -148,8 +148,9 @@ std::vector<std::pair<std::string, double>> window_quantities(const DischargeRes
 
 // psi_deg: dilatancy angle of the discharge; NaN keeps the scene's. `thresholds`: also rerun the
 // coarsest mesh with other flow thresholds.
+// gate: -1 the scene's, 0 held, 1 compression-only.
 void table(std::ostream& md, const std::string& scene_file, const std::vector<std::pair<int, int>>& meshes,
-           bool hopper, double psi_deg = std::nan(""), bool thresholds = true) {
+           bool hopper, double psi_deg = std::nan(""), bool thresholds = true, int gate = -1) {
   Schema schema;
   add_core_schema(schema);
   add_fem_schema(schema);
@@ -158,6 +159,7 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
   DischargeOptions d = discharge_options(scene);
   if (!std::isnan(psi_deg)) d.psi = psi_deg * 3.14159265358979323846 / 180.0;
   if (!std::isnan(g_window)) d.pressure_window = g_window;
+  if (gate >= 0) d.unilateral_gate = gate == 1;
   md << fmt::format("\n### {}, psi = {:g} deg, {} gate (machine load {})\n\n", std::filesystem::path(scene_file).filename().string(),
                     d.psi * 180.0 / 3.14159265358979323846, d.unilateral_gate ? "compression-only" : "held", load());
   md << "| nx x ny | elements | converged | fill s | discharge s | iterations | fallback steps (bt / ptc) | R0 N/m | R_end N/m | R_min N/m |"
@@ -182,7 +184,8 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
       pseudo_transient += s.fallback == 2;
     }
     md << fmt::format("| {} x {} | {} | {} | {:.2f} | {:.2f} | {} | {} / {} | {:.0f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {} | {:.1f} ({:.2f}) | {:.2f} ({:.2f}) |",
-                      nx, ny, r.filled.mesh.elements.size(), r.converged ? "yes" : "NO: " + r.message.substr(0, 40),
+                      nx, ny, r.filled.mesh.elements.size(),
+                      (r.converged ? std::string("yes") : "NO: " + r.message.substr(0, 40)) + (r.solid_hangs ? " (solid hangs)" : ""),
                       r.wall_time_s - r.discharge_time_s, r.discharge_time_s, r.newton_iterations - r.filled.newton_iterations,
                       backtracking, pseudo_transient, r.steps.front().reaction, r.steps.back().reaction, rmin, r.effective_transition_height, r.stagnant_area,
                       r.mass_flow ? "yes" : "no", p.change_max / 1e3, p.change_max_z, p.ratio_max, p.ratio_max_z);
@@ -192,7 +195,7 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
     md << "\n";
     std::cerr << "done " << scene_file << " " << nx << "x" << ny << "\n";
     md.flush();
-    if (r.converged) {
+    if (r.converged && !r.solid_hangs) {
       const auto q = window_quantities(r, p, hopper);
       if (conv.empty())
         for (const auto& [name, v] : q) conv.push_back({name, {}});
@@ -203,8 +206,8 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
     }
   }
   if (conv_meshes.size() >= 3) {
-    md << "\nMesh convergence (converged meshes; h ~ 1/nx; SINGULAR: nodal values next to a singularity, kept for\n"
-          "comparison):\n";
+    md << "\nMesh convergence (converged meshes where the solid does not hang; h ~ 1/nx; SINGULAR: nodal values\n"
+          "next to a singularity, kept for comparison):\n";
     convergence_table(md, conv_meshes, conv);
   }
   if (!thresholds) return;
@@ -241,6 +244,7 @@ int main(int argc, char** argv) {
       const std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
       table(md, dir + "ex2_discharge_fem.toml", meshes, false, std::nan(""), false);
       table(md, dir + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false);
+      table(md, dir + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false, 0);
       std::cout << "wrote " << argv[i + 1] << "\n";
       return 0;
     }
@@ -290,7 +294,18 @@ int main(int argc, char** argv) {
         "distorted by that load.\n";
   const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
   table(md, dir + "ex2_discharge_fem.toml", meshes, false);
-  table(md, dir + "ex3_discharge_fem.toml", meshes, true);
+  // ex3: the scene's compression-only gate, to 28 x 84 (below 20 x 60 the solid hangs), and the
+  // held gate on the five meshes.
+  std::vector<std::pair<int, int>> ex3_meshes = meshes;
+  if (!quick) ex3_meshes.emplace_back(28, 84);
+  table(md, dir + "ex3_discharge_fem.toml", ex3_meshes, true);
+  table(md, dir + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false, 0);
+  // The flat bottom's window means with windows of 2 m (0.4 W): the rise where the flow
+  // channel meets the wall is spread over a band that the 1 m windows cut.
+  md << "\n## Flat bottom with 2 m windows\n";
+  g_window = 2.0;
+  table(md, dir + "ex2_discharge_fem.toml", meshes, false, std::nan(""), false);
+  g_window = std::nan("");
   // The same mesh sequence with the other dilatancy of the two scenes (ex2 ships psi = 0, ex3
   // psi = 5 deg): the psi = 0 rate problem loses uniqueness at the hopper's re-entrant corner
   // (see "Reading the tables").

@@ -284,3 +284,71 @@ TEST(SiloDischarge, CyclingIncrementStopsEarlyAndSaysWhy) {
 
 }  // namespace
 }  // namespace silo::fem
+
+namespace silo::fem {
+namespace {
+
+TEST(SiloDischarge, CompressionOnlyGateNeverPullsWhereTheHeldGateDoes) {
+  // The ex3 scene (psi = 5 deg during the discharge) on its 20 x 60 mesh: the held gate ends
+  // pulling on the solid (measured -1153 N/m, bench/fem_discharge_results.md); the
+  // compression-only gate never pulls at any step, still flows in mass flow, and the solid
+  // does not hang over the outlet.
+  FillOptions o = sand(true);
+  o.mesh.nx = 20;
+  o.mesh.ny = 60;
+  o.mesh.grading = 3.0;
+  o.gravity_steps = 10;
+  DischargeOptions d;
+  d.psi = 5.0 * kDeg;
+  const DischargeResult held = run_discharge(o, d, nullptr);
+  ASSERT_TRUE(held.converged) << held.message;
+  EXPECT_LT(held.steps.back().reaction, 0.0);
+  d.unilateral_gate = true;
+  const DischargeResult r = run_discharge(o, d, nullptr);
+  expect_equilibrium_at_every_step(r);
+  for (const auto& st : r.steps) EXPECT_GE(st.reaction, 0.0) << "gate at " << st.displacement << " m";
+  for (const auto& w : r.discharged.wall) {
+    if (w.kind == WallKind::kBase) {
+      EXPECT_GE(w.pressure, 0.0) << "gate node at x = " << w.x;
+    }
+  }
+  EXPECT_TRUE(r.mass_flow);
+  EXPECT_FALSE(r.solid_hangs);
+  EXPECT_TRUE(r.flow_initiated);
+}
+
+TEST(SiloDischarge, CompressionOnlyGateEqualsTheHeldGateWhileEveryGateNodePushes) {
+  // The first 0.2 mm of the gate's travel on the flat bottom, where every gate node still
+  // pushes on the solid (checked below: all compression-only contacts closed): the two gates
+  // are the same support but for the penalty's compliance. The compression-only gate starts
+  // unloaded at the filled state and takes the gate load by a penetration p / k_n, an extra
+  // lowering that moves its reaction along the reaction's slope dR/d(delta) (measured from the
+  // held gate's first step); the difference is bounded by twice that estimate (measured: 1.1
+  // times the estimate).
+  FillOptions o = sand(false);
+  DischargeOptions d;
+  d.outlet_displacement = 2e-4;
+  d.steps = 2;
+  const DischargeResult held = run_discharge(o, d, nullptr);
+  d.unilateral_gate = true;
+  const DischargeResult r = run_discharge(o, d, nullptr);
+  ASSERT_TRUE(held.converged && r.converged) << held.message << r.message;
+  ASSERT_EQ(held.steps.size(), r.steps.size());
+  int gate_nodes = 0;
+  for (const auto& w : r.discharged.wall)
+    if (w.kind == WallKind::kBase) {
+      ++gate_nodes;
+      EXPECT_GT(w.pressure, 0.0) << "gate node at x = " << w.x;
+    }
+  EXPECT_EQ(gate_nodes, static_cast<int>(r.outlet_nodes.size()));
+  const double slope = (held.steps[0].reaction - held.steps[1].reaction) / held.steps[1].displacement;  // N/m per m
+  const double half_b = 0.5 * o.mesh.outlet_width;
+  for (std::size_t k = 1; k < r.steps.size(); ++k) {
+    const double p_mean = held.steps[k].reaction / half_b;        // mean gate pressure, Pa
+    const double penetration = p_mean / r.filled.normal_stiffness;  // m
+    EXPECT_NEAR(r.steps[k].reaction, held.steps[k].reaction, 2.0 * slope * penetration) << "step " << k;
+  }
+}
+
+}  // namespace
+}  // namespace silo::fem
