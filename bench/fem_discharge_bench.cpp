@@ -40,6 +40,8 @@ double g_window = std::nan("");
 double g_psi = std::nan("");
 // --active-set: the unilateral gate by the active-set iteration (DischargeOptions::gate_active_set).
 bool g_active_set = false;
+// --no-cycle-stop: spend every cut-back on a cycling increment (DischargeOptions::stop_on_cycle off).
+bool g_no_cycle_stop = false;
 
 std::string load() {
   std::ifstream f("/proc/loadavg");
@@ -237,6 +239,7 @@ int main(int argc, char** argv) {
     else if (a == "--window" && i + 1 < argc) g_window = std::stod(argv[++i]);
     else if (a == "--psi" && i + 1 < argc) g_psi = std::stod(argv[++i]);
     else if (a == "--active-set") g_active_set = true;
+    else if (a == "--no-cycle-stop") g_no_cycle_stop = true;
     else if (a == "--convergence" && i + 1 < argc) {
       // The mesh-convergence tables of the two scenes only (their section of the results file).
       std::ofstream md(argv[i + 1]);
@@ -263,6 +266,7 @@ int main(int argc, char** argv) {
       if (unilateral) d.unilateral_gate = true;
       if (held) d.unilateral_gate = false;
       d.gate_active_set = g_active_set;
+      d.stop_on_cycle = !g_no_cycle_stop;
       if (!std::isnan(g_psi)) d.psi = g_psi * 3.14159265358979323846 / 180.0;
       const DischargeResult r = run_discharge(o, d, &std::cerr);
       double rmin = r.steps.front().reaction;
@@ -290,6 +294,15 @@ int main(int argc, char** argv) {
         "solid starts to move down the wall at >= 0.25 of the continuity mean speed). Pressures on the right\n"
         "wall; p rise = p_discharge - p_filled. Times in s, wall clock. A run that does not converge is\n"
         "reported with the state of its last converged step.\n"
+        "Window means: the right wall's pressure averaged over windows of fem.discharge.pressure_window (1 m;\n"
+        "fem/wall_windows.hpp), the vertical wall's windows from its foot upward, the hopper wall's from the\n"
+        "transition down to the outlet; resultants: the normal force and the vertical support of each wall part.\n"
+        "The convergence tables give each quantity per mesh, the change of the last refinement, the observed\n"
+        "order p from the last three and from the previous three meshes (h ~ 1/nx; '-' where the differences\n"
+        "change sign or no order in 0.05-6 fits) and a Richardson estimate where both orders agree within 50%\n"
+        "and lie in 0.5-4. SINGULAR rows: nodal values next to a singularity, kept for comparison.\n"
+        "Command: `build/bench/fem_discharge_bench` (this file, about 5 min CPU at load 2); the convergence\n"
+        "tables alone: `build/bench/fem_discharge_bench --convergence out.md` (add `--window 2` for 2 m windows).\n"
         "Machine: 2 cores shared with other jobs (load averages in the section titles); wall-clock times are\n"
         "distorted by that load.\n";
   const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";

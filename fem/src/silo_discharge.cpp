@@ -235,6 +235,7 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
     // The Newton variants' best residual at the last failed attempt and its increment: a cycle
     // whose residual halves with the increment (below) is stopped before the cut-backs run out.
     double failed_increment = 0.0, failed_residual = 0.0, failed_residual_pending = 0.0;
+    int proportional = 0;  // successive halvings that halved the Newton residual
     while (done < goal - 1e-12 * goal) {
       const double target = std::min(goal, done + step);
       u = model.displacement();
@@ -266,39 +267,7 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
       st.iterations += s.iterations;
       const bool last_stage = stage == Stage::kPseudoTransient ||
                               (stage == Stage::kBacktracking && fill.solver.fallback_iterations <= 0);
-      if (!s.converged && stage == Stage::kBacktracking) {
-        // Fail fast on a cycle. When the Newton iterates cycle between active sets (plastic
-        // points, or contacts, flipping between loading and unloading from one iterate to the
-        // next: a rate problem without a unique solution, as at the psi = 0 hopper's re-entrant
-        // corner), the residual they stall at is proportional to the increment: halving the
-        // increment halves it (measured: 5.30, 2.60, 1.34, 0.67, ... N/m on the psi = 0 hopper,
-        // 20 x 60), so the cut-backs reach the tolerance only after log2(residual / tolerance)
-        // halvings, and the pseudo-transient fallback does not pass it either (each attempt
-        // up to fallback_iterations). Once a halved increment's residual is 0.3-0.7 of the
-        // previous one's and the halvings needed exceed the cut-backs left, the discharge stops
-        // here and says why, instead of spending the remaining attempts.
-        const double newton_best = std::min(best_failed, s.final_residual);
-        const double increment = target - done;
-        const double tol = fill.solver.tolerance * s.force_scale;
-        if (failed_increment > 0.0 && std::abs(increment - 0.5 * failed_increment) <= 1e-9 * failed_increment &&
-            newton_best >= 0.3 * failed_residual && newton_best <= 0.7 * failed_residual && tol > 0.0) {
-          const double needed = std::log2(newton_best / tol);
-          if (needed > o.max_cutbacks - st.cutbacks) {
-            res.cycle_detected = true;
-            ok = false;
-            res.message = "gate displacement " + std::to_string(target) + " m: the Newton residual falls in proportion to "
-                          "the increment (" + std::to_string(failed_residual) + " N/m at " + std::to_string(failed_increment) +
-                          " m, " + std::to_string(newton_best) + " N/m at half of it): the iterates cycle between plastic "
-                          "(or contact) states, a rate problem without a unique solution; the tolerance " +
-                          std::to_string(tol) + " N/m needs about " + std::to_string(static_cast<int>(std::ceil(needed))) +
-                          " more halvings, more than the " + std::to_string(o.max_cutbacks - st.cutbacks) +
-                          " cut-backs left: stopped early (a dilatancy psi > 0 during the discharge, "
-                          "fem.discharge.psi, restored uniqueness on the exercise hopper)";
-            break;
-          }
-        }
-        failed_residual_pending = newton_best;
-      }
+      if (!s.converged && stage == Stage::kBacktracking) failed_residual_pending = std::min(best_failed, s.final_residual);
       if (!s.converged && !last_stage) {
         if (log)
           *log << "  gate at " << target << " m: " << (stage == Stage::kWatchdog ? "watchdog Newton" : "Newton with backtracking")
@@ -324,6 +293,7 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
       best_failed = INFINITY;
       if (s.converged) {
         failed_increment = 0.0;
+        proportional = 0;
         previous = u - model.displacement();
         prev_step = target - done;
         before_last = model.displacement();
@@ -331,8 +301,43 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
         done = target;
         step = std::min(goal - done, 2.0 * step);
       } else if (st.cutbacks < o.max_cutbacks) {
-        failed_increment = target - done;
-        failed_residual = failed_residual_pending;
+        // Fail fast on a cycle. When the Newton iterates cycle between active sets (plastic
+        // points, or contacts, flipping between loading and unloading from one iterate to the
+        // next: a rate problem without a unique solution, as at the psi = 0 hopper's re-entrant
+        // corner), the residual they stall at is proportional to the increment: halving the
+        // increment halves it (measured: 5.30, 2.60, 1.34, 0.67, ... N/m on the psi = 0 hopper,
+        // 20 x 60), so the cut-backs reach the tolerance only after log2(residual / tolerance)
+        // halvings. Once every strategy failed on two successive halvings that each left the
+        // Newton residual at 0.3-0.7 of the previous one's, and the halvings needed exceed the
+        // cut-backs left, the discharge stops here and says why, instead of spending the
+        // remaining attempts. One such halving is not enough: measured, the psi = 0 hopper on
+        // 16 x 48 with the compression-only gate (Newton 12.0 then 6.6 N/m) converged at the
+        // next halving.
+        const double newton_best = failed_residual_pending;
+        const double increment = target - done;
+        const double tol = fill.solver.tolerance * s.force_scale;
+        const bool halved = failed_increment > 0.0 && std::abs(increment - 0.5 * failed_increment) <= 1e-9 * failed_increment &&
+                            newton_best >= 0.3 * failed_residual && newton_best <= 0.7 * failed_residual;
+        proportional = halved ? proportional + 1 : 0;
+        if (o.stop_on_cycle && proportional >= 2 && tol > 0.0) {
+          const double needed = std::log2(newton_best / tol);
+          if (needed > o.max_cutbacks - st.cutbacks) {
+            res.cycle_detected = true;
+            ok = false;
+            res.message = "gate displacement " + std::to_string(target) + " m: the Newton residual falls in proportion to "
+                          "the increment (" + std::to_string(failed_residual) + " N/m at " + std::to_string(failed_increment) +
+                          " m, " + std::to_string(newton_best) + " N/m at half of it, and so at the halving before) and the fallbacks failed too: the "
+                          "iterates cycle between plastic (or contact) states, a rate problem without a unique solution; "
+                          "the tolerance " + std::to_string(tol) + " N/m needs about " +
+                          std::to_string(static_cast<int>(std::ceil(needed))) + " more halvings, more than the " +
+                          std::to_string(o.max_cutbacks - st.cutbacks) +
+                          " cut-backs left: stopped early (a dilatancy psi > 0 during the discharge, "
+                          "fem.discharge.psi, restored uniqueness on the exercise hopper)";
+            break;
+          }
+        }
+        failed_increment = increment;
+        failed_residual = newton_best;
         ++st.cutbacks;
         step *= 0.5;
       } else {

@@ -51,7 +51,9 @@ struct DischargeOptions {
   /// unloading from one Newton iterate to the next (a cycle of about 9 iterates whose residual
   /// is proportional to the step, so no cut-back reaches the tolerance): the non-associated rate
   /// problem has no unique solution there; the pseudo-transient fallback does not pass it either
-  /// (measured on 20 x 60: no convergence at 4e-6 m). psi = 5 deg converges on every mesh to 24 x 72
+  /// (measured on 20 x 60: no convergence at 4e-6 m). Such an increment is now recognised by its
+  /// residual halving with the increment and the discharge stops early (cycle_detected: 8 s
+  /// instead of 45 s on 20 x 60 at load 2). psi = 5 deg converges on every mesh to 24 x 72
   /// (bench/fem_discharge_results.md); the ex3 scene uses it.
   double psi = 0.0;
   /// Cohesion during the discharge, Pa; NaN (default) keeps the filling's. Setting 0 under the
@@ -60,19 +62,30 @@ struct DischargeOptions {
   /// cohesion changes the residual gate reaction by under 1 kN/m (bench/).
   double cohesion = std::numeric_limits<double>::quiet_NaN();
   /// false (default): the gate nodes stay held and their u_y is prescribed, so the solid over
-  /// the outlet follows the gate (a velocity-controlled outlet, as a feeder). true: the gate
-  /// is a frictionless unilateral contact that is lowered. Measured on the exercise meshes: the
-  /// solid then separates from the gate after about 4 mm and hangs as an arch in the bottom
-  /// element row, even with c = 0 (the free surface's zero-stress condition holds only weakly,
-  /// at the Gauss points inside the row), so nothing flows; a quasi-static analysis cannot
-  /// follow the free fall at the outlet, hence the default. With the pseudo-transient fallback
-  /// the finer meshes do flow (ex2 from 16 x 48, ex3 from 20 x 60: bench/fem_discharge_results.md,
-  /// the gate never pulling), at up to 20 times the cost of the held gate; the result flags a
-  /// solid that hangs (solid_hangs). Scene key fem.discharge.gate = "compression_only".
+  /// the outlet follows the gate (a velocity-controlled outlet, as a feeder); the held gate may
+  /// pull on the solid (gate_tension_exceeded). true: the gate is a frictionless unilateral
+  /// contact that is lowered, which never pulls. Measured (bench/fem_discharge_results.md, load
+  /// 2-3): on the coarse meshes (ex2 12 x 36, ex3 to 16 x 48) the solid separates from the gate
+  /// after about 4 mm and hangs as an arch in the bottom element row (the free surface's
+  /// zero-stress condition holds only weakly, at the Gauss points inside the row), so nothing
+  /// flows (flagged solid_hangs); from ex2 16 x 48 and ex3 20 x 60 on it flows. Cost: on the
+  /// ex3 hopper (psi = 5 deg) about the held gate's (20 x 60: 2.3 s against 1.9 s), on the
+  /// flat bottom 10-25 times it (ex2 20 x 60: 35 s against 1.5 s), nearly all in one increment
+  /// where the arch over the outlet collapses onto the gate (a snap-through of the quasi-static
+  /// path: the reaction jumps from 1.2 to 1.9 kN/m) that only the pseudo-transient fallback
+  /// passes. Hence the default stays held (ex2, whose held gate does not pull from 20 x 60 on at
+  /// psi = 0), and the ex3 scene, whose held gate pulls beyond the solid's tensile strength,
+  /// sets the compression-only gate. Scene key fem.discharge.gate = "compression_only".
   bool unilateral_gate = false;
   /// With unilateral_gate: solve each increment by a primal-dual active-set iteration on the
   /// gate contacts (run_discharge) rather than with the unilateral contacts inside Newton.
+  /// Measured: slower (ex2 20 x 60: 91 s against 35 s), its passes with gate nodes fixed open
+  /// meet the same collapse of the arch with a near-singular tangent; the cost is not the
+  /// flipping of gate nodes. Off by default (bench: --active-set).
   bool gate_active_set = false;
+  /// Stop at an increment whose Newton residual halves with the increment when more halvings
+  /// are needed than cut-backs are left (run_discharge, cycle_detected); false: spend them all.
+  bool stop_on_cycle = true;
   /// true: the discharge stops (not converged, gate_tension_exceeded) at the first step whose
   /// held gate pulls on the solid by more than its tensile strength c cot(phi) over the gate.
   /// false (default): the run goes on and the log warns, the result flags it. Default off
