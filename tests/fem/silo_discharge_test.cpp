@@ -260,7 +260,7 @@ TEST(SiloDischarge, CyclingIncrementStopsEarlyAndSaysWhy) {
   // The psi = 0 hopper on the scene's 20 x 60 mesh (bench/fem_discharge_results.md): at the
   // first gate increment the Newton iterates cycle at the re-entrant corner and their residual
   // halves with the increment, so the 6 cut-backs cannot reach the tolerance (15 more halvings
-  // needed, measured). The discharge must stop at the first halved increment that shows it,
+  // needed, measured). The discharge must stop at the second halving that shows it,
   // naming the cycle, instead of spending all cut-backs (each with its Newton variants). The
   // pseudo-transient fallback is off to keep the test short; it does not pass this increment
   // either (measured: 400 iterations at each of the 7 increments).
@@ -277,9 +277,10 @@ TEST(SiloDischarge, CyclingIncrementStopsEarlyAndSaysWhy) {
   EXPECT_FALSE(r.converged);
   EXPECT_TRUE(r.cycle_detected) << r.message;
   EXPECT_NE(r.message.find("in proportion to the increment"), std::string::npos) << r.message;
-  // Two increments (the first and its half), each with the watchdog Newton and backtracking.
+  // Three increments (the first, its half and its quarter: two halvings that each halved the
+  // residual), each with the watchdog Newton and backtracking; the 6 cut-backs would take 7.
   const int its = r.newton_iterations - r.filled.newton_iterations;
-  EXPECT_LE(its, 2 * 2 * o.solver.max_iterations);
+  EXPECT_LE(its, 3 * 2 * o.solver.max_iterations);
 }
 
 }  // namespace
