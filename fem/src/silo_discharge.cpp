@@ -420,18 +420,20 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
     }
   }
   if (o.unilateral_gate) {
-    // The bottom row over the outlet: the solid there follows the gate, or hangs above it.
+    // The two bottom rows over the outlet: the solid there follows the gate, or hangs above it
+    // (as an arch in the bottom row, or in the second one with the bottom row following the gate).
     const int rows_e = mesh.node_rows - 1;
-    bool any = false, flows = false;
+    bool any = false, flows0 = false, flows1 = rows_e < 2;
     for (std::size_t e = 0; e < ne; e += static_cast<std::size_t>(rows_e))
       if (std::abs(mesh.centroid(static_cast<int>(e)).x()) < half_b) {
         any = true;
-        flows = flows || res.flowing[e];
+        flows0 = flows0 || res.flowing[e];
+        if (rows_e >= 2) flows1 = flows1 || res.flowing[e + 1];
       }
-    res.solid_hangs = any && !flows;
+    res.solid_hangs = any && !(flows0 && flows1);
     if (res.solid_hangs && log)
-      *log << "fem discharge: WARNING: the solid hangs over the outlet (no element of the bottom row over the "
-              "compression-only gate flows): the mesh is too coarse for the free surface over the outlet; refine "
+      *log << "fem discharge: WARNING: the solid hangs over the outlet (no element of the bottom row, or of the "
+              "second row, over the compression-only gate flows): the mesh is too coarse for the free surface over the outlet; refine "
               "fem.mesh.nx/ny or use fem.discharge.gate = \"held\"\n";
   }
   // Wall slip of the last increment, right wall, sorted by height. The fixed outlet-edge node

@@ -353,3 +353,28 @@ TEST(SiloDischarge, CompressionOnlyGateEqualsTheHeldGateWhileEveryGateNodePushes
 
 }  // namespace
 }  // namespace silo::fem
+
+namespace silo::fem {
+namespace {
+
+TEST(SiloDischarge, CompressionOnlyGateFlagsASolidHangingOverTheOutlet) {
+  // The ex3 scene on 12 x 36 with the compression-only gate: the solid separates from the gate
+  // and hangs as an arch in the bottom element row (bench/fem_discharge_results.md: the gate
+  // reaction falls to 0 and nothing flows); the result says so instead of reading as a flow.
+  FillOptions o = sand(true);
+  o.mesh.nx = 12;
+  o.mesh.ny = 36;
+  o.mesh.grading = 3.0;
+  o.gravity_steps = 10;
+  DischargeOptions d;
+  d.psi = 5.0 * kDeg;
+  d.unilateral_gate = true;
+  const DischargeResult r = run_discharge(o, d, nullptr);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.solid_hangs);
+  EXPECT_FALSE(r.mass_flow);
+  EXPECT_LT(std::abs(r.steps.back().reaction), 1e-3 * r.steps.front().reaction);  // the gate carries nothing
+}
+
+}  // namespace
+}  // namespace silo::fem

@@ -71,7 +71,7 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
   out.write_scalar("discharge_converged", {dr.converged ? 1.0 : 0.0, "", "1: every gate increment converged"});
   out.write_scalar("gate_tension_exceeded", {dr.gate_tension_exceeded ? 1.0 : 0.0, "",
                                              "1: the held gate pulled beyond c cot(phi) over the gate"});
-  out.write_scalar("discharge_solid_hangs", {dr.solid_hangs ? 1.0 : 0.0, "", "1: compression-only gate, the solid hangs over the outlet (nothing flows over it)"});
+  out.write_scalar("discharge_solid_hangs", {dr.solid_hangs ? 1.0 : 0.0, "", "1: compression-only gate, the solid hangs over the outlet (the two element rows over it do not both flow)"});
   out.write_scalar("flow_initiated", {dr.flow_initiated ? 1.0 : 0.0, "", "1: the gate reaction reached its residual"});
   out.write_scalar("mass_flow", {dr.mass_flow ? 1.0 : 0.0, "", "1: every element beside the wall flows"});
   out.write_scalar("effective_transition_height", {dr.effective_transition_height, "m",

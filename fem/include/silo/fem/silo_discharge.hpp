@@ -139,8 +139,9 @@ struct DischargeResult {
   /// with the increment while more halvings were needed than cut-backs were left: the iterates
   /// cycle between plastic or contact states (see run_discharge and the message).
   bool cycle_detected = false;
-  /// Compression-only gate: no element of the bottom row over the outlet flows at the end (the
-  /// solid hangs as an arch over the outlet, see DischargeOptions::unilateral_gate).
+  /// Compression-only gate: no element of the bottom row, or of the second row, over the outlet
+  /// flows at the end (the solid hangs as an arch over the outlet, see
+  /// DischargeOptions::unilateral_gate).
   bool solid_hangs = false;
   std::string message;
   std::vector<int> outlet_nodes;      ///< gate nodes, |x| < B/2
