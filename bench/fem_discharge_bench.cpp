@@ -140,6 +140,12 @@ std::vector<std::pair<std::string, double>> window_quantities(const DischargeRes
     q.emplace_back(fmt::format("{} wall vertical support: discharge kN/m", part), p.resultants_discharge[k].vertical_force / 1e3);
   }
   q.emplace_back("gate reaction R_end kN/m", r.steps.back().reaction / 1e3);
+  // The done-when "falls monotonically to a residual": how far the reaction climbs back after its
+  // minimum, as a share of the filled load; 0 for a monotonic fall.
+  double reaction_min = r.steps.front().reaction;
+  for (const auto& s : r.steps) reaction_min = std::min(reaction_min, s.reaction);
+  q.emplace_back("gate reaction rebound (R_end - R_min) / R0 %",
+                 100.0 * (r.steps.back().reaction - reaction_min) / r.steps.front().reaction);
   q.emplace_back("SINGULAR pointwise: max p rise kPa", p.change_max / 1e3);
   if (hopper) {
     q.emplace_back("SINGULAR pointwise: transition peak filled kPa", p.transition_peak_filled / 1e3);
@@ -235,6 +241,17 @@ int main(int argc, char** argv) {
   std::string out = std::string(SILO_SOURCE_DIR) + "/bench/fem_discharge_results.md";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << "fem_discharge_bench [OUT.md] [options]: discharge of the ex2 and ex3 scenes on a mesh sequence;\n"
+                   "writes OUT.md (default bench/fem_discharge_results.md) when the whole run has finished.\n"
+                   "  --quick               the two coarsest meshes only\n"
+                   "  --convergence OUT.md  the mesh-convergence tables only\n"
+                   "  --window W            window length of the averaged wall pressures, m (default 1)\n"
+                   "  --psi DEG             dilatancy angle of the discharge (default: the scene's)\n"
+                   "  --single SCENE NX NY  one discharge, log on stderr, no file (with --held, --unilateral,\n"
+                   "                        --active-set, --no-cycle-stop, --psi)\n";
+      return 0;
+    }
     if (a == "--quick") quick = true;
     else if (a == "--window" && i + 1 < argc) g_window = std::stod(argv[++i]);
     else if (a == "--psi" && i + 1 < argc) g_psi = std::stod(argv[++i]);
@@ -277,11 +294,16 @@ int main(int argc, char** argv) {
                                r.steps.back().reaction, rmin, r.effective_transition_height, r.mass_flow,
                                r.discharge_time_s);
       return r.converged ? 0 : 1;
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "fem_discharge_bench: unknown option " << a << " (see --help)\n";
+      return 2;
     } else out = a;
   }
   std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
   if (quick) meshes.resize(2);
-  std::ofstream md(out);
+  // Written beside the target and renamed when complete: an interrupted run keeps the old file.
+  const std::string partial = out + ".partial";
+  std::ofstream md(partial);
   md << "# FEM discharge: time and mesh convergence\n\n"
         "Written by bench/fem_discharge_bench.cpp. Half models of the shipped scenes with nx x ny elements\n"
         "(a quarter of the columns across the outlet); gate lowered 0.1 m in 20 increments growing as k^2;\n"
@@ -471,6 +493,11 @@ int main(int argc, char** argv) {
         "  20 x 60 (previous session: the first gate increment stalls at the vertical-wall contact nodes,\n"
         "  all slipping); the chain keeps 12 x 36. The dilatancy angle of the discharge is a modelling choice\n"
         "  the results depend on (table above): psi = 10 deg loses the flow mechanism.\n";
+  md.close();
+  if (!md || std::rename(partial.c_str(), out.c_str()) != 0) {
+    std::cerr << "fem_discharge_bench: could not write " << out << "\n";
+    return 1;
+  }
   std::cout << "wrote " << out << "\n";
   return 0;
 }
