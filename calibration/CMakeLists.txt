@@ -15,6 +15,8 @@ add_library(silo_calibration
   src/seed_averaged_objective.cpp
   src/inverse_calibration.cpp
   src/decoupled_calibration.cpp
+  src/response_surface.cpp
+  src/sequential_confirmation.cpp
   src/synthetic_models.cpp
   src/synthetic_lab.cpp
   src/virtual_lab.cpp

@@ -165,6 +165,14 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
     sd[i] = k_seeds > 1 ? std::sqrt(ss / (k_seeds - 1)) : 0.0;
   }
   res.material = material_from_outputs(names, mean, base);
+  // A confirmed target (more seeds than K at this point) is known better than the K-seed mean
+  // of the full lab: the material takes the confirmed mean (the same tests, the same seeds first).
+  if (res.report && (res.report->best_seeds > k_seeds || !res.report->confirmation.empty()) &&
+      res.report->best_outputs.size() == res.report->targets.size()) {
+    res.material = material_from_outputs(target_names(res.report->targets), res.report->best_outputs, res.material);
+    if (st.log)
+      *st.log << "material: the target outputs are the confirmed seed means (" << res.report->confirmation << ")\n";
+  }
   // The FEM fills with an elastic-plastic solid whose lateral ratio below yield is the elastic
   // uniaxial-strain one, K0 = nu / (1 - nu) (REFERENCES.md, K0 of a linear-elastic fill): a nu taken
   // from the biaxial's initial slope (0.06 for the cobbles, against K0 = 0.59) would give the FEM a

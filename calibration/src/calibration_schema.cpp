@@ -84,8 +84,21 @@ void add_calibration_schema(Schema& s) {
   s.integer("calibration.global_points", -1).min(-1).max(1e5).help(
       "Latin-hypercube start points; -1: 2 d + 1 for d free parameters; 0: none");
   s.string("calibration.local_method", std::string("bobyqa"))
-      .choices({"bobyqa", "neldermead", "sbplx", "cobyla"})
-      .help("NLopt derivative-free local method (LN_BOBYQA, LN_NELDERMEAD, LN_SBPLX, LN_COBYLA)");
+      .choices({"bobyqa", "neldermead", "sbplx", "cobyla", "response_surface"})
+      .help("local method: NLopt derivative-free (LN_BOBYQA, LN_NELDERMEAD, LN_SBPLX, LN_COBYLA) or the "
+            "noise-aware response-surface search (seed-level linear fits, trust region; inverse_calibration.hpp)");
+  s.integer("calibration.surface_max_points", 0).min(0).max(1000).help(
+      "response_surface: at most this many points per search (each seeds_per_point runs); 0: 3 d + 2");
+  s.integer("calibration.confirm_seeds", 0).min(0).max(1000).help(
+      "after the search, the chosen point is re-run over this many seeds (0 or <= seeds_per_point: none); "
+      "with confirm_step > 0 it is the most a sequential confirmation adds up to");
+  s.integer("calibration.confirm_step", 0).min(0).max(100).help(
+      "> 0: sequential confirmation, this many seeds added per look until every target is decided "
+      "(reached: |miss| + z se <= tol; not reached: |miss| - z se > tol), confirm_seeds are in, or the budget "
+      "or max_wall_seconds runs out; 0: a fixed confirmation over confirm_seeds");
+  s.number("calibration.max_wall_seconds", 0.0).unit(D::kTime).non_negative().help(
+      "wall-clock limit of the search and confirmation: a confirmation look that would pass it is not "
+      "started; 0: none (issue 5 target: 15 min for the whole command)");
   s.number("calibration.xtol", 1e-3).positive().max(0.5).help(
       "local convergence: step below this fraction of each parameter range");
   s.integer("calibration.stall_points", 10).min(2).max(1000).help(
@@ -161,6 +174,10 @@ InverseCalibrationOptions inverse_options_from_scene(const Scene& sc) {
   o.xtol = sc.number("calibration.xtol");
   o.stall_points = static_cast<int>(sc.integer("calibration.stall_points"));
   o.stop_when_reached = sc.boolean("calibration.stop_when_reached");
+  o.surface_max_points = static_cast<int>(sc.integer("calibration.surface_max_points"));
+  o.confirm_seeds = static_cast<int>(sc.integer("calibration.confirm_seeds"));
+  o.confirm_step = static_cast<int>(sc.integer("calibration.confirm_step"));
+  o.max_wall_seconds = sc.number("calibration.max_wall_seconds");
   return o;
 }
 

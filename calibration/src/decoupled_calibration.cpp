@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "silo/calibration/seed_averaged_objective.hpp"
+#include "silo/calibration/sequential_confirmation.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
@@ -68,6 +69,9 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
 
   std::vector<double> x;
   for (const auto& p : o.parameters) x.push_back(p.upper > p.lower ? start_value(p) : p.lower);
+  const bool sequential = o.confirm_step > 0 && o.confirm_seeds > o.seeds_per_point;
+  int final_seeds = o.seeds_per_point;
+  std::string confirmation;
   std::vector<std::uint64_t> seeds;
   for (int k = 0; k < std::max(o.seeds_per_point, o.confirm_seeds); ++k) seeds.push_back(o.base_seed + static_cast<std::uint64_t>(k));
 
@@ -85,8 +89,21 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const auto& bl = blocks[b];
       InverseCalibrationOptions sub = o;
-      sub.confirm_seeds = 0;
+      // The response surface confirms its own point (the final check below then finds its seeds
+      // cached); any other local method leaves the confirmation to the final check.
+      const bool self_confirming = o.local_method == LocalMethod::kResponseSurface && sequential;
+      if (!self_confirming) sub.confirm_seeds = 0;
       sub.max_forward_runs = o.max_forward_runs - runs;
+      // A block that confirms itself would spend the whole budget on its own seeds: it leaves
+      // each later block a plain response-surface search, (d + 3) points of K seeds (start,
+      // d axis points, a step, one more), and the later blocks' final checks their cached K.
+      if (self_confirming)
+        for (std::size_t later = b + 1; later < blocks.size(); ++later) {
+          int free_later = 0;
+          for (std::size_t i = 0; i < param_block.size(); ++i)
+            if (param_block[i] == static_cast<int>(later)) ++free_later;
+          sub.max_forward_runs -= (free_later + 3) * o.seeds_per_point;
+        }
       if (sub.max_forward_runs < o.seeds_per_point) {
         why = fmt::format("budget of {} forward runs spent before block {} of sweep {}", o.max_forward_runs, b, sweep + 1);
         rep.converged = false;
@@ -134,18 +151,47 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
           if (param_block[i] == static_cast<int>(b)) x[i] = r.best_parameters[i];
       why += (why.empty() ? "" : "; ") + fmt::format("block {}: {}", b, r.stop_reason);
     }
-    // Every block's targets at the final point, over the confirmation seeds when asked.
+    // Every block's targets at the final point, over the confirmation seeds when asked
+    // (sequentially, seeds added until decided, when confirm_step > 0).
     final_ok = true;
+    final_seeds = std::numeric_limits<int>::max();
+    confirmation.clear();
     bool lost = false;
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       std::vector<MacroTarget> ts;
       for (std::size_t i = 0; i < tnames.size(); ++i)
         if (target_block[i] == static_cast<int>(b)) ts.push_back(o.targets[i]);
-      SeedAveragedObjective f(*blocks[b].model, cache, ts, seeds, o.max_forward_runs - runs);
       try {
-        const auto pe = f.evaluate(x);
-        runs += f.forward_runs();
-        hits += f.cache_hits();
+        PointEvaluation pe;
+        if (sequential) {
+          SequentialConfirmationOptions co;
+          co.base_seed = o.base_seed;
+          // First look at the seeds already run at this point (the block's own confirmation):
+          // a look at fewer seeds than were seen would be a look back, not a sequential one.
+          int cached = 0;
+          while (cache.find(blocks[b].model->identity(), blocks[b].model->cache_parameters(x),
+                            o.base_seed + static_cast<std::uint64_t>(cached)))
+            ++cached;
+          co.first_seeds = std::clamp(cached, o.seeds_per_point, o.confirm_seeds);
+          co.max_seeds = o.confirm_seeds;
+          co.step = o.confirm_step;
+          co.max_new_runs = o.max_forward_runs - runs;
+          const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          if (o.max_wall_seconds > 0.0) co.max_seconds = std::max(1e-9, o.max_wall_seconds - used);
+          if (runs > 0) co.seconds_per_run = used / runs;
+          const auto c = confirm_sequentially(*blocks[b].model, cache, ts, x, co);
+          pe = c.point;
+          runs += c.new_runs;
+          hits += c.cache_hits;
+          final_seeds = std::min(final_seeds, c.seeds);
+          confirmation += fmt::format("{}block {}: {}", confirmation.empty() ? "" : "; ", b, c.stop_reason);
+        } else {
+          SeedAveragedObjective f(*blocks[b].model, cache, ts, seeds, o.max_forward_runs - runs);
+          pe = f.evaluate(x);
+          runs += f.forward_runs();
+          hits += f.cache_hits();
+          final_seeds = static_cast<int>(seeds.size());
+        }
         for (std::size_t j = 0; j < ts.size(); ++j) {
           const auto i = index_of(tnames, ts[j].output);
           out[i] = pe.mean[j];
@@ -166,7 +212,9 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
   rep.best_parameters = x;
   rep.best_outputs = out;
   rep.best_outputs_se = out_se;
-  rep.best_seeds = static_cast<int>(seeds.size());
+  if (final_seeds == std::numeric_limits<int>::max()) final_seeds = o.seeds_per_point;
+  rep.best_seeds = final_seeds;
+  rep.confirmation = confirmation;
   rep.reached = final_ok;
   rep.stop_reason = why;
   rep.points = static_cast<int>(rep.history.size());
@@ -185,7 +233,7 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
   }
   for (std::size_t i = 0; i < tnames.size(); ++i) {
     const auto& t = o.targets[i];
-    const auto v = judge_target(t, out[i], out_se[i], static_cast<int>(seeds.size()));
+    const auto v = judge_target(t, out[i], out_se[i], final_seeds);
     if (v.reached) continue;
     rep.unreached.push_back(fmt::format(
         "target {} = {:.6g} not reached: the closest point gives {:.6g} +- {:.2g} (off by {:+.4g}, tolerance {:.3g}, "

@@ -7,6 +7,11 @@
 // - Levenberg-Marquardt with bounds: Ceres Solver (Agarwal, Mierle et al.), trust region.
 // - Common random numbers and the noise stopping rule: see seed_averaged_objective.cpp and
 //   inverse_calibration.hpp.
+// - Response-surface search: Box & Wilson (1951) first-order models refitted as the search
+//   moves (response_surface.cpp), the step a Gauss-Newton step limited by a trust region
+//   (Conn, Gould & Toint 2000, "Trust-Region Methods", ch. 6; for noisy functions, Chang, Hong
+//   & Wan 2013, "STRONG: a response surface-based algorithm...", INFORMS J. Comput. 25:1-14,
+//   whose stopping idea is the same: stop once the model's predicted change is not significant).
 #include "silo/calibration/inverse_calibration.hpp"
 #include "silo/calibration/target_verdict.hpp"
 
@@ -22,7 +27,11 @@
 #include <random>
 #include <sstream>
 
+#include <Eigen/Dense>
+
+#include "silo/calibration/response_surface.hpp"
 #include "silo/calibration/seed_averaged_objective.hpp"
+#include "silo/calibration/sequential_confirmation.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
@@ -64,7 +73,8 @@ class Driver {
     validate();
     std::vector<std::uint64_t> seeds;
     for (int k = 0; k < o.seeds_per_point; ++k) seeds.push_back(o.base_seed + static_cast<std::uint64_t>(k));
-    reserve_ = std::max(0, o.confirm_seeds - o.seeds_per_point);
+    // A sequential confirmation takes what the search leaves; a fixed one reserves its runs.
+    reserve_ = o.confirm_step > 0 ? 0 : std::max(0, o.confirm_seeds - o.seeds_per_point);
     objective_ = std::make_unique<SeedAveragedObjective>(model, cache, o.targets, seeds,
                                                          o.max_forward_runs - reserve_);
     if (objective_->runs_per_point() + reserve_ > o.max_forward_runs)
@@ -119,11 +129,39 @@ class Driver {
   const PointEvaluation& evaluate(const std::vector<double>& u, const std::string& stage) {
     PointEvaluation pe;
     try {
+      if (extra_runs_ > 0 || extra_hits_ > 0) return evaluate_seeds(u, o_.seeds_per_point, stage);
       pe = objective_->evaluate(to_micro(u));
     } catch (const BudgetExhausted&) {
       stop(fmt::format("budget of {} forward runs spent", o_.max_forward_runs), false);
       throw;
     }
+    return record(std::move(pe), u, stage);
+  }
+
+  // New runs still allowed (search and the response surface's extra seeds together).
+  int remaining_runs() const { return objective_->remaining_runs() - extra_runs_; }
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  int runs_so_far() const { return objective_->forward_runs() + extra_runs_; }
+
+  // A point over the first n seeds (n may exceed K: the response surface's confirmation);
+  // throws BudgetExhausted without recording a stop (the caller decides what it means).
+  const PointEvaluation& evaluate_seeds(const std::vector<double>& u, int n, const std::string& stage) {
+    std::vector<std::uint64_t> seeds;
+    for (int k = 0; k < n; ++k) seeds.push_back(o_.base_seed + static_cast<std::uint64_t>(k));
+    SeedAveragedObjective f(model_, cache_, o_.targets, seeds, remaining_runs());
+    auto pe = f.evaluate(to_micro(u));
+    extra_runs_ += f.forward_runs();
+    extra_hits_ += f.cache_hits();
+    return record(std::move(pe), u, stage);
+  }
+  const std::string& confirmation_text() const { return report_.confirmation; }
+  void set_confirmation(std::string text, int seeds) {
+    inline_confirmation_ = true;
+    report_.confirmation = std::move(text);
+    report_.best_seeds = seeds;
+  }
+
+  const PointEvaluation& record(PointEvaluation pe, const std::vector<double>& u, const std::string& stage) {
     if (!have_best_ || pe.objective < best_.objective) {
       best_ = pe;
       best_u_ = u;
@@ -152,10 +190,12 @@ class Driver {
     report_.stop_reason = stop_reason_;
     report_.converged = converged_;
     report_.points = static_cast<int>(report_.history.size());
-    report_.best_seeds = o_.seeds_per_point;
-    if (have_best_ && reserve_ > 0) confirm();
-    report_.forward_runs = objective_->forward_runs() + confirm_runs_;
-    report_.cache_hits = objective_->cache_hits() + confirm_hits_;
+    if (!inline_confirmation_) report_.best_seeds = o_.seeds_per_point;
+    if (have_best_ && !inline_confirmation_ &&
+        (reserve_ > 0 || (o_.confirm_step > 0 && o_.confirm_seeds > o_.seeds_per_point)))
+      confirm();
+    report_.forward_runs = objective_->forward_runs() + extra_runs_ + confirm_runs_;
+    report_.cache_hits = objective_->cache_hits() + extra_hits_ + confirm_hits_;
     report_.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (!have_best_) return report_;
@@ -181,7 +221,18 @@ class Driver {
     }
     if (!report_.unreached.empty()) {
       std::string verdict;
-      if (noise_stop_) {
+      if (inline_confirmation_ && report_.confirmation.rfind("decided", 0) == 0) {
+        verdict = fmt::format("the confirmation decided at the final point ({} seeds) that a target is not met: "
+                              "its whole {}-se interval lies outside the tolerance", report_.best_seeds,
+                              o_.targets.empty() ? 2.0 : o_.targets.front().se_multiple);
+        if (!report_.parameters_at_bounds.empty()) {
+          verdict += "; at a bound, a sign the target lies beyond it:";
+          for (const auto& b : report_.parameters_at_bounds) verdict += " " + b;
+        }
+      } else if (inline_confirmation_) {
+        verdict = "reachability is not decided at the final point: " + report_.confirmation +
+                  " (more seeds, a larger budget or larger specimens would tell)";
+      } else if (noise_stop_) {
         verdict = fmt::format("the search stopped at the noise level (rule 2: the seed scatter of the best "
                               "point, objective se {:.3g}, hides further progress): reachability is not "
                               "decided; more seeds per point or larger specimens would tell", best_.objective_se);
@@ -208,6 +259,24 @@ class Driver {
 
   // Re-runs the best point over confirm_seeds seeds (the first K come from the cache).
   void confirm() {
+    if (o_.confirm_step > 0) {
+      SequentialConfirmationOptions co;
+      co.base_seed = o_.base_seed;
+      co.first_seeds = o_.seeds_per_point;
+      co.max_seeds = o_.confirm_seeds;
+      co.step = o_.confirm_step;
+      co.max_new_runs = reserve_ + remaining_runs();
+      const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      if (o_.max_wall_seconds > 0.0) co.max_seconds = std::max(1e-9, o_.max_wall_seconds - used);
+      if (objective_->forward_runs() > 0) co.seconds_per_run = used / objective_->forward_runs();
+      const auto c = confirm_sequentially(model_, cache_, o_.targets, best_.parameters, co);
+      best_ = c.point;
+      report_.best_seeds = c.seeds;
+      report_.confirmation = c.stop_reason;
+      confirm_runs_ = c.new_runs;
+      confirm_hits_ = c.cache_hits;
+      return;
+    }
     std::vector<std::uint64_t> seeds;
     for (int k = 0; k < o_.confirm_seeds; ++k) seeds.push_back(o_.base_seed + static_cast<std::uint64_t>(k));
     SeedAveragedObjective confirm(model_, cache_, o_.targets, seeds, reserve_);
@@ -225,6 +294,18 @@ class Driver {
     }
     confirm_runs_ = confirm.forward_runs();
     confirm_hits_ = confirm.cache_hits();
+  }
+
+  // The response-surface search picks its point by the fit, not by the noisiest measure.
+  void choose(const PointEvaluation& pe, const std::vector<double>& u) {
+    best_ = pe;
+    best_u_ = u;
+    have_best_ = true;
+  }
+  void set_stop(std::string why, bool converged, bool noise) {
+    if (stopped()) return;
+    stop(std::move(why), converged);
+    noise_stop_ = noise;
   }
 
   const InverseCalibrationOptions& options() const { return o_; }
@@ -258,6 +339,10 @@ class Driver {
       bad(fmt::format("initial_step = {} (allowed: 0 < value <= 0.5)", o_.initial_step));
     if (o_.stall_points < 2) bad(fmt::format("stall_points = {} (allowed: >= 2)", o_.stall_points));
     if (o_.confirm_seeds < 0) bad(fmt::format("confirm_seeds = {} (allowed: >= 0)", o_.confirm_seeds));
+    if (o_.confirm_step < 0) bad(fmt::format("confirm_step = {} (allowed: >= 0)", o_.confirm_step));
+    if (!(o_.max_wall_seconds >= 0.0)) bad(fmt::format("max_wall_seconds = {} (allowed: >= 0)", o_.max_wall_seconds));
+    if (o_.surface_max_points < 0)
+      bad(fmt::format("surface_max_points = {} (allowed: >= 0, 0: 3 d + 2)", o_.surface_max_points));
   }
 
   void check_rules() {
@@ -280,7 +365,8 @@ class Driver {
   const InverseCalibrationOptions& o_;
   ForwardModel& model_;
   EvaluationCache& cache_;
-  int reserve_ = 0, confirm_runs_ = 0, confirm_hits_ = 0;
+  int reserve_ = 0, confirm_runs_ = 0, confirm_hits_ = 0, extra_runs_ = 0, extra_hits_ = 0;
+  bool inline_confirmation_ = false;  // the response surface confirmed its point itself
   std::unique_ptr<SeedAveragedObjective> objective_;
   std::vector<std::size_t> free_;
   CalibrationReport report_;
@@ -322,6 +408,218 @@ bool run_global(Driver& d) {
   return !d.stopped();
 }
 
+// The Gauss-Newton step of the scaled residuals r + W G delta = 0 (W = 1 / scale) inside the
+// unit cube and |delta|_inf <= radius: least squares (minimum norm when underdetermined) over the
+// free coordinates; a coordinate whose bound cuts the step first is held at that bound and the
+// others re-solved (an active-set reduction, Nocedal & Wright 2006, sec. 16.5).
+std::vector<double> surface_step(const LocalResponse& lr, const std::vector<MacroTarget>& targets,
+                                 const std::vector<double>& c, double radius) {
+  const std::size_t d = c.size(), m = targets.size();
+  std::vector<double> delta(d, 0.0);
+  std::vector<bool> held(d, false);
+  for (std::size_t pass = 0; pass <= d; ++pass) {
+    std::vector<std::size_t> freec;
+    for (std::size_t k = 0; k < d; ++k)
+      if (!held[k]) freec.push_back(k);
+    if (freec.empty()) return delta;
+    Eigen::MatrixXd a(static_cast<int>(m), static_cast<int>(freec.size()));
+    Eigen::VectorXd b(static_cast<int>(m));
+    for (std::size_t i = 0; i < m; ++i) {
+      const double w = 1.0 / targets[i].scale;
+      double r = lr.value[i] - targets[i].value;
+      for (std::size_t k = 0; k < d; ++k)
+        if (held[k]) r += lr.gradient[i][k] * delta[k];
+      b(static_cast<int>(i)) = -w * r;
+      for (std::size_t j = 0; j < freec.size(); ++j) a(static_cast<int>(i), static_cast<int>(j)) = w * lr.gradient[i][freec[j]];
+    }
+    const Eigen::VectorXd step = a.completeOrthogonalDecomposition().solve(b);
+    // Largest fraction of the step inside the trust region and inside the bounds.
+    double alpha_tr = 1.0, alpha_box = 1.0;
+    std::size_t cut = d;
+    for (std::size_t j = 0; j < freec.size(); ++j) {
+      const double s = step(static_cast<int>(j));
+      const std::size_t k = freec[j];
+      if (std::abs(s) > 0.0) alpha_tr = std::min(alpha_tr, radius / std::abs(s));
+      const double room = s > 0.0 ? 1.0 - c[k] : c[k];
+      if (std::abs(s) > 0.0 && room / std::abs(s) < alpha_box) {
+        alpha_box = room / std::abs(s);
+        cut = k;
+      }
+    }
+    if (alpha_box < alpha_tr && cut < d) {
+      held[cut] = true;
+      const std::size_t j = static_cast<std::size_t>(std::find(freec.begin(), freec.end(), cut) - freec.begin());
+      delta[cut] = step(static_cast<int>(j)) > 0.0 ? 1.0 - c[cut] : -c[cut];
+      continue;
+    }
+    for (std::size_t j = 0; j < freec.size(); ++j) delta[freec[j]] = alpha_tr * step(static_cast<int>(j));
+    return delta;
+  }
+  return delta;
+}
+
+double inf_norm(const std::vector<double>& a, const std::vector<double>& b) {
+  double n = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) n = std::max(n, std::abs(a[k] - b[k]));
+  return n;
+}
+
+// The response-surface search with its confirmation (inverse_calibration.hpp,
+// local_method = "response_surface").
+void run_response_surface(Driver& d) {
+  const auto& o = d.options();
+  const auto dim = static_cast<std::size_t>(d.dims());
+  const auto& targets = o.targets;
+  const int max_points = o.surface_max_points > 0 ? o.surface_max_points : 3 * d.dims() + 2;
+  const bool confirming = o.confirm_step > 0 && o.confirm_seeds > o.seeds_per_point;
+  const int max_seeds = confirming ? o.confirm_seeds : o.seeds_per_point;
+  const double radius = 2.0 * o.initial_step;
+  int n = o.seeds_per_point;
+  std::vector<std::vector<double>> us;        // distinct points, in order
+  std::vector<PointEvaluation> pes;           // their latest (largest) seed evaluation
+  int points = 0;
+  auto eval = [&](const std::vector<double>& u) {
+    try {
+      const auto& pe = d.evaluate_seeds(u, n, "surface");
+      const auto it = std::find(us.begin(), us.end(), u);
+      if (it == us.end()) {
+        us.push_back(u);
+        pes.push_back(pe);
+        ++points;
+      } else {
+        pes[static_cast<std::size_t>(it - us.begin())] = pe;
+      }
+    } catch (const BudgetExhausted&) {
+      d.set_stop(fmt::format("budget of {} forward runs spent", o.max_forward_runs), false, false);
+      return false;
+    }
+    return !d.stopped();
+  };
+  // Whether `extra` new runs fit in the budget and the time limit (time per run so far).
+  auto affordable = [&](int extra, std::string& why) {
+    if (extra > d.remaining_runs()) {
+      why = fmt::format("the budget has {} runs left, the next look needs {}", d.remaining_runs(), extra);
+      return false;
+    }
+    if (o.max_wall_seconds > 0.0 && d.runs_so_far() > 0) {
+      const double per_run = d.elapsed() / d.runs_so_far();
+      if (d.elapsed() + per_run * extra > o.max_wall_seconds) {
+        why = fmt::format("the next look (about {:.0f} s) would pass calibration.max_wall_seconds = {:g} s",
+                          per_run * extra, o.max_wall_seconds);
+        return false;
+      }
+    }
+    return true;
+  };
+  std::vector<double> c = d.start_point();
+  for (double& v : c) v = std::clamp(v, 0.0, 1.0);
+  if (!eval(c)) return;
+  for (std::size_t k = 0; k < dim; ++k) {
+    auto v = c;
+    v[k] = c[k] + o.initial_step <= 1.0 ? c[k] + o.initial_step : c[k] - o.initial_step;
+    if (points >= max_points || !eval(v)) return;
+  }
+  auto fit_at = [&](const std::vector<double>& centre) {
+    // The points near the centre (a linear model is local); at least d + 1 of them.
+    std::vector<std::size_t> order(us.size());
+    for (std::size_t p = 0; p < us.size(); ++p) order[p] = p;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return inf_norm(us[a], centre) < inf_norm(us[b], centre); });
+    std::vector<ResponseObservation> obs;
+    for (std::size_t q = 0; q < order.size(); ++q) {
+      const auto p = order[q];
+      if (q > dim && inf_norm(us[p], centre) > 2.0 * radius) break;
+      for (std::size_t s = 0; s < pes[p].seed_outputs.size(); ++s)
+        obs.push_back({us[p], static_cast<int>(s), pes[p].seed_outputs[s]});
+    }
+    return fit_local_response(obs, centre);
+  };
+  auto at_centre = [&]() -> const PointEvaluation& {
+    return pes[static_cast<std::size_t>(std::find(us.begin(), us.end(), c) - us.begin())];
+  };
+  std::string search_end;
+  for (;;) {
+    LocalResponse lr;
+    try {
+      lr = fit_at(c);
+    } catch (const InputError& e) {
+      d.set_stop(std::string("response surface: ") + e.what(), false, false);
+      break;
+    }
+    // Rule 2': a correction is worth a step when it exceeds its standard error (unknown with one
+    // seed per point: then any) and half the tolerance (below, confirming here is cheaper than
+    // n new seeds at a new point).
+    bool significant = false;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      const double miss = std::abs(lr.value[i] - targets[i].value);
+      const bool se_known = lr.dof >= 1 && std::isfinite(lr.value_se[i]);
+      if (miss > 0.5 * targets[i].tolerance && (!se_known || miss > lr.value_se[i])) significant = true;
+      worst = std::max(worst, se_known ? miss / std::max(lr.value_se[i], 1e-300) : 0.0);
+    }
+    if (significant) {
+      const auto delta = surface_step(lr, targets, c, radius);
+      double step = 0.0;
+      for (double v : delta) step = std::max(step, std::abs(v));
+      std::string why;
+      if (step < o.xtol) {
+        search_end = fmt::format("step {:.3g} below xtol = {:g} (the bounds hold the fit's root)", step, o.xtol);
+      } else if (points >= max_points) {
+        search_end = fmt::format("{} points evaluated (calibration.surface_max_points)", points);
+      } else if (!affordable(n, why)) {
+        search_end = "no step: " + why;
+      } else {
+        for (std::size_t k = 0; k < dim; ++k) c[k] = std::clamp(c[k] + delta[k], 0.0, 1.0);
+        if (!eval(c)) break;
+        continue;
+      }
+    } else {
+      search_end = fmt::format("predicted correction below its standard error or half the tolerance (largest "
+                               "|fit - target| / se = {:.2f}, {} runs, {} residual dof)", worst, lr.observations, lr.dof);
+    }
+    // The verdict at the centre on its measured seed mean (sequential_confirmation.hpp rules).
+    const auto& pe = at_centre();
+    bool all_reached = true, one_failed = false;
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      const auto dec = decide_target(targets[i], pe.mean[i], pe.se[i], n);
+      all_reached = all_reached && dec == Decision::kReached;
+      one_failed = one_failed || dec == Decision::kNotReached;
+    }
+    const bool held = search_end.rfind("step ", 0) == 0 || search_end.rfind("no step", 0) == 0 ||
+                      search_end.find("surface_max_points") != std::string::npos;
+    if (all_reached || one_failed) {
+      d.set_confirmation(fmt::format("decided after {} seeds: {}", n, all_reached ? "every target reached"
+                                                                                  : "a target is decided not reached"),
+                         n);
+      d.set_stop("response surface: " + search_end + "; verdict decided at the current point", true, !held);
+      break;
+    }
+    const int next = std::min(max_seeds, n + std::max(1, o.confirm_step));
+    std::string why;
+    if (next == n) {
+      d.set_confirmation(fmt::format("undecided at the seed limit calibration.confirm_seeds = {}", max_seeds), n);
+    } else if (!affordable(next - n, why)) {
+      d.set_confirmation(fmt::format("undecided after {} seeds: {}", n, why), n);
+    } else {
+      n = next;  // more seeds here; they join the fit, which may then call for a step
+      if (!eval(c)) break;
+      continue;
+    }
+    d.set_stop("response surface: " + search_end, !held, !held);
+    break;
+  }
+  if (us.empty()) return;
+  // A point that met rule 1 on the way stays the answer; otherwise the current centre.
+  const bool reached_elsewhere =
+      d.have_best() && d.best().within_tolerance && d.best().parameters != at_centre().parameters;
+  if (!reached_elsewhere) d.choose(at_centre(), c);
+  const int seeds = static_cast<int>(d.best().seed_outputs.size());
+  if (d.confirmation_text().empty() && d.best().within_tolerance)
+    d.set_confirmation(fmt::format("decided after {} seeds: every target reached", seeds), seeds);
+  else
+    d.set_confirmation(d.confirmation_text(), seeds);
+}
+
 nlopt::algorithm nlopt_algorithm(LocalMethod m, int dims) {
   switch (m) {
     case LocalMethod::kBobyqa:
@@ -331,6 +629,7 @@ nlopt::algorithm nlopt_algorithm(LocalMethod m, int dims) {
     case LocalMethod::kNelderMead: return nlopt::LN_NELDERMEAD;
     case LocalMethod::kSbplx: return nlopt::LN_SBPLX;
     case LocalMethod::kCobyla: return nlopt::LN_COBYLA;
+    case LocalMethod::kResponseSurface: break;  // not an NLopt method (run_response_surface)
   }
   return nlopt::LN_BOBYQA;
 }
@@ -343,18 +642,31 @@ std::string_view local_method_name(LocalMethod m) {
     case LocalMethod::kNelderMead: return "neldermead";
     case LocalMethod::kSbplx: return "sbplx";
     case LocalMethod::kCobyla: return "cobyla";
+    case LocalMethod::kResponseSurface: return "response_surface";
   }
   return "bobyqa";
 }
 
 LocalMethod parse_local_method(std::string_view name) {
-  for (auto m : {LocalMethod::kBobyqa, LocalMethod::kNelderMead, LocalMethod::kSbplx, LocalMethod::kCobyla})
+  for (auto m : {LocalMethod::kBobyqa, LocalMethod::kNelderMead, LocalMethod::kSbplx, LocalMethod::kCobyla,
+                 LocalMethod::kResponseSurface})
     if (local_method_name(m) == name) return m;
-  throw InputError(fmt::format("calibration.local_method = \"{}\" (allowed: one of bobyqa, neldermead, sbplx, cobyla)", name));
+  throw InputError(fmt::format("calibration.local_method = \"{}\" (allowed: one of bobyqa, neldermead, sbplx, cobyla, "
+                               "response_surface)", name));
 }
 
 CalibrationReport calibrate_nlopt(ForwardModel& model, EvaluationCache& cache,
                                   const InverseCalibrationOptions& o) {
+  if (o.local_method == LocalMethod::kResponseSurface) {
+    Driver d(model, cache, o);
+    const int n_global = global_count(d);
+    std::string method = n_global > 0 && d.dims() > 0 ? fmt::format("LHS({}) + ", n_global) : std::string();
+    method += "response surface (linear, seed blocks, trust region)";
+    if (o.confirm_step > 0 && o.confirm_seeds > o.seeds_per_point)
+      method += fmt::format(" + sequential confirmation (+{} seeds per look, at most {})", o.confirm_step, o.confirm_seeds);
+    if (run_global(d)) run_response_surface(d);
+    return d.finish(method);
+  }
   Driver d(model, cache, o);
   const int n_global = global_count(d);
   const auto alg = nlopt_algorithm(o.local_method, d.dims());
@@ -523,6 +835,7 @@ std::string CalibrationReport::text() const {
   os << "\n";
   for (std::size_t i = 0; i < targets.size() && i < best_outputs.size(); ++i)
     os << "  " << judge_target(targets[i], best_outputs[i], best_outputs_se[i], std::max(best_seeds, 1)).text << "\n";
+  if (!confirmation.empty()) os << "confirmation: " << confirmation << "\n";
   os << fmt::format("objective {:.4g} +- {:.2g}\n", best_objective, best_objective_se);
   os << (reached ? "all targets reached\n" : "targets NOT reached\n");
   for (const auto& u : unreached) os << "  " << u << "\n";

@@ -87,6 +87,14 @@ PointEvaluation SeedAveragedObjective::evaluate(const std::vector<double>& micro
   pe.se.assign(m, 0.0);
   pe.residuals.assign(m, 0.0);
   pe.within_tolerance = true;
+  for (const auto& r : runs) {
+    std::vector<double> y;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (output_index_[i] >= r.size()) throw RunError("forward model " + identity_ + " returned too few outputs");
+      y.push_back(r[output_index_[i]]);
+    }
+    pe.seed_outputs.push_back(std::move(y));
+  }
   double var_j = 0.0;
   for (std::size_t i = 0; i < m; ++i) {
     const std::size_t j = output_index_[i];

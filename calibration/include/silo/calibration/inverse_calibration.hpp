@@ -16,6 +16,21 @@
 ///  4. the budget of new forward runs is spent.
 /// With confirm_seeds > K the best point is then re-run over more seeds, and whether the
 /// targets are reached is judged on those means.
+///
+/// local_method = kResponseSurface replaces the NLopt stage: start at the start point, one
+/// point a step initial_step along each free axis (inwards at a bound), then per iteration a
+/// fit of every output (response_surface.hpp) over the runs of the points within 4 initial_step
+/// of the current point (at least d + 1 points), a Gauss-Newton step to the predicted root of the
+/// scaled residuals inside the bounds and a trust region of 2 initial_step (infinity norm, unit
+/// cube; a coordinate stopped by a bound is held there and the others re-solved). Its rules,
+/// besides 1 and 4 above:
+///  2'. the predicted correction is below its standard error: every |fitted value - target| <=
+///      se of the fitted value (regression and seed population, response_surface.hpp), so a
+///      further step could not be told from noise;
+///  3'. the step is below xtol (converged, or held by the bounds: the report names them);
+///  5.  surface_max_points points evaluated.
+/// The chosen point is then the evaluated point whose fitted objective is lowest (the fit
+/// pools all points, a single point's seed mean is noisier), unless a point met rule 1.
 /// The Ceres variant (calibrate_ceres) minimises the same residuals with Levenberg-Marquardt and
 /// central-difference derivatives: meant for smooth models (the identity problem, surrogates).
 #include <cstdint>
@@ -29,9 +44,12 @@
 
 namespace silo::calibration {
 
-enum class LocalMethod { kBobyqa, kNelderMead, kSbplx, kCobyla };
+/// kResponseSurface: the noise-aware model-based search of response_surface.hpp (not NLopt): a
+/// local linear response surface with seed blocks fitted to every seed-level run of the search,
+/// a step to its predicted root inside a trust region, repeated; stopping rule in calibrate_nlopt.
+enum class LocalMethod { kBobyqa, kNelderMead, kSbplx, kCobyla, kResponseSurface };
 std::string_view local_method_name(LocalMethod m);
-/// "bobyqa", "neldermead", "sbplx", "cobyla"; throws InputError naming the allowed ones.
+/// "bobyqa", "neldermead", "sbplx", "cobyla", "response_surface"; throws InputError naming the allowed ones.
 LocalMethod parse_local_method(std::string_view name);
 
 struct InverseCalibrationOptions {
@@ -53,6 +71,16 @@ struct InverseCalibrationOptions {
   /// ...; the first K are cached) and the report gives those means and errors; the runs this
   /// needs are reserved from the budget. 0 or <= K: no confirmation. Typical 5 with K = 1.
   int confirm_seeds = 0;
+  /// > 0: the confirmation is sequential (sequential_confirmation.hpp): from K seeds, this many
+  /// seeds are added per look until every target is decided, confirm_seeds seeds are in, or
+  /// the budget or max_wall_seconds runs out; the runs come from what the search left (none
+  /// reserved). 0: the fixed confirmation above. Typical 2 (the threads running seeds).
+  int confirm_step = 0;
+  /// Wall-clock limit of the whole calibration for the sequential confirmation (a look that
+  /// would pass it is not started), s; 0: none. Typical 840 (15 min minus the material's runs).
+  double max_wall_seconds = 0.0;
+  /// response_surface: at most this many points per search (each K seeds); 0: 3 d + 2.
+  int surface_max_points = 0;
 };
 
 /// One evaluated point.
@@ -79,6 +107,9 @@ struct CalibrationReport {
   std::vector<double> best_outputs, best_outputs_se;
   double best_objective = 0.0, best_objective_se = 0.0;
   int best_seeds = 0;            ///< seeds behind best_outputs (K, or confirm_seeds)
+  /// Sequential confirmation: how it ended (sequential_confirmation.hpp), e.g. "decided after 12
+  /// seeds: every target reached"; empty without one.
+  std::string confirmation;
   /// One line per target not reached, with the closest value found, and a verdict.
   std::vector<std::string> unreached;
   int points = 0;        ///< points evaluated (each K seeds)

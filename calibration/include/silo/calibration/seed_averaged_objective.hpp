@@ -24,6 +24,9 @@ struct PointEvaluation {
   std::vector<double> parameters;  ///< micro parameters, in the model's order and units
   std::vector<double> mean, se;    ///< per target: seed mean and its standard error s/sqrt(K)
   std::vector<double> residuals;   ///< (mean - target) / scale
+  /// Per seed (in the order of the seed list), the outputs of the targets: the seed-level data
+  /// the response-surface search regresses on.
+  std::vector<std::vector<double>> seed_outputs;
   double objective = 0.0;          ///< sum of squared residuals
   double objective_se = 0.0;       ///< delta-method standard error of the objective
   /// Expected objective of a point whose true outputs equal the targets: sum (se_i/scale_i)^2.
