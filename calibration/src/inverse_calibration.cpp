@@ -829,7 +829,10 @@ std::string CalibrationReport::text() const {
   os << fmt::format("points {}, new forward runs {}, cache hits {}, wall time {:.3g} s\n", points,
                     forward_runs, cache_hits, wall_seconds);
   os << "stopped: " << stop_reason << (converged ? " (converged)" : " (not converged)") << "\n";
-  os << "best point (outputs over " << best_seeds << " seeds):";
+  if (confirmation.empty())
+    os << "best point (outputs over " << best_seeds << " seeds):";
+  else
+    os << "best point (outputs over the seeds of the confirmation below):";
   for (std::size_t i = 0; i < best_parameters.size(); ++i)
     os << " " << parameter_names[i] << " = " << fmt::format("{:.6g}", best_parameters[i]);
   os << "\n";
@@ -890,7 +893,7 @@ void write_calibration_report(ResultWriter& w, const CalibrationReport& r, const
     w.write_scalar(k + "_confidence", {v.confidence, "", "probability that the true mean lies within the tolerance"});
     w.write_scalar(k + "_z", {t.se_multiple, "", "standard errors added to the miss (targets.se_multiple)"});
   }
-  w.write_scalar("calibration_points", {double(r.points), "", "points evaluated (each K seeds)"});
+  w.write_scalar("calibration_points", {double(r.points), "", "evaluations (points of K seeds; a confirmation look at more seeds counts too)"});
   w.write_scalar("calibration_forward_runs", {double(r.forward_runs), "", "new forward (DEM) runs"});
   w.write_scalar("calibration_reached", {r.reached ? 1.0 : 0.0, "", "1 if every target was reached"});
   w.write_scalar("calibration_wall_seconds", {r.wall_seconds, "s", "wall time of the calibration"});
