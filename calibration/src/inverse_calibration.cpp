@@ -546,7 +546,7 @@ void run_response_surface(Driver& d) {
       d.set_stop(std::string("response surface: ") + e.what(), false, false);
       break;
     }
-    // Rule 2': a correction is worth a step when it exceeds its standard error (unknown with one
+    // Rule a: a correction is worth a step when it exceeds its standard error (unknown with one
     // seed per point: then any) and half the tolerance (below, confirming here is cheaper than
     // n new seeds at a new point).
     bool significant = false;
@@ -569,8 +569,12 @@ void run_response_surface(Driver& d) {
       } else if (!affordable(n, why)) {
         search_end = "no step: " + why;
       } else {
-        for (std::size_t k = 0; k < dim; ++k) c[k] = std::clamp(c[k] + delta[k], 0.0, 1.0);
-        if (!eval(c)) break;
+        auto next = c;
+        for (std::size_t k = 0; k < dim; ++k) next[k] = std::clamp(c[k] + delta[k], 0.0, 1.0);
+        const bool go_on = eval(next);
+        // The centre moves only to a point that was evaluated (not when the budget refused it).
+        if (std::find(us.begin(), us.end(), next) != us.end()) c = next;
+        if (!go_on) break;
         continue;
       }
     } else {
@@ -601,8 +605,12 @@ void run_response_surface(Driver& d) {
     } else if (!affordable(next - n, why)) {
       d.set_confirmation(fmt::format("undecided after {} seeds: {}", n, why), n);
     } else {
+      const int before = n;
       n = next;  // more seeds here; they join the fit, which may then call for a step
-      if (!eval(c)) break;
+      if (!eval(c)) {
+        if (static_cast<int>(at_centre().seed_outputs.size()) < n) n = before;  // refused: keep the seeds it has
+        break;
+      }
       continue;
     }
     d.set_stop("response surface: " + search_end, !held, !held);

@@ -128,7 +128,7 @@ TEST(ResponseSurface, ReportedErrorCoversTheSeedPopulationMean) {
 }
 
 // The search alone (no confirmation), K = 3 from the midpoint, over 20 seed sets (base seeds
-// 1, 101, ...): it stops by its own rule (rule 2'), its chosen point's noise-free outputs lie
+// 1, 101, ...): it stops by its own rule (rule b of inverse_calibration.hpp), its chosen point's noise-free outputs lie
 // within 3 of the standard errors it reports there for at least 80 % of the targets (an
 // honest error: with a 3-seed se, P(|t_2| <= 3) = 0.905; 40 draws scatter by 5 %), and
 // against Nelder-Mead on the same model, seeds and budget it needs fewer runs on average and
@@ -189,6 +189,33 @@ TEST(ResponseSurface, SearchThenSequentialConfirmationDecidesWithinTheBudget) {
     }
   }
   EXPECT_TRUE(r.reached) << r.text();
+}
+
+// A budget that cannot pay for the confirmation (13 runs: start, two axis points, one step of
+// 3 seeds, 1 run left): the search ends inside the budget, at an evaluated point, undecided, and
+// says why.
+TEST(ResponseSurface, ABudgetTooSmallToConfirmEndsUndecidedAndSaysWhy) {
+  for (int budget : {9, 10, 13, 16}) {
+    SeedBlockedModel model;
+    EvaluationCache cache;
+    auto o = seed_blocked_options(LocalMethod::kResponseSurface);
+    o.stop_when_reached = false;
+    o.max_forward_runs = budget;
+    o.confirm_seeds = 30;
+    o.confirm_step = 2;
+    const auto r = calibrate_nlopt(model, cache, o);
+    EXPECT_LE(r.forward_runs, budget);
+    ASSERT_EQ(r.best_parameters.size(), 2u) << budget;
+    EXPECT_FALSE(r.reached) << r.text();
+    const bool says_budget = r.stop_reason.find("budget") != std::string::npos ||
+                             r.confirmation.find("budget") != std::string::npos;
+    EXPECT_TRUE(says_budget) << budget << "\n" << r.text();
+    // The point reported is one that was run with the seeds it reports.
+    ASSERT_FALSE(r.history.empty());
+    bool found = false;
+    for (const auto& h : r.history) found = found || h.parameters == r.best_parameters;
+    EXPECT_TRUE(found) << r.text();
+  }
 }
 
 TEST(ResponseSurface, LocalMethodNameRoundTrips) {

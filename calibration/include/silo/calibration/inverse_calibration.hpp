@@ -20,17 +20,22 @@
 /// local_method = kResponseSurface replaces the NLopt stage: start at the start point, one
 /// point a step initial_step along each free axis (inwards at a bound), then per iteration a
 /// fit of every output (response_surface.hpp) over the runs of the points within 4 initial_step
-/// of the current point (at least d + 1 points), a Gauss-Newton step to the predicted root of the
-/// scaled residuals inside the bounds and a trust region of 2 initial_step (infinity norm, unit
-/// cube; a coordinate stopped by a bound is held there and the others re-solved). Its rules,
-/// besides 1 and 4 above:
-///  2'. the predicted correction is below its standard error: every |fitted value - target| <=
-///      se of the fitted value (regression and seed population, response_surface.hpp), so a
-///      further step could not be told from noise;
-///  3'. the step is below xtol (converged, or held by the bounds: the report names them);
-///  5.  surface_max_points points evaluated.
-/// The chosen point is then the evaluated point whose fitted objective is lowest (the fit
-/// pools all points, a single point's seed mean is noisier), unless a point met rule 1.
+/// of the current point (at least d + 1 points). Its rules:
+///  a. step: when for some target the fitted miss at the current point exceeds both its
+///     standard error (regression and seed population) and half the tolerance, a Gauss-Newton
+///     step to the fit's root of the scaled residuals, inside the bounds (a coordinate stopped
+///     by a bound is held there and the others re-solved) and a trust region of 2 initial_step
+///     (infinity norm, unit cube); the new point gets as many seeds as the current one;
+///  b. otherwise, or when the step is below xtol (the bounds hold it), surface_max_points points
+///     are in, or the step's runs do not fit the budget: the verdict at the current point on its
+///     own seed mean (sequential_confirmation.hpp: decided with >= 3 seeds when every target is
+///     reached, or one is decided not reached). Undecided, with confirm_step > 0 and
+///     confirm_seeds > K: confirm_step seeds are added here (they join the fit, which may then
+///     call for a step, rule a) until decided, confirm_seeds seeds are in, or the budget or
+///     max_wall_seconds (time per run so far) cannot pay the next look; then the search ends
+///     and the report's `confirmation` says how;
+///  plus rule 1 (stop_when_reached) and the budget (rule 4) above.
+/// The answer is the current point (or the point that met rule 1), with its own seeds.
 /// The Ceres variant (calibrate_ceres) minimises the same residuals with Levenberg-Marquardt and
 /// central-difference derivatives: meant for smooth models (the identity problem, surrogates).
 #include <cstdint>
