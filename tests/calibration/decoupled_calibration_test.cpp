@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "silo/calibration/synthetic_models.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
@@ -131,6 +132,51 @@ TEST(DecoupledCalibration, BadBlocksAreRefused) {
   EXPECT_THROW(calibrate_decoupled({{{"friction", "rolling_resistance", "wall_friction"}, {"phi_i", "phi_r", "phi_w"}, nullptr}},
                                    cache, o),
                InputError);
+}
+
+// The material block with seed noise (sd 2 deg per run on phi_i and phi_r, tolerance 1 deg):
+// a 2-se verdict needs about 20+ seeds there, more than the budget leaves.
+class NoisyTriangular : public Triangular {
+ public:
+  NoisyTriangular() : Triangular(false) {}
+  std::string identity() const override { return "tri-material-noisy/1"; }
+  std::vector<double> evaluate(const std::vector<double>& x, std::uint64_t seed) override {
+    auto y = Triangular::evaluate(x, seed);
+    for (std::size_t i = 0; i < y.size(); ++i) y[i] += 2.0 * synthetic_normal(x, seed, 7 + i);
+    return y;
+  }
+};
+
+// Response surface with sequential confirmation in the decoupled search: the noisy block 0
+// confirms itself but leaves block 1 its (d + 3) K runs, so block 1 is searched and reaches
+// phi_w; the budget holds; the final check of block 0 re-reads its seeds from the cache (no
+// new run, the same number of seeds) instead of looking at fewer of them again.
+TEST(DecoupledCalibration, ASelfConfirmingBlockLeavesTheNextBlockItsRuns) {
+  NoisyTriangular m;
+  Triangular w(true);
+  const std::vector<double> truth = {0.5, 0.35, 0.15, 1e7};
+  auto o = options(m, w, truth, 1.0);
+  o.seeds_per_point = 3;
+  o.max_forward_runs = 40;
+  o.global_points = 0;
+  o.local_method = LocalMethod::kResponseSurface;
+  o.confirm_seeds = 30;
+  o.confirm_step = 2;
+  o.stop_when_reached = false;
+  EvaluationCache cache;
+  const auto r = calibrate_decoupled({{{"friction", "rolling_resistance", "stiffness"}, {"phi_i", "phi_r"}, &m},
+                                      {{"wall_friction"}, {"phi_w"}, &w}},
+                                     cache, o);
+  EXPECT_LE(r.forward_runs, 40) << r.text();
+  EXPECT_EQ(r.forward_runs, m.calls + w.calls);
+  EXPECT_GE(w.calls, 2 * 3) << r.text();  // block 1: at least its start and axis points
+  EXPECT_LE(w.calls, (1 + 3) * 3);
+  EXPECT_NEAR(r.best_outputs[2], o.targets[2].value, 1.0) << r.text();
+  const auto block1 = r.confirmation.find("block 1: decided");
+  EXPECT_NE(block1, std::string::npos) << r.confirmation;
+  // Block 0 stopped undecided by the budget; its final look is at the seeds it has.
+  EXPECT_NE(r.confirmation.find("block 0: undecided after"), std::string::npos) << r.confirmation;
+  EXPECT_FALSE(r.reached);
 }
 
 }  // namespace
