@@ -27,8 +27,6 @@
 #include <random>
 #include <sstream>
 
-#include <Eigen/Dense>
-
 #include "silo/calibration/response_surface.hpp"
 #include "silo/calibration/seed_averaged_objective.hpp"
 #include "silo/calibration/sequential_confirmation.hpp"
@@ -408,56 +406,6 @@ bool run_global(Driver& d) {
   return !d.stopped();
 }
 
-// The Gauss-Newton step of the scaled residuals r + W G delta = 0 (W = 1 / scale) inside the
-// unit cube and |delta|_inf <= radius: least squares (minimum norm when underdetermined) over the
-// free coordinates; a coordinate whose bound cuts the step first is held at that bound and the
-// others re-solved (an active-set reduction, Nocedal & Wright 2006, sec. 16.5).
-std::vector<double> surface_step(const LocalResponse& lr, const std::vector<MacroTarget>& targets,
-                                 const std::vector<double>& c, double radius) {
-  const std::size_t d = c.size(), m = targets.size();
-  std::vector<double> delta(d, 0.0);
-  std::vector<bool> held(d, false);
-  for (std::size_t pass = 0; pass <= d; ++pass) {
-    std::vector<std::size_t> freec;
-    for (std::size_t k = 0; k < d; ++k)
-      if (!held[k]) freec.push_back(k);
-    if (freec.empty()) return delta;
-    Eigen::MatrixXd a(static_cast<int>(m), static_cast<int>(freec.size()));
-    Eigen::VectorXd b(static_cast<int>(m));
-    for (std::size_t i = 0; i < m; ++i) {
-      const double w = 1.0 / targets[i].scale;
-      double r = lr.value[i] - targets[i].value;
-      for (std::size_t k = 0; k < d; ++k)
-        if (held[k]) r += lr.gradient[i][k] * delta[k];
-      b(static_cast<int>(i)) = -w * r;
-      for (std::size_t j = 0; j < freec.size(); ++j) a(static_cast<int>(i), static_cast<int>(j)) = w * lr.gradient[i][freec[j]];
-    }
-    const Eigen::VectorXd step = a.completeOrthogonalDecomposition().solve(b);
-    // Largest fraction of the step inside the trust region and inside the bounds.
-    double alpha_tr = 1.0, alpha_box = 1.0;
-    std::size_t cut = d;
-    for (std::size_t j = 0; j < freec.size(); ++j) {
-      const double s = step(static_cast<int>(j));
-      const std::size_t k = freec[j];
-      if (std::abs(s) > 0.0) alpha_tr = std::min(alpha_tr, radius / std::abs(s));
-      const double room = s > 0.0 ? 1.0 - c[k] : c[k];
-      if (std::abs(s) > 0.0 && room / std::abs(s) < alpha_box) {
-        alpha_box = room / std::abs(s);
-        cut = k;
-      }
-    }
-    if (alpha_box < alpha_tr && cut < d) {
-      held[cut] = true;
-      const std::size_t j = static_cast<std::size_t>(std::find(freec.begin(), freec.end(), cut) - freec.begin());
-      delta[cut] = step(static_cast<int>(j)) > 0.0 ? 1.0 - c[cut] : -c[cut];
-      continue;
-    }
-    for (std::size_t j = 0; j < freec.size(); ++j) delta[freec[j]] = alpha_tr * step(static_cast<int>(j));
-    return delta;
-  }
-  return delta;
-}
-
 double inf_norm(const std::vector<double>& a, const std::vector<double>& b) {
   double n = 0.0;
   for (std::size_t k = 0; k < a.size(); ++k) n = std::max(n, std::abs(a[k] - b[k]));
@@ -558,7 +506,7 @@ void run_response_surface(Driver& d) {
       worst = std::max(worst, se_known ? miss / std::max(lr.value_se[i], 1e-300) : 0.0);
     }
     if (significant) {
-      const auto delta = surface_step(lr, targets, c, radius);
+      const auto delta = response_surface_step(lr, targets, c, radius);
       double step = 0.0;
       for (double v : delta) step = std::max(step, std::abs(v));
       std::string why;

@@ -92,6 +92,28 @@ TEST(ResponseSurface, ExactLinearDataWithSeedEffectsIsRecovered) {
   }
 }
 
+// The step on an exact linear model y = v + G delta: the root when it lies inside the bounds
+// and the trust region; scaled back to the trust radius along the same direction; and with the
+// root beyond a bound, that coordinate held at the bound and the other solving its target alone.
+TEST(ResponseSurface, StepReachesTheRootOrStopsAtTheTrustRegionOrTheBound) {
+  LocalResponse lr;
+  lr.value = {34.0, 36.0};
+  lr.gradient = {{10.0, 2.0}, {1.0, 8.0}};
+  const std::vector<MacroTarget> t = {{"phi_i", 35.0, 1.0, 1.0}, {"phi_r", 35.0, 1.0, 1.0}};
+  // Root: 10 a + 2 b = 1, a + 8 b = -1 -> a = 10/78, b = -11/78.
+  const auto d = response_surface_step(lr, t, {0.5, 0.5}, 0.3);
+  EXPECT_NEAR(d[0], 10.0 / 78.0, 1e-12);
+  EXPECT_NEAR(d[1], -11.0 / 78.0, 1e-12);
+  const auto dt = response_surface_step(lr, t, {0.5, 0.5}, 0.07);
+  EXPECT_NEAR(std::max(std::abs(dt[0]), std::abs(dt[1])), 0.07, 1e-12);
+  EXPECT_NEAR(dt[0] / dt[1], d[0] / d[1], 1e-12);  // same direction
+  // b at 0.05 from its lower bound: held at 0 (delta -0.05), a re-solved on both targets.
+  const auto db = response_surface_step(lr, t, {0.5, 0.05}, 0.3);
+  EXPECT_NEAR(db[1], -0.05, 1e-12);
+  // Least squares in a alone: r = (-1 - 0.1 + 10 a, 1 - 0.4 + a) -> a = (10 * 1.1 - 0.6) / 101.
+  EXPECT_NEAR(db[0], (10.0 * 1.1 - 0.6) / 101.0, 1e-12);
+}
+
 TEST(ResponseSurface, ADesignThatCannotDetermineTheGradientIsRefused) {
   // Three points on a line in 2D: the gradient across the line is not determined.
   std::vector<ResponseObservation> obs;

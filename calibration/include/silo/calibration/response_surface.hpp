@@ -13,6 +13,8 @@
 /// (the seed-population error a seed mean cannot beat, whatever the number of points).
 #include <vector>
 
+#include "silo/calibration/forward_model.hpp"
+
 namespace silo::calibration {
 
 struct ResponseObservation {
@@ -33,5 +35,13 @@ struct LocalResponse {
 /// chooses the neighbourhood). Throws InputError for inconsistent sizes, no observation, or a
 /// design that does not determine the gradient (fewer than d + 1 distinct points).
 LocalResponse fit_local_response(const std::vector<ResponseObservation>& obs, const std::vector<double>& centre);
+
+/// The step from `centre` (unit cube) to the fit's root of the scaled residuals
+/// (value_i + gradient_i . delta - target_i) / scale_i: Gauss-Newton least squares (minimum norm
+/// when there are more free coordinates than targets), inside [0, 1]^d and |delta|_inf <= radius
+/// (the whole step scaled back to the trust region); a coordinate whose bound cuts the step first
+/// is held at that bound and the others re-solved. `lr` has one value and gradient per target.
+std::vector<double> response_surface_step(const LocalResponse& lr, const std::vector<MacroTarget>& targets,
+                                          const std::vector<double>& centre, double radius);
 
 }  // namespace silo::calibration
