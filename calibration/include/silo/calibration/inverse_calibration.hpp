@@ -16,6 +16,26 @@
 ///  4. the budget of new forward runs is spent.
 /// With confirm_seeds > K the best point is then re-run over more seeds, and whether the
 /// targets are reached is judged on those means.
+///
+/// local_method = kResponseSurface replaces the NLopt stage: start at the start point, one
+/// point a step initial_step along each free axis (inwards at a bound), then per iteration a
+/// fit of every output (response_surface.hpp) over the runs of the points within 4 initial_step
+/// of the current point (at least d + 1 points). Its rules:
+///  a. step: when for some target the fitted miss at the current point exceeds both its
+///     standard error (regression and seed population) and half the tolerance, a Gauss-Newton
+///     step to the fit's root of the scaled residuals, inside the bounds (a coordinate stopped
+///     by a bound is held there and the others re-solved) and a trust region of 2 initial_step
+///     (infinity norm, unit cube); the new point gets as many seeds as the current one;
+///  b. otherwise, or when the step is below xtol (the bounds hold it), surface_max_points points
+///     are in, or the step's runs do not fit the budget: the verdict at the current point on its
+///     own seed mean (sequential_confirmation.hpp: decided with >= 3 seeds when every target is
+///     reached, or one is decided not reached). Undecided, with confirm_step > 0 and
+///     confirm_seeds > K: confirm_step seeds are added here (they join the fit, which may then
+///     call for a step, rule a) until decided, confirm_seeds seeds are in, or the budget or
+///     max_wall_seconds (time per run so far) cannot pay the next look; then the search ends
+///     and the report's `confirmation` says how;
+///  plus rule 1 (stop_when_reached) and the budget (rule 4) above.
+/// The answer is the current point (or the point that met rule 1), with its own seeds.
 /// The Ceres variant (calibrate_ceres) minimises the same residuals with Levenberg-Marquardt and
 /// central-difference derivatives: meant for smooth models (the identity problem, surrogates).
 #include <cstdint>
@@ -29,9 +49,12 @@
 
 namespace silo::calibration {
 
-enum class LocalMethod { kBobyqa, kNelderMead, kSbplx, kCobyla };
+/// kResponseSurface: the noise-aware model-based search of response_surface.hpp (not NLopt): a
+/// local linear response surface with seed blocks fitted to every seed-level run of the search,
+/// a step to its predicted root inside a trust region, repeated; stopping rule in calibrate_nlopt.
+enum class LocalMethod { kBobyqa, kNelderMead, kSbplx, kCobyla, kResponseSurface };
 std::string_view local_method_name(LocalMethod m);
-/// "bobyqa", "neldermead", "sbplx", "cobyla"; throws InputError naming the allowed ones.
+/// "bobyqa", "neldermead", "sbplx", "cobyla", "response_surface"; throws InputError naming the allowed ones.
 LocalMethod parse_local_method(std::string_view name);
 
 struct InverseCalibrationOptions {
@@ -53,6 +76,16 @@ struct InverseCalibrationOptions {
   /// ...; the first K are cached) and the report gives those means and errors; the runs this
   /// needs are reserved from the budget. 0 or <= K: no confirmation. Typical 5 with K = 1.
   int confirm_seeds = 0;
+  /// > 0: the confirmation is sequential (sequential_confirmation.hpp): from K seeds, this many
+  /// seeds are added per look until every target is decided, confirm_seeds seeds are in, or
+  /// the budget or max_wall_seconds runs out; the runs come from what the search left (none
+  /// reserved). 0: the fixed confirmation above. Typical 2 (the threads running seeds).
+  int confirm_step = 0;
+  /// Wall-clock limit of the whole calibration for the sequential confirmation (a look that
+  /// would pass it is not started), s; 0: none. Typical 840 (15 min minus the material's runs).
+  double max_wall_seconds = 0.0;
+  /// response_surface: at most this many points per search (each K seeds); 0: 3 d + 2.
+  int surface_max_points = 0;
 };
 
 /// One evaluated point.
@@ -79,6 +112,9 @@ struct CalibrationReport {
   std::vector<double> best_outputs, best_outputs_se;
   double best_objective = 0.0, best_objective_se = 0.0;
   int best_seeds = 0;            ///< seeds behind best_outputs (K, or confirm_seeds)
+  /// Sequential confirmation: how it ended (sequential_confirmation.hpp), e.g. "decided after 12
+  /// seeds: every target reached"; empty without one.
+  std::string confirmation;
   /// One line per target not reached, with the closest value found, and a verdict.
   std::vector<std::string> unreached;
   int points = 0;        ///< points evaluated (each K seeds)
