@@ -8,7 +8,8 @@
 //         stress (Pa; biaxial: comma list), eps (biaxial end strain), travel (wall, diameters),
 //         I (inertial number), seed0 (first seed, default 1); heap: pour (s), ke (settling
 //         fraction), surface_settle (d), surface_window (s), inlet (m/s), clearance (d),
-//         roll_damping, profile (print the surface, diameters)
+//         roll_damping, profile (print the surface, diameters); biaxial: stop (peak_stop_strain,
+//         default 0: the full test), servo_i (servo_integral), curve (print the curve and the servo's sigma_xx / sigma3)
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -65,6 +66,7 @@ int main(int argc, char** argv) {
   o.shear_displacement = num("travel", o.shear_displacement);
   o.inertial_number = num("I", o.inertial_number);
   o.peak_stop_strain = num("stop", 0.0);
+  o.servo_integral = num("servo_i", o.servo_integral);
   o.heap_pour_time = num("pour", o.heap_pour_time);
   o.heap_ke_fraction = num("ke", o.heap_ke_fraction);
   o.roll_damping = num("roll_damping", o.roll_damping);
@@ -102,6 +104,24 @@ int main(int argc, char** argv) {
                     "(phi %.2f deg) kappa %.0f steps %lld time %.2f s\n",
                     static_cast<unsigned long long>(seed), s3 / 1e3, rp, std::asin(sp) * kDeg, e_at, rc,
                     std::asin(sc) * kDeg, micro[3] / s3, static_cast<long long>(lab.last_stats().steps), now() - t1);
+        // The specimen and the servo (issue 5, "Specimen size"): the consolidated solid fraction
+        // and coordination, the confining sigma_xx / sigma3 held (mean, and at the peak).
+        const auto st = lab.last_stats();
+        std::size_t at = 0;
+        for (std::size_t i = 0; i < c.deviator.size(); ++i)
+          if (c.deviator[i] >= c.deviator[at]) at = i;
+        const double lat_peak = at >= 1 && at - 1 < st.lateral_ratio.size() ? st.lateral_ratio[at - 1] : 0.0;
+        std::printf("  specimen: solid fraction %.4f coordination %.3f strain rate %.4g 1/s I %.3g; sigma_xx/sigma3 "
+                    "held %.3f, at the peak %.3f; last eps1 %.3f\n",
+                    st.solid_fraction, st.coordination, st.strain_rate, c.inertial_number, st.lateral_held, lat_peak,
+                    c.axial_strain.back());
+        if (kv.count("curve")) {
+          std::printf("  curve (eps1 q/sigma3 eps_v sigma_xx/sigma3):");
+          for (std::size_t i = 1; i < c.deviator.size(); ++i)
+            std::printf(" %.4f %.3f %.4f %.3f;", c.axial_strain[i], c.deviator[i] / s3, c.volumetric_strain[i],
+                        i - 1 < st.lateral_ratio.size() ? st.lateral_ratio[i - 1] : 0.0);
+          std::printf("\n");
+        }
       }
       main_value.push_back(std::asin(sum_sin / static_cast<double>(stresses.size())) * kDeg);
     } else if (test == "wall") {

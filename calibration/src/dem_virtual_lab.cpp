@@ -262,6 +262,26 @@ EngineConfig preparation(EngineConfig c, const DemLabOptions& o) {
   return c;
 }
 
+DemLabStats work_stats(std::int64_t steps, std::int64_t particles, double dt, double rate) {
+  DemLabStats s;
+  s.steps = steps;
+  s.particles = particles;
+  s.dt = dt;
+  s.strain_rate = rate;
+  return s;
+}
+
+// The consolidated specimen's solid fraction and coordination number (for bench/).
+DemLabStats consolidated_stats(const Engine& e, const Box& b) {
+  DemLabStats s;
+  const auto& p = e.particles();
+  double area = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) area += std::numbers::pi * p.r[i] * p.r[i];
+  s.solid_fraction = area / (b.width() * b.height());
+  s.coordination = 2.0 * static_cast<double>(e.contact_count()) / static_cast<double>(p.size());
+  return s;
+}
+
 double inertial(double rate, const DemLabOptions& o, double p) {
   return rate * o.sizes.mean_diameter * std::sqrt(o.density / p);  // GDR MiDi (2004)
 }
@@ -307,6 +327,8 @@ DemVirtualLab::DemVirtualLab(DemLabOptions options) : o_(std::move(options)) {
   if (o_.threads < 1) throw bad("threads", o_.threads, ">= 1");
   if (!(o_.peak_stop_strain >= 0.0 && o_.peak_stop_strain < 0.5))
     throw bad("peak_stop_strain", o_.peak_stop_strain, "[0, 0.5)");
+  if (!(o_.servo_integral >= 0.0 && o_.servo_integral <= 0.5))
+    throw bad("servo_integral", o_.servo_integral, "[0, 0.5]");
   if (!(o_.shear_displacement > 0.0)) throw bad("shear_displacement", o_.shear_displacement, "> 0");
 }
 
@@ -337,7 +359,9 @@ std::string DemVirtualLab::identity() const {
                      o_.unload_fraction, o_.peak_stop_strain, o_.peak_stop_min_strain, o_.roll_k_factor,
                      o_.roll_damping, heap_fit_method_name(o_.heap_fit), o_.heap_fit_low, o_.heap_fit_high,
                      o_.heap_pour_time, o_.heap_ke_fraction, o_.heap_surface_settle, o_.heap_surface_window,
-                     o_.heaps_per_test, o_.heap_inlet_speed, o_.heap_slot_clearance);
+                     o_.heaps_per_test, o_.heap_inlet_speed, o_.heap_slot_clearance) +
+         // Named only when on, so that the proportional lab keeps its identity (and its cache).
+         (o_.servo_integral > 0.0 ? fmt::format(" servo_i={}", o_.servo_integral) : std::string());
 }
 
 std::vector<std::string> DemVirtualLab::parameter_names() const {
@@ -353,6 +377,7 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
   std::int64_t steps = 0;
   consolidate(sp, o_, c, sigma3, false, steps);
   Engine& e = *sp.engine;
+  DemLabStats stats = consolidated_stats(e, sp.box);
   const double h0 = sp.box.height(), w0 = sp.box.width();
   const double rate = rate_for(o_, sigma3), dtc = kChunk * c.dt;
   const double cap = o_.compaction_speed * sp.d_mean * dtc;
@@ -365,7 +390,8 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
   out.axial_strain.push_back(0.0);
   out.deviator.push_back(0.0);
   out.volumetric_strain.push_back(0.0);
-  double q_sum = 0.0, q_max = -1e300, e_at_max = 0.0, lateral_sum = 0.0;
+  double q_sum = 0.0, q_max = -1e300, e_at_max = 0.0, lateral_sum = 0.0, point_lateral = 0.0;
+  double travel = 0.0;  // the integral part of the servo, m per chunk
   int q_n = 0, lateral_n = 0;
   for (int it = 1; it <= total; ++it) {
     sp.box.yb += dy;
@@ -374,7 +400,13 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
     e.run(kChunk);
     steps += kChunk;
     const Loads L = measure(e, sp.box);
-    const double ux = servo_step(L.sxx(), sigma3, sp.box.height(), c.pw.kn, std::max(L.n[0], L.n[1]), cap);
+    // Proportional step plus, with servo_integral > 0, the wall's learned travel per chunk (a
+    // PI controller: the integral of the proportional steps, Astrom & Murray 2008, "Feedback
+    // Systems", ch. 10), which removes the proportional servo's steady lag behind a wall that
+    // must keep moving; both within the speed limit.
+    const double dp = servo_step(L.sxx(), sigma3, sp.box.height(), c.pw.kn, std::max(L.n[0], L.n[1]), cap);
+    travel = std::clamp(travel + o_.servo_integral * dp, -cap, cap);
+    const double ux = std::clamp(travel + dp, -cap, cap);
     sp.box.xl -= ux;
     sp.box.xr += ux;
     // The deviator recorded is the mean over the chunks since the last point: the peak is the
@@ -389,12 +421,15 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
       q_sum += sigma3 * (L.syy() / L.sxx() - 1.0);
       ++q_n;
       lateral_sum += L.sxx();
+      point_lateral += L.sxx();
       ++lateral_n;
     }
     if (it % every == 0 && q_n > 0) {
       const double e1 = 1.0 - sp.box.height() / h0, e3 = 1.0 - sp.box.width() / w0;
       out.axial_strain.push_back(e1);
       out.deviator.push_back(q_sum / q_n);
+      stats.lateral_ratio.push_back(point_lateral / q_n / sigma3);
+      point_lateral = 0.0;
       q_sum = 0.0;
       q_n = 0;
       out.volumetric_strain.push_back(e1 + e3);
@@ -406,10 +441,15 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
         break;
     }
   }
-  set_stats({steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate});
   // A specimen sheared at a confinement twice (or half) the one asked is another test: its
   // stress ratio no longer stands for the stress level of the plan (Janbu modulus, dilatancy).
   const double held = lateral_n > 0 ? lateral_sum / lateral_n / sigma3 : 0.0;
+  stats.steps = steps;
+  stats.particles = static_cast<std::int64_t>(e.particles().size());
+  stats.dt = c.dt;
+  stats.strain_rate = rate;
+  stats.lateral_held = held;
+  set_stats(stats);
   if (!(held >= 0.5 && held <= 2.0))
     throw RunError(fmt::format(
         "DEM biaxial: the confining servo held a mean sigma_xx of {:.3g} sigma3 at sigma3 = {} Pa (allowed: "
@@ -461,7 +501,7 @@ OedometerCurve DemVirtualLab::oedometer(const std::vector<double>& micro, double
     if (dir < 0 && L.syy() <= o_.unload_fraction * sigma_v_max) break;
     if (it + 1 == max_chunks) throw RunError("DEM oedometer: the load cycle did not finish");
   }
-  set_stats({steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate});
+  set_stats(work_stats(steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate));
   return out;
 }
 
@@ -506,7 +546,7 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
       tau_sum = sn_sum = 0.0;
     }
   }
-  set_stats({steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate});
+  set_stats(work_stats(steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate));
   return out;
 }
 
@@ -522,14 +562,14 @@ double DemVirtualLab::repose_angle_deg(const std::vector<double>& micro, std::ui
     sum += fit_heap_angle(pour_heap(micro, s, n), o_.heap_fit, o_.heap_fit_low, o_.heap_fit_high).angle_deg;
     steps += n;
   }
-  set_stats({steps, o_.heap_particles, 0.0, 0.0});
+  set_stats(work_stats(steps, o_.heap_particles, 0.0, 0.0));
   return sum / o_.heaps_per_test;
 }
 
 HeapSurface DemVirtualLab::heap_surface(const std::vector<double>& micro, std::uint64_t seed) {
   std::int64_t steps = 0;
   auto s = pour_heap(micro, seed, steps);
-  set_stats({steps, o_.heap_particles, 0.0, 0.0});
+  set_stats(work_stats(steps, o_.heap_particles, 0.0, 0.0));
   return s;
 }
 
@@ -678,6 +718,7 @@ DemLabOptions dem_lab_options_from_scene(const Scene& sc, const SceneLoader& loa
   o.heap_particles = static_cast<int>(sc.integer("calibration.heap_particles"));
   o.max_axial_strain = sc.number("calibration.max_axial_strain");
   o.peak_stop_strain = sc.number("calibration.peak_stop_strain");
+  o.servo_integral = sc.number("calibration.servo_integral");
   o.shear_displacement = sc.number("calibration.shear_displacement");
   o.heap_fit = parse_heap_fit_method(sc.string("calibration.heap_fit"));
   const auto& band = sc.number_list("calibration.heap_fit_band");

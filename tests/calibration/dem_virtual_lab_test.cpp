@@ -382,6 +382,35 @@ TEST(DemVirtualLab, HeapAboveTheEnergyThresholdIsReadWhenItsSurfaceRests) {
   EXPECT_NEAR(rested.angle_deg, settled.angle_deg, 0.5);
 }
 
+// The confining servo holds sigma3 (issue 5, "Specimen size"). The proportional servo moves a
+// lateral wall by 0.2 (sigma_xx - sigma3) L / (k_w N_c) per update, so a wall that must keep
+// moving at v lags by sigma_xx - sigma3 = v dt_chunk k_w N_c / (0.2 L), v growing with the
+// specimen's width: sigma_xx rose to 1.5 sigma3 at 400 discs and 2 sigma3 at 1600, and phi_i
+// fell with the size. With the integral part the lag must vanish: the mean sigma_xx within 3 %
+// of sigma3 (3 sd of one chunk-mean reading, sd 1 % at 400 discs) and every reading past 1 %
+// axial strain within 10 % (the servo_tolerance of the consolidation is 1 %; the dilating
+// specimen's jolts reach 4 %). The same specimen without it lags by more than 10 %, the
+// failure the integral part removes (so the check above can fail).
+TEST(DemVirtualLab, BiaxialServoWithIntegralPartHoldsTheConfiningStress) {
+  auto o = small_lab();
+  o.max_axial_strain = 0.04;
+  const std::vector<double> rolling = {0.8, 0.3, 0.734, 1.22e7};
+  o.servo_integral = 0.05;
+  DemVirtualLab pi(o);
+  const auto c = pi.biaxial(rolling, 100e3, 1);
+  const auto st = pi.last_stats();
+  EXPECT_NEAR(st.lateral_held, 1.0, 0.03);
+  ASSERT_EQ(st.lateral_ratio.size() + 1, c.axial_strain.size());
+  for (std::size_t i = 0; i < st.lateral_ratio.size(); ++i) {
+    if (c.axial_strain[i + 1] > 0.01) EXPECT_NEAR(st.lateral_ratio[i], 1.0, 0.10) << "eps1 " << c.axial_strain[i + 1];
+  }
+  o.servo_integral = 0.0;
+  DemVirtualLab p(o);
+  p.biaxial(rolling, 100e3, 1);
+  EXPECT_GT(p.last_stats().lateral_held, 1.10);
+  EXPECT_NE(pi.identity(), p.identity()) << "cached readings of the proportional lab must not be reused";
+}
+
 // Longer (label validation): the poured heap of smooth discs.
 TEST(DemVirtualLabValidation, HeapOfSmoothDiscsHasALowAngleOfRepose) {
   DemVirtualLab lab(small_lab());

@@ -71,6 +71,12 @@ struct DemLabOptions {
   /// peak (phi_i) is then meaningful; the "critical state" of a stopped curve is its last 20 %.
   double peak_stop_strain = 0.0;
   double peak_stop_min_strain = 0.03;  ///< see peak_stop_strain
+  /// Biaxial: gain of the confining servo's integral part (0: proportional only, the servo of
+  /// dem-lab/4). The proportional servo lags a specimen whose walls must move by the error
+  /// v dt kw N_c / (0.2 L), v growing with the specimen's width: sigma_xx rose to 1.5 sigma3
+  /// at 400 discs and 2.1 sigma3 at 1600 (bench/calibration_table1_results.md "Specimen
+  /// size"). The integral part learns the wall's speed, so the error falls to zero. Typical 0.05.
+  double servo_integral = 0.0;
   double roll_k_factor = 2.25;       ///< EPSD k_r = factor k_n mu_r^2 R^2 (dem/rolling_resistance.hpp)
   double roll_damping = 0.0;         ///< EPSD rolling damping ratio eta_r
   int threads = 1;                   ///< engine threads of each test
@@ -82,6 +88,14 @@ struct DemLabStats {
   std::int64_t particles = 0;    ///< particles of the last test
   double dt = 0.0;               ///< time step of the last test, s
   double strain_rate = 0.0;      ///< 1/s (or shear rate v/H for the wall shear)
+  /// Biaxial and oedometer: the consolidated specimen (disc area / box area, typical 0.84;
+  /// 2 particle contacts / discs, typical 3.5), before the test's loading.
+  double solid_fraction = 0.0;
+  double coordination = 0.0;
+  /// Biaxial: the confining servo's sigma_xx / sigma3, mean over the shearing and at each
+  /// recorded point of the curve (its lag while the specimen dilates; typical 1.0-1.3).
+  double lateral_held = 0.0;
+  std::vector<double> lateral_ratio;
 };
 
 class DemVirtualLab : public VirtualLab {
