@@ -402,7 +402,8 @@ TEST(DemVirtualLab, BiaxialServoWithIntegralPartHoldsTheConfiningStress) {
   EXPECT_NEAR(st.lateral_held, 1.0, 0.03);
   ASSERT_EQ(st.lateral_ratio.size() + 1, c.axial_strain.size());
   for (std::size_t i = 0; i < st.lateral_ratio.size(); ++i) {
-    if (c.axial_strain[i + 1] > 0.01) EXPECT_NEAR(st.lateral_ratio[i], 1.0, 0.10) << "eps1 " << c.axial_strain[i + 1];
+    if (c.axial_strain[i + 1] <= 0.01) continue;
+    EXPECT_NEAR(st.lateral_ratio[i], 1.0, 0.10) << "eps1 " << c.axial_strain[i + 1];
   }
   o.servo_integral = 0.0;
   DemVirtualLab p(o);
