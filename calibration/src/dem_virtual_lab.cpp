@@ -349,7 +349,7 @@ void DemVirtualLab::set_stats(const DemLabStats& s) {
 }
 
 std::string DemVirtualLab::identity() const {
-  return fmt::format("dem-lab/5 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
+  return fmt::format("dem-lab/4 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
                      "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={} comp={} tol={} unload={} "
                      "peak_stop={},{} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{}",
                      o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
@@ -360,7 +360,8 @@ std::string DemVirtualLab::identity() const {
                      o_.roll_damping, heap_fit_method_name(o_.heap_fit), o_.heap_fit_low, o_.heap_fit_high,
                      o_.heap_pour_time, o_.heap_ke_fraction, o_.heap_surface_settle, o_.heap_surface_window,
                      o_.heaps_per_test, o_.heap_inlet_speed, o_.heap_slot_clearance) +
-         fmt::format(" servo_i={}", o_.servo_integral);
+         // Named only when on, so that the proportional lab keeps its identity (and its cache).
+         (o_.servo_integral > 0.0 ? fmt::format(" servo_i={}", o_.servo_integral) : std::string());
 }
 
 std::vector<std::string> DemVirtualLab::parameter_names() const {

@@ -328,12 +328,9 @@ TEST(DemVirtualLab, BiaxialRefusesAConfinementItsServoCannotHold) {
   // far that sigma_xx averages about 4 sigma3 (bench/extremes_report.md); the old deviator
   // sigma_yy - sigma_xx over the target sigma3 read as phi_peak = 54 deg for discs of mu = 0.5
   // (23 deg at 50 kPa). Such a test must stop, naming the option to change.
-  // The proportional servo of dem-lab/4 (the integral part of dem-lab/5 holds more, but the
-  // guard stays for what neither holds, e.g. a wall at its speed limit).
   DemLabOptions o = small_lab();
   o.specimen_particles = 150;
   o.max_axial_strain = 0.05;
-  o.servo_integral = 0.0;
   DemVirtualLab lab(o);
   try {
     lab.biaxial(micro(0.5), 1e3, 1);
