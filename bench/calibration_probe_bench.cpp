@@ -10,6 +10,7 @@
 //         fraction), surface_settle (d), surface_window (s), inlet (m/s), clearance (d),
 //         roll_damping, profile (print the surface, diameters); biaxial: stop (peak_stop_strain,
 //         default 0: the full test), servo_i (servo_integral), curve (print the curve and the servo's sigma_xx / sigma3)
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -61,7 +62,10 @@ int main(int argc, char** argv) {
   const int seeds = static_cast<int>(num("seeds", 3));
   DemLabOptions o;
   o.threads = 1;
-  if (kv.count("n")) o.specimen_particles = o.shear_particles = o.heap_particles = static_cast<int>(num("n", 400));
+  if (kv.count("n")) {
+    o.specimen_particles = o.shear_particles = static_cast<int>(num("n", 400));
+    o.heap_particles = std::max(200, o.specimen_particles);  // the lab's least heap (a biaxial of 150 runs)
+  }
   o.max_axial_strain = num("eps", o.max_axial_strain);
   o.shear_displacement = num("travel", o.shear_displacement);
   o.inertial_number = num("I", o.inertial_number);
