@@ -431,6 +431,9 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
         if (rows_e >= 2) flows1 = flows1 || res.flowing[e + 1];
       }
     res.solid_hangs = any && !(flows0 && flows1);
+    // A solid hanging over the gate lets the reaction fall to zero without any flow: a residual
+    // reaction is then not a flow mechanism.
+    if (res.solid_hangs) res.flow_initiated = false;
     if (res.solid_hangs && log)
       *log << "fem discharge: WARNING: the solid hangs over the outlet (no element of the bottom row, or of the "
               "second row, over the compression-only gate flows): the mesh is too coarse for the free surface over the outlet; refine "

@@ -374,6 +374,7 @@ TEST(SiloDischarge, CompressionOnlyGateFlagsASolidHangingOverTheOutlet) {
   EXPECT_TRUE(r.solid_hangs);
   EXPECT_FALSE(r.mass_flow);
   EXPECT_LT(std::abs(r.steps.back().reaction), 1e-3 * r.steps.front().reaction);  // the gate carries nothing
+  EXPECT_FALSE(r.flow_initiated);  // the reaction fell because the solid hangs, not because it flows
 }
 
 }  // namespace

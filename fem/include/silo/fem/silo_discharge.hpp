@@ -127,7 +127,7 @@ struct DischargeResult {
   FillResult filled;      ///< the filled state the discharge starts from
   FillResult discharged;  ///< the last converged discharge step (flow initiation when reached)
   bool converged = false;       ///< every increment converged
-  bool flow_initiated = false;  ///< the gate reaction reached its residual (see options)
+  bool flow_initiated = false;  ///< the gate reaction reached its residual (see options) and the solid does not hang over the gate
   /// The held gate pulled on the solid by more than gate_pull_limit at some step; with
   /// stop_on_gate_tension the discharge stopped there (not converged).
   bool gate_tension_exceeded = false;
