@@ -82,6 +82,7 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
   int runs = 0, hits = 0;
   std::vector<std::vector<std::string>> block_unreached(blocks.size());
   std::vector<double> out(tnames.size(), 0.0), out_se(tnames.size(), 0.0);
+  std::vector<int> out_seeds(tnames.size(), 0);
   bool final_ok = false;
   std::string why;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
@@ -192,10 +193,12 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
           hits += f.cache_hits();
           final_seeds = static_cast<int>(seeds.size());
         }
+        const int block_seeds = static_cast<int>(pe.seed_outputs.empty() ? seeds.size() : pe.seed_outputs.size());
         for (std::size_t j = 0; j < ts.size(); ++j) {
           const auto i = index_of(tnames, ts[j].output);
           out[i] = pe.mean[j];
           out_se[i] = pe.se[j];
+          out_seeds[i] = block_seeds;
         }
         if (!pe.within_tolerance) {
           final_ok = false;
@@ -212,6 +215,7 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
   rep.best_parameters = x;
   rep.best_outputs = out;
   rep.best_outputs_se = out_se;
+  rep.best_output_seeds = out_seeds;
   if (final_seeds == std::numeric_limits<int>::max()) final_seeds = o.seeds_per_point;
   rep.best_seeds = final_seeds;
   rep.confirmation = confirmation;

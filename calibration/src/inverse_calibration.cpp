@@ -793,7 +793,7 @@ std::string CalibrationReport::text() const {
     os << " " << parameter_names[i] << " = " << fmt::format("{:.6g}", best_parameters[i]);
   os << "\n";
   for (std::size_t i = 0; i < targets.size() && i < best_outputs.size(); ++i)
-    os << "  " << judge_target(targets[i], best_outputs[i], best_outputs_se[i], std::max(best_seeds, 1)).text << "\n";
+    os << "  " << judge_target(targets[i], best_outputs[i], best_outputs_se[i], i < best_output_seeds.size() && best_output_seeds[i] > 0 ? best_output_seeds[i] : std::max(best_seeds, 1)).text << "\n";
   if (!confirmation.empty()) os << "confirmation: " << confirmation << "\n";
   os << fmt::format("objective {:.4g} +- {:.2g}\n", best_objective, best_objective_se);
   os << (reached ? "all targets reached\n" : "targets NOT reached\n");
@@ -841,9 +841,12 @@ void write_calibration_report(ResultWriter& w, const CalibrationReport& r, const
   for (std::size_t i = 0; i < m && i < r.best_outputs.size(); ++i) {
     const auto& t = r.targets[i];
     const double se = i < r.best_outputs_se.size() ? r.best_outputs_se[i] : 0.0;
-    const auto v = judge_target(t, r.best_outputs[i], se, std::max(r.best_seeds, 1));
+    const int seeds = i < r.best_output_seeds.size() && r.best_output_seeds[i] > 0 ? r.best_output_seeds[i] : std::max(r.best_seeds, 1);
+    const auto v = judge_target(t, r.best_outputs[i], se, seeds);
     const std::string k = "target_" + t.output;
     w.write_scalar(k + "_reached", {v.reached ? 1.0 : 0.0, "", "1 if |mean - target| + z se <= tolerance"});
+    w.write_scalar(k + "_mean", {r.best_outputs[i], "", "the mean the verdict judges (over the seeds of the confirmation, when there is one)"});
+    w.write_scalar(k + "_seeds", {double(seeds), "", "seeds behind that mean"});
     w.write_scalar(k + "_se", {se, "", "standard error of the mean over the seeds at the calibrated point"});
     w.write_scalar(k + "_margin", {v.margin, "", "tolerance - (|mean - target| + z se); >= 0 when reached"});
     w.write_scalar(k + "_confidence", {v.confidence, "", "probability that the true mean lies within the tolerance"});

@@ -177,6 +177,17 @@ TEST(DecoupledCalibration, ASelfConfirmingBlockLeavesTheNextBlockItsRuns) {
   // Block 0 stopped undecided by the budget; its final look is at the seeds it has.
   EXPECT_NE(r.confirmation.find("block 0: undecided after"), std::string::npos) << r.confirmation;
   EXPECT_FALSE(r.reached);
+  // Each target's mean carries the seeds of its own block's confirmation (they differ per block),
+  // read from the confirmation text: "block B: ... after N seeds".
+  ASSERT_EQ(r.best_output_seeds.size(), 3u);
+  const auto seeds_of = [&](const std::string& block) {
+    const auto at = r.confirmation.find(block);
+    const auto after = r.confirmation.find("after ", at);
+    return std::stoi(r.confirmation.substr(after + 6));
+  };
+  EXPECT_EQ(r.best_output_seeds[0], seeds_of("block 0:")) << r.confirmation;
+  EXPECT_EQ(r.best_output_seeds[1], seeds_of("block 0:")) << r.confirmation;
+  EXPECT_EQ(r.best_output_seeds[2], seeds_of("block 1:")) << r.confirmation;
 }
 
 }  // namespace

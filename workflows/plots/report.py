@@ -300,6 +300,14 @@ def calibration_rows(results):
             continue
         got = r.scalars.get("point_" + name, r.scalars.get("material_" + name))
         sd = r.scalars.get("point_" + name + "_sd")
+        # The mean the verdict judged (a sequential confirmation adds seeds beyond the point's own
+        # run of the full lab); its sd is then not the point's.
+        if "target_" + name + "_mean" in r.scalars:
+            got = r.scalars["target_" + name + "_mean"]
+            seeds = r.scalars.get("target_" + name + "_seeds", 0)
+            se_t = r.scalars.get("target_" + name + "_se")
+            if se_t is not None and seeds > 1:
+                sd = se_t * math.sqrt(seeds)
         want = targets.get(name)
         tol = targets.get("k_tolerance" if name == "k0" else "angle_tolerance", 0.02 if name == "k0" else 1.0)
         # The calibration's own verdict (|mean - target| + z se <= tolerance, calibration/include/silo/

@@ -112,6 +112,9 @@ struct CalibrationReport {
   std::vector<double> best_outputs, best_outputs_se;
   double best_objective = 0.0, best_objective_se = 0.0;
   int best_seeds = 0;            ///< seeds behind best_outputs (K, or confirm_seeds)
+  /// Seeds behind each of best_outputs where they differ per target (the decoupled search: each
+  /// block confirms its own targets); empty: best_seeds for all.
+  std::vector<int> best_output_seeds;
   /// Sequential confirmation: how it ended (sequential_confirmation.hpp), e.g. "decided after 12
   /// seeds: every target reached"; empty without one.
   std::string confirmation;
