@@ -250,12 +250,15 @@ TEST(SiloDischarge, OneGateStepConvergesThroughThePseudoTransientFallback) {
   EXPECT_LT(std::abs(r.steps.back().reaction), 0.1 * r.steps.front().reaction);
 }
 
-}  // namespace
-}  // namespace silo::fem
-
-namespace silo::fem {
-namespace {
-
+// The ex3 hopper as its scene meshes it (20 x 60 there; graded towards the outlet, 10 gravity steps).
+FillOptions ex3_hopper(int nx = 20, int ny = 60) {
+  FillOptions o = sand(true);
+  o.mesh.nx = nx;
+  o.mesh.ny = ny;
+  o.mesh.grading = 3.0;
+  o.gravity_steps = 10;
+  return o;
+}
 TEST(SiloDischarge, CyclingIncrementStopsEarlyAndSaysWhy) {
   // The psi = 0 hopper on the scene's 20 x 60 mesh (bench/fem_discharge_results.md): at the
   // first gate increment the Newton iterates cycle at the re-entrant corner and their residual
@@ -264,11 +267,7 @@ TEST(SiloDischarge, CyclingIncrementStopsEarlyAndSaysWhy) {
   // naming the cycle, instead of spending all cut-backs (each with its Newton variants). The
   // pseudo-transient fallback is off to keep the test short; it does not pass this increment
   // either (measured: 400 iterations at each of the 7 increments).
-  FillOptions o = sand(true);
-  o.mesh.nx = 20;
-  o.mesh.ny = 60;
-  o.mesh.grading = 3.0;
-  o.gravity_steps = 10;
+  FillOptions o = ex3_hopper();
   o.solver.fallback_iterations = 0;
   DischargeOptions d;
   d.psi = 0.0;
@@ -283,22 +282,13 @@ TEST(SiloDischarge, CyclingIncrementStopsEarlyAndSaysWhy) {
   EXPECT_LE(its, 3 * 2 * o.solver.max_iterations);
 }
 
-}  // namespace
-}  // namespace silo::fem
-
-namespace silo::fem {
-namespace {
 
 TEST(SiloDischarge, CompressionOnlyGateNeverPullsWhereTheHeldGateDoes) {
   // The ex3 scene (psi = 5 deg during the discharge) on its 20 x 60 mesh: the held gate ends
   // pulling on the solid (measured -1153 N/m, bench/fem_discharge_results.md); the
   // compression-only gate never pulls at any step, still flows in mass flow, and the solid
   // does not hang over the outlet.
-  FillOptions o = sand(true);
-  o.mesh.nx = 20;
-  o.mesh.ny = 60;
-  o.mesh.grading = 3.0;
-  o.gravity_steps = 10;
+  FillOptions o = ex3_hopper();
   DischargeOptions d;
   d.psi = 5.0 * kDeg;
   const DischargeResult held = run_discharge(o, d, nullptr);
@@ -351,21 +341,12 @@ TEST(SiloDischarge, CompressionOnlyGateEqualsTheHeldGateWhileEveryGateNodePushes
   }
 }
 
-}  // namespace
-}  // namespace silo::fem
-
-namespace silo::fem {
-namespace {
 
 TEST(SiloDischarge, CompressionOnlyGateFlagsASolidHangingOverTheOutlet) {
   // The ex3 scene on 12 x 36 with the compression-only gate: the solid separates from the gate
   // and hangs as an arch in the bottom element row (bench/fem_discharge_results.md: the gate
   // reaction falls to 0 and nothing flows); the result says so instead of reading as a flow.
-  FillOptions o = sand(true);
-  o.mesh.nx = 12;
-  o.mesh.ny = 36;
-  o.mesh.grading = 3.0;
-  o.gravity_steps = 10;
+  const FillOptions o = ex3_hopper(12, 36);
   DischargeOptions d;
   d.psi = 5.0 * kDeg;
   d.unilateral_gate = true;

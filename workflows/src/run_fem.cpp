@@ -87,18 +87,32 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
   const auto pf = fem::wall_profile(f, 1), pd = fem::wall_profile(d, 1);
   WallPressureProfile p = profile_of(pd, d, "FEM right wall, flow initiated");
   p.write(out, "/profiles/discharge/fem_right");
-  if (pf.size() == pd.size()) {
-    std::vector<double> dn(pd.size()), ds(pd.size()), ratio(pd.size());
-    for (std::size_t k = 0; k < pd.size(); ++k) {
-      dn[k] = pd[k].pressure - pf[k].pressure;
-      ds[k] = pd[k].shear - pf[k].shear;
-      ratio[k] = pf[k].pressure > 0.0 ? pd[k].pressure / pf[k].pressure : 0.0;
+  // Discharge minus filled at the same points: the change of the normal pressure (and of the
+  // friction when given) and the ratio of the pressures.
+  const auto write_change = [&](const std::string& g, const std::vector<double>& z, const std::vector<double>& p_filled,
+                                const std::vector<double>& p_discharge, const std::vector<double>& s_filled,
+                                const std::vector<double>& s_discharge, const std::string& label) {
+    std::vector<double> dn(z.size()), ds(s_filled.size()), ratio(z.size());
+    for (std::size_t k = 0; k < z.size(); ++k) {
+      dn[k] = p_discharge[k] - p_filled[k];
+      ratio[k] = p_filled[k] > 0.0 ? p_discharge[k] / p_filled[k] : 0.0;
     }
-    out.write_vector("/profiles/discharge/fem_right_change/z", p.z, "m");
-    out.write_vector("/profiles/discharge/fem_right_change/normal_change", dn, "Pa");
-    out.write_vector("/profiles/discharge/fem_right_change/shear_change", ds, "Pa");
-    out.write_vector("/profiles/discharge/fem_right_change/ratio", ratio);
-    out.set_attribute("/profiles/discharge/fem_right_change", "label", "discharge - filled, right wall");
+    for (std::size_t k = 0; k < ds.size(); ++k) ds[k] = s_discharge[k] - s_filled[k];
+    out.write_vector(g + "/z", z, "m");
+    out.write_vector(g + "/normal_change", dn, "Pa");
+    if (!ds.empty()) out.write_vector(g + "/shear_change", ds, "Pa");
+    out.write_vector(g + "/ratio", ratio);
+    out.set_attribute(g, "label", label);
+  };
+  if (pf.size() == pd.size()) {
+    std::vector<double> a(pd.size()), b(pd.size()), sa(pd.size()), sb(pd.size());
+    for (std::size_t k = 0; k < pd.size(); ++k) {
+      a[k] = pf[k].pressure;
+      b[k] = pd[k].pressure;
+      sa[k] = pf[k].shear;
+      sb[k] = pd[k].shear;
+    }
+    write_change("/profiles/discharge/fem_right_change", p.z, a, b, sa, sb, "discharge - filled, right wall");
   }
   const fem::DischargePressures dp = fem::discharge_pressures(dr, o.mesh);
   out.write_scalar("discharge_pressure_ratio_max", {dp.ratio_max, "", "largest p_discharge / p_filled on the vertical wall"});
@@ -143,17 +157,13 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
   write_windows("/profiles/filled/fem_right_windows", dp.windows_filled, wl);
   write_windows("/profiles/discharge/fem_right_windows", dp.windows_discharge, wl + ", flow initiated");
   if (dp.windows_filled.size() == dp.windows_discharge.size()) {
-    std::vector<double> z, dn, ratio;
+    std::vector<double> z, a, b;
     for (std::size_t k = 0; k < dp.windows_filled.size(); ++k) {
-      const double a = dp.windows_filled[k].pressure(), b = dp.windows_discharge[k].pressure();
       z.push_back(0.5 * (dp.windows_discharge[k].z0 + dp.windows_discharge[k].z1));
-      dn.push_back(b - a);
-      ratio.push_back(a > 0.0 ? b / a : 0.0);
+      a.push_back(dp.windows_filled[k].pressure());
+      b.push_back(dp.windows_discharge[k].pressure());
     }
-    out.write_vector("/profiles/discharge/fem_right_windows_change/z", z, "m");
-    out.write_vector("/profiles/discharge/fem_right_windows_change/normal_change", dn, "Pa");
-    out.write_vector("/profiles/discharge/fem_right_windows_change/ratio", ratio);
-    out.set_attribute("/profiles/discharge/fem_right_windows_change", "label", "discharge - filled, right wall, window means");
+    write_change("/profiles/discharge/fem_right_windows_change", z, a, b, {}, {}, "discharge - filled, right wall, window means");
   }
   out.write_scalar("discharge_window_pressure_change_max", {dp.window_change_max, "Pa", "largest rise of a window-mean wall pressure, vertical wall (mesh-objective)"});
   out.write_scalar("discharge_window_pressure_change_z0", {dp.window_change_z0, "m", "its window's lower end"});
