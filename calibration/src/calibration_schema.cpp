@@ -75,10 +75,10 @@ void add_calibration_schema(Schema& s) {
   s.number("calibration.peak_stop_strain", 0.0).non_negative().max(0.5, false).help(
       "biaxial: stop this much strain past the largest deviator (at least 3 % strain); 0: run to "
       "max_axial_strain (only phi_i is meaningful when stopped early)");
-  s.number("calibration.servo_integral", 0.0).non_negative().max(0.5).help(
-      "biaxial: integral gain of the confining servo (0: proportional only, which lets sigma_xx rise to "
-      "1.5-2 sigma3 with the specimen's width; 0.05 holds it within a few %, "
-      "bench/calibration_table1_results.md \"Specimen size\")");
+  s.number("calibration.servo_integral", 0.05).non_negative().max(0.5).help(
+      "biaxial: integral gain of the confining servo (0.05 holds sigma_xx within a few % of sigma3; 0: "
+      "proportional only, the servo of dem-lab/4, which lets sigma_xx rise to 1.5-2 sigma3 with the "
+      "specimen's width, bench/calibration_table1_results.md \"Specimen size\")");
   s.number("calibration.shear_displacement", 6.0).positive().max(100).help(
       "wall shear: travel along the strip, mean diameters");
   s.integer("calibration.seeds_per_point", 3).min(1).max(100).help(

@@ -349,19 +349,17 @@ void DemVirtualLab::set_stats(const DemLabStats& s) {
 }
 
 std::string DemVirtualLab::identity() const {
-  return fmt::format("dem-lab/4 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
+  return fmt::format("dem-lab/5 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
                      "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={} comp={} tol={} unload={} "
-                     "peak_stop={},{} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{}",
+                     "peak_stop={},{} servo_i={} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{}",
                      o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
                      o_.restitution, o_.ks_over_kn, o_.cs_over_cn, o_.wall_stiffness_ratio, o_.dt_fraction, o_.preparation_friction,
                      o_.specimen_particles, o_.shear_particles, o_.heap_particles, o_.inertial_number,
                      o_.max_axial_strain, o_.shear_displacement, o_.compaction_speed, o_.servo_tolerance,
-                     o_.unload_fraction, o_.peak_stop_strain, o_.peak_stop_min_strain, o_.roll_k_factor,
+                     o_.unload_fraction, o_.peak_stop_strain, o_.peak_stop_min_strain, o_.servo_integral, o_.roll_k_factor,
                      o_.roll_damping, heap_fit_method_name(o_.heap_fit), o_.heap_fit_low, o_.heap_fit_high,
                      o_.heap_pour_time, o_.heap_ke_fraction, o_.heap_surface_settle, o_.heap_surface_window,
-                     o_.heaps_per_test, o_.heap_inlet_speed, o_.heap_slot_clearance) +
-         // Named only when on, so that the proportional lab keeps its identity (and its cache).
-         (o_.servo_integral > 0.0 ? fmt::format(" servo_i={}", o_.servo_integral) : std::string());
+                     o_.heaps_per_test, o_.heap_inlet_speed, o_.heap_slot_clearance);
 }
 
 std::vector<std::string> DemVirtualLab::parameter_names() const {
@@ -390,6 +388,8 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
   out.axial_strain.push_back(0.0);
   out.deviator.push_back(0.0);
   out.volumetric_strain.push_back(0.0);
+  // The consolidated state's lateral stress: the origin of the elastic fit's lateral increment.
+  out.lateral_stress.push_back(measure(e, sp.box).sxx());
   double q_sum = 0.0, q_max = -1e300, e_at_max = 0.0, lateral_sum = 0.0, point_lateral = 0.0;
   double travel = 0.0;  // the integral part of the servo, m per chunk
   int q_n = 0, lateral_n = 0;
@@ -428,6 +428,7 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
       const double e1 = 1.0 - sp.box.height() / h0, e3 = 1.0 - sp.box.width() / w0;
       out.axial_strain.push_back(e1);
       out.deviator.push_back(q_sum / q_n);
+      out.lateral_stress.push_back(point_lateral / q_n);
       stats.lateral_ratio.push_back(point_lateral / q_n / sigma3);
       point_lateral = 0.0;
       q_sum = 0.0;
@@ -450,11 +451,18 @@ BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sig
   stats.strain_rate = rate;
   stats.lateral_held = held;
   set_stats(stats);
-  if (!(held >= 0.5 && held <= 2.0))
+  // The peak angle reads the stress ratio at the peak, so the confinement there is checked too: at
+  // 1 kPa the integral servo holds the mean (1.16 sigma3) but lets sigma_xx fall to 0.03 sigma3 at
+  // the peak of a dilating 150-disc specimen.
+  const auto ipk = static_cast<std::size_t>(std::max_element(out.deviator.begin(), out.deviator.end()) -
+                                            out.deviator.begin());
+  const double at_peak = out.lateral_stress[ipk] / sigma3;
+  if (!(held >= 0.5 && held <= 2.0) || !(at_peak >= 0.5 && at_peak <= 2.0))
     throw RunError(fmt::format(
-        "DEM biaxial: the confining servo held a mean sigma_xx of {:.3g} sigma3 at sigma3 = {} Pa (allowed: "
-        "0.5 to 2): its lag grows as inertial_number / sqrt(sigma3); lower inertial_number = {} or raise sigma3",
-        held, sigma3, o_.inertial_number));
+        "DEM biaxial: the confining servo held sigma_xx at {:.3g} sigma3 on average and {:.3g} sigma3 at the "
+        "peak at sigma3 = {} Pa (allowed: 0.5 to 2): its lag grows as inertial_number / sqrt(sigma3); lower "
+        "inertial_number = {} or raise sigma3",
+        held, at_peak, sigma3, o_.inertial_number));
   return out;
 }
 

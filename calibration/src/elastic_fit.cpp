@@ -1,12 +1,19 @@
 // Elastic parameters of a plane-strain biaxial test.
 // Plane-strain Hooke's law (eps_zz = 0; e.g. Timoshenko & Goodier 1970, "Theory of
-// Elasticity", sec. 8) with d sigma_3 = 0:
-//   d eps_1 = (1 - nu^2)/E d sigma_1,  d eps_3 = -nu (1 + nu)/E d sigma_1, so
-//   E' = dq/d eps_1 = E/(1 - nu^2),  r = d eps_v/d eps_1 = (1 - 2 nu)/(1 - nu),
-//   nu = (1 - r)/(2 - r),  E = E' (1 - nu^2).
-// The initial tangent E' comes from Kondner's (1963) hyperbola q = eps/(a + b eps), E' = 1/a,
-// used by Duncan & Chang (1970, J. Soil Mech. Found. Div. ASCE 96(SM5):1629-1653). The Janbu
-// law E = N p_a (sigma_3/p_a)^n is Janbu (1963), as written in exercises.md Table 1.
+// Elasticity", sec. 8) with both in-plane stress increments:
+//   d eps_1 = A d sigma_1 - B d sigma_3,  d eps_3 = A d sigma_3 - B d sigma_1,
+//   A = (1 - nu^2)/E,  B = nu (1 + nu)/E,  B/A = nu/(1 - nu).
+// Divided by d eps_1 along the loading path (s1 = d sigma_1/d eps_1, s3 = d sigma_3/d eps_1,
+// r = d eps_v/d eps_1, so d eps_3/d eps_1 = r - 1) these are two linear equations in A and B:
+//   A = (s1 - s3 (r - 1))/(s1^2 - s3^2),  B = (s3 - s1 (r - 1))/(s1^2 - s3^2)   (derived).
+// With d sigma_3 = 0 (a perfect servo) they reduce to the textbook reading of the test:
+//   E' = E/(1 - nu^2) = dq/d eps_1,  r = (1 - 2 nu)/(1 - nu),  nu = (1 - r)/(2 - r).
+// A servo holds sigma_3 only approximately, and at the start of the test, before the lateral
+// walls move, the specimen is closer to a rigid box (r = 1, d sigma_3 = nu/(1 - nu) d sigma_1)
+// than to a constant confinement; reading that with d sigma_3 = 0 gives nu = 0 or r > 1.
+// The initial tangent of q comes from Kondner's (1963) hyperbola q = eps/(a + b eps), initial
+// slope 1/a, used by Duncan & Chang (1970, J. Soil Mech. Found. Div. ASCE 96(SM5):1629-1653).
+// The Janbu law E = N p_a (sigma_3/p_a)^n is Janbu (1963), as written in exercises.md Table 1.
 #include "silo/calibration/elastic_fit.hpp"
 
 #include <ceres/ceres.h>
@@ -53,10 +60,17 @@ struct JanbuResidual {
 
 void check_sizes(const BiaxialCurve& c, const char* who) {
   const std::size_t n = c.axial_strain.size();
-  if (c.deviator.size() != n || c.volumetric_strain.size() != n) {
+  if (c.deviator.size() != n || c.volumetric_strain.size() != n ||
+      (!c.lateral_stress.empty() && c.lateral_stress.size() != n)) {
     std::ostringstream os;
     os << who << ": axial_strain has " << n << " points, deviator " << c.deviator.size()
-       << ", volumetric_strain " << c.volumetric_strain.size() << " (allowed: equal sizes)";
+       << ", volumetric_strain " << c.volumetric_strain.size() << ", lateral_stress "
+       << c.lateral_stress.size() << " (allowed: equal sizes; lateral_stress may be empty)";
+    throw InputError(os.str());
+  }
+  if (!c.lateral_stress.empty() && !(c.sigma3 > 0.0)) {
+    std::ostringstream os;
+    os << who << ": sigma3 = " << c.sigma3 << " Pa with a measured lateral_stress (allowed: > 0)";
     throw InputError(os.str());
   }
 }
@@ -77,6 +91,27 @@ void fill_info(FitInfo& info, const detail::SolveOutcome& s, std::size_t n, doub
   info.message = s.message;
 }
 
+// E, nu from the three initial slopes (the equations at the top of the file).
+struct ElasticFromSlopes {
+  double nu = 0.0, e = 0.0, compliance = 0.0;  // compliance: A = (1 - nu^2)/E
+  bool admissible = false;                     // A > 0 and 0 <= nu < 0.5
+};
+
+ElasticFromSlopes elastic_from_slopes(double deviator_slope, double lateral_slope, double r) {
+  const double s1 = deviator_slope + lateral_slope, s3 = lateral_slope, r3 = r - 1.0;
+  const double det = s1 * s1 - s3 * s3;
+  ElasticFromSlopes out;
+  if (!(det > 0.0)) return out;
+  const double a = (s1 - s3 * r3) / det, b = (s3 - s1 * r3) / det;
+  if (!(a > 0.0)) return out;
+  const double t = b / a;  // nu/(1 - nu)
+  out.nu = t / (1.0 + t);
+  out.compliance = a;
+  out.e = (1.0 - out.nu * out.nu) / a;
+  out.admissible = t >= -1e-12 && t < 1.0;  // nu = 0 (r = 1 at a held sigma_3) within rounding
+  return out;
+}
+
 }  // namespace
 
 InitialStiffnessFit fit_initial_stiffness(const BiaxialCurve& c, const InitialStiffnessOptions& o) {
@@ -92,16 +127,25 @@ InitialStiffnessFit fit_initial_stiffness(const BiaxialCurve& c, const InitialSt
   const auto ipk = static_cast<std::size_t>(
       std::max_element(c.deviator.begin(), c.deviator.end()) - c.deviator.begin());
   const double q_peak = c.deviator[ipk];
-  std::vector<double> eh, qh, ev, vv;
+  const bool lateral = !c.lateral_stress.empty();
+  // With a measured lateral stress the hyperbola is fitted to the stress deviator's increment
+  // sigma_1 - sigma_xx = q sigma_xx / sigma3 (curves.hpp; q = 0 at the start), and the lateral
+  // stress's increment gets its own initial slope.
+  auto stress_deviator = [&](std::size_t i) {
+    return lateral ? c.deviator[i] * c.lateral_stress[i] / c.sigma3 : c.deviator[i];
+  };
+  const double d_peak = stress_deviator(ipk);
+  std::vector<double> eh, qh, ev, vv, sv;
   for (std::size_t i = 0; i <= ipk; ++i) {
     if (c.axial_strain[i] <= 0.0) continue;  // the origin carries no slope information
     if (c.deviator[i] <= o.hyperbola_fraction_of_peak * q_peak) {
       eh.push_back(c.axial_strain[i]);
-      qh.push_back(c.deviator[i]);
+      qh.push_back(stress_deviator(i));
     }
     if (c.deviator[i] <= o.volumetric_fraction_of_peak * q_peak) {
       ev.push_back(c.axial_strain[i]);
       vv.push_back(c.volumetric_strain[i]);
+      if (lateral) sv.push_back(c.lateral_stress[i] - c.lateral_stress.front());
     }
   }
   if (eh.size() < 3) too_few(who, eh.size(), o.hyperbola_fraction_of_peak);
@@ -114,9 +158,9 @@ InitialStiffnessFit fit_initial_stiffness(const BiaxialCurve& c, const InitialSt
     double e_ref = qh.front() / eh.front();
     // A measured curve starts with the noise of its consolidation (q of either sign): take the
     // secant at the first point that carries a clear deviator instead.
-    if (!(qh.front() >= 0.05 * q_peak))
+    if (!(qh.front() >= 0.05 * d_peak))
       for (std::size_t i = 0; i < eh.size(); ++i)
-        if (qh[i] >= 0.05 * q_peak) {
+        if (qh[i] >= 0.05 * d_peak) {
           e_ref = qh[i] / eh[i];
           break;
         }
@@ -124,46 +168,63 @@ InitialStiffnessFit fit_initial_stiffness(const BiaxialCurve& c, const InitialSt
     ceres::Problem problem;
     for (std::size_t i = 0; i < eh.size(); ++i)
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<HyperbolaResidual, 1, 1, 1>(
-                                   new HyperbolaResidual{eh[i], qh[i], q_peak, e_ref}),
+                                   new HyperbolaResidual{eh[i], qh[i], d_peak, e_ref}),
                                nullptr, &a, &b);
     problem.SetParameterLowerBound(&a, 0, 1e-12);
     problem.SetParameterLowerBound(&b, 0, 1e-12);
     const auto s = detail::solve_with_covariance(problem, {&a, &b}, static_cast<int>(eh.size()));
-    out.plane_strain_modulus = {e_ref * a, e_ref * s.se(0)};
-    out.q_ultimate = {q_peak * b, q_peak * s.se(1)};
-    fill_info(out.deviator_info, s, eh.size(), q_peak);
+    out.deviator_slope = {e_ref * a, e_ref * s.se(0)};
+    out.q_ultimate = {d_peak * b, d_peak * s.se(1)};
+    fill_info(out.deviator_info, s, eh.size(), d_peak);
   }
-  {
+  // Initial slope of a series by y = slope x + curv x^2 over the volumetric window.
+  auto initial_slope = [&](const std::vector<double>& y, FitInfo& info) {
     double scale = 0.0;
-    for (double v : vv) scale = std::max(scale, std::abs(v));
+    for (double v : y) scale = std::max(scale, std::abs(v));
     if (!(scale > 0.0)) scale = 1.0;
-    double r = vv.back() / ev.back(), curv = 0.0;
+    double slope = y.back() / ev.back(), curv = 0.0;
     ceres::Problem problem;
     for (std::size_t i = 0; i < ev.size(); ++i)
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<QuadraticResidual, 1, 1, 1>(
-                                   new QuadraticResidual{ev[i], vv[i], scale}),
-                               nullptr, &r, &curv);
-    const auto s = detail::solve_with_covariance(problem, {&r, &curv}, static_cast<int>(ev.size()));
-    out.volumetric_slope = {r, s.se(0)};
-    fill_info(out.volumetric_info, s, ev.size(), scale);
-  }
-  const double r = out.volumetric_slope.value;
-  if (!(r > 0.0 && r <= 1.0)) {
+                                   new QuadraticResidual{ev[i], y[i], scale}),
+                               nullptr, &slope, &curv);
+    const auto s = detail::solve_with_covariance(problem, {&slope, &curv}, static_cast<int>(ev.size()));
+    fill_info(info, s, ev.size(), scale);
+    return Estimate{slope, s.se(0)};
+  };
+  out.volumetric_slope = initial_slope(vv, out.volumetric_info);
+  if (lateral) out.lateral_slope = initial_slope(sv, out.lateral_info);
+
+  const double x[3] = {out.deviator_slope.value, out.lateral_slope.value, out.volumetric_slope.value};
+  const double se[3] = {out.deviator_slope.se, out.lateral_slope.se, out.volumetric_slope.se};
+  const ElasticFromSlopes el = elastic_from_slopes(x[0], x[1], x[2]);
+  if (!el.admissible) {
     std::ostringstream os;
-    os << who << ": initial slope d eps_v/d eps_1 = " << r
-       << " (allowed: 0 < value <= 1 for a plane-strain elastic solid with 0 <= nu < 0.5; the "
-          "initial window is probably not elastic: lower volumetric_fraction_of_peak)";
+    os << who << ": initial slopes dq/d eps_1 = " << x[0] << " Pa, d eps_v/d eps_1 = " << x[2];
+    if (lateral) os << ", d sigma_xx/d eps_1 = " << x[1] << " Pa";
+    os << " give nu = " << el.nu << " (allowed: a plane-strain elastic solid with 0 <= nu < 0.5";
+    if (!lateral) os << ", i.e. 0 < d eps_v/d eps_1 <= 1 at a constant sigma_3";
+    os << "; the initial window is probably not elastic: lower volumetric_fraction_of_peak)";
     throw InputError(os.str());
   }
-  const double nu = (1.0 - r) / (2.0 - r);
-  // Delta method, E' and r taken as independent (they come from different data series).
-  const double dnu_dr = -1.0 / ((2.0 - r) * (2.0 - r));
-  const double nu_se = std::abs(dnu_dr) * out.volumetric_slope.se;
-  const double ep = out.plane_strain_modulus.value;
-  const double e = ep * (1.0 - nu * nu);
-  const double e_se = std::hypot((1.0 - nu * nu) * out.plane_strain_modulus.se, 2.0 * nu * ep * nu_se);
-  out.poisson = {nu, nu_se};
-  out.youngs_modulus = {e, e_se};
+  // Delta method with the three slopes taken as independent (they come from different data
+  // series), by central differences.
+  double var_nu = 0.0, var_e = 0.0, var_ep = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    if (!(se[k] > 0.0)) continue;
+    const double h = 1e-4 * se[k];
+    double lo[3] = {x[0], x[1], x[2]}, hi[3] = {x[0], x[1], x[2]};
+    lo[k] -= h;
+    hi[k] += h;
+    const ElasticFromSlopes a = elastic_from_slopes(lo[0], lo[1], lo[2]);
+    const ElasticFromSlopes b = elastic_from_slopes(hi[0], hi[1], hi[2]);
+    var_nu += std::pow((b.nu - a.nu) / (2.0 * h) * se[k], 2);
+    var_e += std::pow((b.e - a.e) / (2.0 * h) * se[k], 2);
+    var_ep += std::pow((1.0 / b.compliance - 1.0 / a.compliance) / (2.0 * h) * se[k], 2);
+  }
+  out.poisson = {el.nu, std::sqrt(var_nu)};
+  out.youngs_modulus = {el.e, std::sqrt(var_e)};
+  out.plane_strain_modulus = {1.0 / el.compliance, std::sqrt(var_ep)};
   return out;
 }
 

@@ -90,6 +90,58 @@ TEST(InitialStiffnessFit, RecoversYoungsModulusAndPoissonRatio) {
   }
 }
 
+// A servo that lets the lateral stress rise: the curve's initial slopes are those of a
+// plane-strain Hooke solid (E, nu) loaded with d sigma_xx = s3 d eps_1 (elastic_fit.cpp), the
+// deviator sigma_1 - sigma_xx a Kondner hyperbola with that initial slope and eps_v linear, and q
+// is recorded as the lab records it, the stress ratio at the nominal sigma3.
+BiaxialCurve hooke_curve_with_rising_lateral_stress(double e, double nu, double s3, double lateral_slope) {
+  const double a = (1 - nu * nu) / e, b = nu * (1 + nu) / e;
+  const double s1 = (1 + b * lateral_slope) / a;      // from d eps_1 = a d sigma_1 - b d sigma_3
+  const double r = 1 + a * lateral_slope - b * s1;     // d eps_3 = a d sigma_3 - b d sigma_1
+  const double ed = s1 - lateral_slope, q_ult = 2.0 * s3;
+  BiaxialCurve c;
+  c.sigma3 = s3;
+  // d reaches 3/4 of its asymptote; denser at the start, where q (a ratio over the rising
+  // sigma_xx) peaks early in the rigid box.
+  const double eps_end = 3.0 * q_ult / ed;
+  for (int i = 0; i <= 200; ++i) {
+    const double eps = eps_end * (i / 200.0) * (i / 200.0);
+    const double d = ed * eps / (1 + ed * eps / q_ult);
+    const double sxx = s3 + lateral_slope * eps;
+    c.axial_strain.push_back(eps);
+    c.lateral_stress.push_back(sxx);
+    c.deviator.push_back(s3 * d / sxx);
+    c.volumetric_strain.push_back(r * eps);
+  }
+  return c;
+}
+
+TEST(InitialStiffnessFit, UsesTheMeasuredLateralStressIncrement) {
+  const double e = 60e6, s3 = 100e3;
+  for (double nu : {0.1, 0.25, 0.4}) {
+    // A rigid box (eps_3 = 0: d sigma_xx/d eps_1 = nu/(1 - nu) s1, s1 = A/(A^2 - B^2)), a servo
+    // letting a third of that through, and one that over-relaxes (sigma_xx falling).
+    const double a = (1 - nu * nu) / e, b = nu * (1 + nu) / e;
+    const double rigid = b / (a * a - b * b);
+    for (double slope : {rigid, rigid / 3, -0.2 * rigid}) {
+      const auto c = hooke_curve_with_rising_lateral_stress(e, nu, s3, slope);
+      const auto fit = fit_initial_stiffness(c);
+      ASSERT_TRUE(fit.lateral_info.ok) << fit.lateral_info.message;
+      EXPECT_NEAR(fit.lateral_slope.value / slope, 1.0, 1e-8) << "nu " << nu;
+      EXPECT_NEAR(fit.poisson.value, nu, 1e-8) << "lateral slope " << slope;
+      EXPECT_NEAR(fit.youngs_modulus.value / e, 1.0, 1e-7) << "lateral slope " << slope;
+      EXPECT_NEAR(fit.plane_strain_modulus.value * a, 1.0, 1e-7);
+    }
+    // The rigid box read as if sigma_3 were held: eps_v = eps_1, so nu = 0 (the old lab's bias).
+    auto held = hooke_curve_with_rising_lateral_stress(e, nu, s3, rigid);
+    held.lateral_stress.clear();
+    EXPECT_NEAR(fit_initial_stiffness(held).poisson.value, 0.0, 1e-8);
+  }
+  auto bad = hooke_curve_with_rising_lateral_stress(e, 0.3, s3, 1e6);
+  bad.lateral_stress.pop_back();
+  EXPECT_THROW(fit_initial_stiffness(bad), InputError);
+}
+
 TEST(InitialStiffnessFit, RejectsANonElasticInitialSlope) {
   testing::SyntheticMaterial m;
   auto c = testing::biaxial_curve(m, 100e3);

@@ -327,16 +327,21 @@ TEST(DemVirtualLab, BiaxialRefusesAConfinementItsServoCannotHold) {
   // At 1 kPa (k_n / sigma3 = 1e4) and I = 5e-4 the lateral walls lag the dilating specimen so
   // far that sigma_xx averages about 4 sigma3 (bench/extremes_report.md); the old deviator
   // sigma_yy - sigma_xx over the target sigma3 read as phi_peak = 54 deg for discs of mu = 0.5
-  // (23 deg at 50 kPa). Such a test must stop, naming the option to change.
-  DemLabOptions o = small_lab();
-  o.specimen_particles = 150;
-  o.max_axial_strain = 0.05;
-  DemVirtualLab lab(o);
-  try {
-    lab.biaxial(micro(0.5), 1e3, 1);
-    ADD_FAILURE() << "a biaxial at 1 kPa ran";
-  } catch (const RunError& e) {
-    EXPECT_NE(std::string(e.what()).find("inertial_number"), std::string::npos) << e.what();
+  // (23 deg at 50 kPa). The integral servo holds the mean (1.16 sigma3) but lets sigma_xx fall to
+  // 0.03 sigma3 at the peak (phi_peak 49 +- 16 deg over 2 seeds). Such a test must stop, naming
+  // the option to change, with either servo.
+  for (double gain : {0.0, 0.05}) {
+    DemLabOptions o = small_lab();
+    o.specimen_particles = 150;
+    o.max_axial_strain = 0.05;
+    o.servo_integral = gain;
+    DemVirtualLab lab(o);
+    try {
+      lab.biaxial(micro(0.5), 1e3, 1);
+      ADD_FAILURE() << "a biaxial at 1 kPa ran, servo_integral " << gain;
+    } catch (const RunError& e) {
+      EXPECT_NE(std::string(e.what()).find("inertial_number"), std::string::npos) << e.what();
+    }
   }
 }
 

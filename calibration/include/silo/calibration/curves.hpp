@@ -19,6 +19,12 @@ struct BiaxialCurve {
   std::vector<double> axial_strain;      ///< eps_1, increasing from 0 (typical 0 .. 0.1)
   std::vector<double> deviator;          ///< q = sigma_1 - sigma_3, Pa
   std::vector<double> volumetric_strain; ///< eps_v = eps_1 + eps_3 (contraction positive)
+  /// Measured lateral stress sigma_xx at each point, Pa; empty when sigma_3 is taken as held
+  /// exactly (synthetic or laboratory data with a perfect cell pressure). A servo holds it only
+  /// approximately, and when it is given the deviator is read as the measured stress ratio at the
+  /// nominal confinement, sigma_1 / sigma_xx = 1 + q / sigma3, so sigma_1 = sigma_xx (1 + q /
+  /// sigma3): the elastic fit then uses both stress increments instead of d sigma_3 = 0.
+  std::vector<double> lateral_stress;
   /// Largest inertial number I = gamma_dot d sqrt(rho/p) of the run: quasi-static when
   /// I < 1e-3 (GDR MiDi 2004, Eur. Phys. J. E 14:341). 0 when not measured (synthetic data).
   double inertial_number = 0.0;

@@ -75,8 +75,9 @@ struct DemLabOptions {
   /// dem-lab/4). The proportional servo lags a specimen whose walls must move by the error
   /// v dt kw N_c / (0.2 L), v growing with the specimen's width: sigma_xx rose to 1.5 sigma3
   /// at 400 discs and 2.1 sigma3 at 1600 (bench/calibration_table1_results.md "Specimen
-  /// size"). The integral part learns the wall's speed, so the error falls to zero. Typical 0.05.
-  double servo_integral = 0.0;
+  /// size"). The integral part learns the wall's speed, so the error falls to zero (within 1-3 %
+  /// at 0.05, the default since dem-lab/5).
+  double servo_integral = 0.05;
   double roll_k_factor = 2.25;       ///< EPSD k_r = factor k_n mu_r^2 R^2 (dem/rolling_resistance.hpp)
   double roll_damping = 0.0;         ///< EPSD rolling damping ratio eta_r
   int threads = 1;                   ///< engine threads of each test

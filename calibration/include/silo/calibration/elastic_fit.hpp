@@ -20,16 +20,23 @@ struct InitialStiffnessOptions {
 };
 
 struct InitialStiffnessFit {
-  Estimate plane_strain_modulus;  ///< E' = E/(1 - nu^2) = dq/d eps_1 at eps_1 = 0, Pa
+  /// E' = E/(1 - nu^2), Pa; equals deviator_slope when sigma_3 is held (no lateral_stress).
+  Estimate plane_strain_modulus;
+  /// d(sigma_1 - sigma_3)/d eps_1 at eps_1 = 0 (the hyperbola's initial tangent), Pa.
+  Estimate deviator_slope;
   Estimate q_ultimate;            ///< hyperbola asymptote, Pa
   Estimate volumetric_slope;      ///< r = d eps_v / d eps_1 at eps_1 = 0
+  /// d sigma_xx / d eps_1 at eps_1 = 0, Pa, from the measured lateral stress; {0, 0} without it.
+  Estimate lateral_slope;
   Estimate youngs_modulus;        ///< E, Pa (typical 10-100 MPa for sand at 100 kPa)
   Estimate poisson;               ///< nu (typical 0.2-0.35)
-  FitInfo deviator_info, volumetric_info;
+  FitInfo deviator_info, volumetric_info, lateral_info;
 };
 
-/// Throws InputError for mismatched sizes, fewer than 3 points in a window, or r outside
-/// (-inf, 1] (a plane-strain elastic solid has 0 <= nu < 0.5, i.e. 0 < r <= 1).
+/// E and nu from the initial slopes by plane-strain Hooke's law with both stress increments
+/// (the lateral one from curve.lateral_stress, zero when it is empty). Throws InputError for
+/// mismatched sizes, fewer than 3 points in a window, or slopes no elastic solid with
+/// 0 <= nu < 0.5 gives (at a held sigma_3: 0 < d eps_v/d eps_1 <= 1).
 InitialStiffnessFit fit_initial_stiffness(const BiaxialCurve& curve,
                                           const InitialStiffnessOptions& options = {});
 
