@@ -2,8 +2,8 @@
 # Why the biaxial's phi_i fell with the specimen size (issue 5 follow-up,
 # bench/calibration_table1_results.md "Specimen size: the cause"): the same biaxial as the Table 1
 # lab (mu 0.8, mu_r 0.734, k_n 1.22e7 N/m per m, sigma_3 = 100 kPa, peak_stop_strain 0.02) at
-# 400, 800, 1600 discs, with the proportional confining servo (servo_integral 0, lab dem-lab/4)
-# and with its integral part (0.05). Per seed: phi_i, the strain of the peak, the consolidated
+# 400, 800, 1600 discs, with the proportional confining servo (servo_integral 0, the servo of lab
+# dem-lab/4) and with its integral part (0.05, the default since dem-lab/5). Per seed: phi_i, the strain of the peak, the consolidated
 # solid fraction and coordination, and the servo's sigma_xx / sigma3 (mean over the shearing,
 # and at the peak). One engine thread, tests one after the other (about 70 s of CPU at 4 seeds).
 # Usage: sh bench/calibration_servo_size.sh BUILD_DIR OUT_DIR [SEEDS]

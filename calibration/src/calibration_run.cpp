@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <ostream>
 
 #include "silo/calibration/calibration_schema.hpp"
@@ -175,8 +176,9 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
   }
   // The FEM fills with an elastic-plastic solid whose lateral ratio below yield is the elastic
   // uniaxial-strain one, K0 = nu / (1 - nu) (REFERENCES.md, K0 of a linear-elastic fill): a nu taken
-  // from the biaxial's initial slope (0.06 for the cobbles, against K0 = 0.59) would give the FEM a
-  // K0 of 0.06. So nu follows the measured K0 unless the scene asks for the biaxial's.
+  // from the biaxial's initial slopes (0.25 for the cobbles, against K0 = 0.57, i.e. nu = 0.36; the
+  // discs' small-strain stiffness is not their virgin-loading K0) would give the FEM a K0 of 0.33.
+  // So nu follows the measured K0 unless the scene asks for the biaxial's.
   if (sc.string("calibration.poisson_from") == "k0" && res.material.k0 > 0.0 && res.material.k0 < 1.0) {
     const double biaxial_nu = res.material.poisson;
     res.material.poisson = res.material.k0 / (1.0 + res.material.k0);
@@ -201,7 +203,28 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
     else if (st.log) *st.log << "note: the calibrated point came from the cache; its curve fits are not re-run\n";
   }
 
-  write_macro_material_toml(res.material_file, res.material);
+  // A key the lab did not measure keeps the default of MacroMaterial (the Table 1 sand's values
+  // for the stiffness): said in the file the FEM reads and in the log, so that nobody takes it
+  // for a calibrated value.
+  const std::map<std::string, std::string> needs = {
+      {"janbu_number", "Janbu N, n need biaxial tests at 3 or more confining stresses"},
+      {"janbu_exponent", "Janbu N, n need biaxial tests at 3 or more confining stresses"},
+      {"phi_i", "no biaxial test"},
+      {"psi", "no biaxial test"},
+      {"phi_w", "no wall shear test"},
+      {"phi_r", "no heap test"}};
+  MaterialKeyNotes notes;
+  std::string unmeasured;
+  for (const auto& k : macro_material_keys()) {
+    const auto why = needs.find(k.key);
+    if (why == needs.end() || std::find(names.begin(), names.end(), k.key) != names.end()) continue;
+    notes[k.key] = "not measured by this calibration (" + why->second + "): the default";
+    unmeasured += fmt::format("{}{} = {:.4g}", unmeasured.empty() ? "" : ", ", k.key, res.material.*(k.field));
+  }
+  if (!unmeasured.empty() && st.log)
+    *st.log << "note: not measured by this calibration, written at their defaults (the material file says so): "
+            << unmeasured << "\n";
+  write_macro_material_toml(res.material_file, res.material, nullptr, notes);
   ResultWriter w(st.output);
   w.write_text("/scene", sc.source_text());
   w.set_attribute("/", "kind", std::string("calibration"));

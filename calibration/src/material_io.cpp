@@ -44,7 +44,7 @@ void add_scalar(ResultWriter& w, const std::string& name, const Estimate& e, con
 
 }  // namespace
 
-std::string macro_material_toml(const MacroMaterial& m, const MacroFitSummary* fits) {
+std::string macro_material_toml(const MacroMaterial& m, const MacroFitSummary* fits, const MaterialKeyNotes& notes) {
   std::string out = "[material]\n";
   out += fmt::format("name = \"{}\"\n", m.name);
   for (const auto& k : macro_material_keys()) {
@@ -56,6 +56,8 @@ std::string macro_material_toml(const MacroMaterial& m, const MacroFitSummary* f
       const double se = fitted_se(*fits, k.key);
       if (se >= 0.0) comment += fmt::format("{}fitted, standard error {:.3g}", comment.empty() ? "" : "; ", se);
     }
+    if (const auto it = notes.find(k.key); it != notes.end())
+      comment += (comment.empty() ? "" : "; ") + it->second;
     if (!comment.empty()) line += "  # " + comment;
     out += line + "\n";
   }
@@ -63,13 +65,13 @@ std::string macro_material_toml(const MacroMaterial& m, const MacroFitSummary* f
 }
 
 void write_macro_material_toml(const std::filesystem::path& path, const MacroMaterial& m,
-                               const MacroFitSummary* fits) {
+                               const MacroFitSummary* fits, const MaterialKeyNotes& notes) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   const auto tmp = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
   {
     std::ofstream f(tmp);
     if (!f) throw RunError("macro material: cannot write " + tmp.string());
-    f << macro_material_toml(m, fits);
+    f << macro_material_toml(m, fits, notes);
     f.flush();
     if (!f) throw RunError("macro material: write failed for " + tmp.string());
   }

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <fmt/format.h>
 
@@ -229,6 +231,43 @@ TEST(CalibrationRun, MaterialCarriesTheMeasuredBulkDensityOrTheScenes) {
   high.push_back("calibration.density_stress=300e3");  // above oedometer_stress = 200 kPa
   st.output = out / "high.h5";
   EXPECT_THROW(run_calibration(Scene::from_file(data / "table3_cobbles_forward.toml", s, high), st), InputError);
+}
+
+// A value the lab did not measure is written at its default and says so: one confining stress
+// gives no Janbu law and no heap gives no phi_r, so the file the FEM reads must not present
+// janbu_number = 960 (the MacroMaterial default, Table 1's) as calibrated.
+TEST(CalibrationRun, MaterialFileSaysWhichValuesWereNotMeasured) {
+  const auto s = schema();
+  const auto data = std::filesystem::path(SILO_SOURCE_DIR) / "data" / "calibration";
+  const auto out = std::filesystem::path(SILO_BINARY_DIR) / "test_output" / "calibration" / "unmeasured";
+  std::filesystem::remove_all(out);
+  CalibrationRunSettings st;
+  st.output = out / "one_stress.h5";
+  st.dem_lab = [](const Scene&) { return std::make_unique<SyntheticVirtualLab>(0.0); };
+  const std::vector<std::string> one = {"calibration.seeds_per_point=1", "calibration.max_forward_runs=1",
+                                        "calibration.confining_stresses=[100e3]", "calibration.heap=false"};
+  const auto r = run_calibration(Scene::from_file(data / "table3_cobbles_forward.toml", s, one), st);
+  std::ifstream f(r.material_file);
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  for (const char* key : {"janbu_number", "janbu_exponent", "phi_r"}) {
+    const auto line = text.substr(text.find(std::string(key) + " = "));
+    EXPECT_NE(line.substr(0, line.find('\n')).find("not measured by this calibration"), std::string::npos)
+        << key << ":\n" << text;
+  }
+  for (const char* key : {"phi_i = ", "phi_w = ", "k0 = "}) {
+    const auto line = text.substr(text.find(key));
+    EXPECT_EQ(line.substr(0, line.find('\n')).find("not measured"), std::string::npos) << key << ":\n" << text;
+  }
+  EXPECT_EQ(r.material.janbu_n_number, MacroMaterial{}.janbu_n_number);
+  // With three confining stresses (the scene as shipped) the Janbu law is measured: no remark.
+  st.output = out / "three.h5";
+  const auto r3 = run_calibration(
+      Scene::from_file(data / "table3_cobbles_forward.toml", s,
+                       {"calibration.seeds_per_point=1", "calibration.max_forward_runs=1"}),
+      st);
+  std::ifstream f3(r3.material_file);
+  std::string text3((std::istreambuf_iterator<char>(f3)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text3.find("not measured"), std::string::npos) << text3;
 }
 
 // `calibration.search = "decoupled"` through run_calibration, the synthetic lab standing in for

@@ -5,6 +5,7 @@
 /// TOML keys (SI units, angles in degrees): name, density [kg/m^3], phi_i, psi, phi_w, phi_r
 /// [deg], cohesion [Pa], janbu_number, janbu_exponent, p_atm [Pa], poisson, k0, k_janssen.
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "silo/core/macro_material.hpp"
@@ -15,13 +16,18 @@ namespace silo::calibration {
 
 struct MacroFitSummary;
 
+/// Per material key, a remark for its line (e.g. "not measured: ..."); keys without one get none.
+using MaterialKeyNotes = std::map<std::string, std::string>;
+
 /// The `[material]` table as TOML text. With `fits`, each fitted value carries its standard
-/// error as a trailing comment (comments only: the table holds material keys and nothing else).
-std::string macro_material_toml(const MacroMaterial& m, const MacroFitSummary* fits = nullptr);
+/// error as a trailing comment, and each key in `notes` its remark (comments only: the table
+/// holds material keys and nothing else).
+std::string macro_material_toml(const MacroMaterial& m, const MacroFitSummary* fits = nullptr,
+                                const MaterialKeyNotes& notes = {});
 
 /// Writes macro_material_toml() to `path` atomically (temporary file, then rename).
 void write_macro_material_toml(const std::filesystem::path& path, const MacroMaterial& m,
-                               const MacroFitSummary* fits = nullptr);
+                               const MacroFitSummary* fits = nullptr, const MaterialKeyNotes& notes = {});
 
 /// The readers live in core (silo/core/macro_material_io.hpp): the FEM needs them too.
 using silo::parse_macro_material_toml;
