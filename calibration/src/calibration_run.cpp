@@ -31,7 +31,10 @@ MacroMaterial material_from_outputs(const std::vector<std::string>& names, const
     if (n == "psi") m.psi_deg = std::max(0.0, y[i]);
     if (n == "poisson") m.poisson = y[i];
     if (n == "janbu_number") m.janbu_n_number = y[i];
-    if (n == "janbu_exponent") m.janbu_exponent = y[i];
+    // A linear contact law gives n near 0 (a stiffness independent of the stress level for a fixed
+    // fabric), so a seed mean can fall just below 0 by scatter (cobbles, dem-lab/5: 0.08 +- 0.12
+    // between seeds); the material's range is 0 <= n <= 1 (core/src/macro_material_io.cpp).
+    if (n == "janbu_exponent") m.janbu_exponent = std::clamp(y[i], 0.0, 1.0);
   }
   return m;
 }
@@ -229,6 +232,9 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
   w.write_text("/scene", sc.source_text());
   w.set_attribute("/", "kind", std::string("calibration"));
   write_macro_material(w, res.material);
+  std::string not_measured;
+  for (const auto& [key, note] : notes) not_measured += (not_measured.empty() ? "" : ",") + key;
+  w.set_attribute("/material", "not_measured", not_measured);  // comma list; empty: all measured
   w.write_matrix("/calibration/point/outputs", runs.size(), names.size(), all);
   w.write_vector("/calibration/point/parameters", point);
   std::string joined;

@@ -259,6 +259,7 @@ TEST(CalibrationRun, MaterialFileSaysWhichValuesWereNotMeasured) {
     EXPECT_EQ(line.substr(0, line.find('\n')).find("not measured"), std::string::npos) << key << ":\n" << text;
   }
   EXPECT_EQ(r.material.janbu_n_number, MacroMaterial{}.janbu_n_number);
+  EXPECT_EQ(ResultReader(st.output).string_attribute("/material", "not_measured"), "janbu_exponent,janbu_number,phi_r");
   // With three confining stresses (the scene as shipped) the Janbu law is measured: no remark.
   st.output = out / "three.h5";
   const auto r3 = run_calibration(
@@ -268,6 +269,7 @@ TEST(CalibrationRun, MaterialFileSaysWhichValuesWereNotMeasured) {
   std::ifstream f3(r3.material_file);
   std::string text3((std::istreambuf_iterator<char>(f3)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text3.find("not measured"), std::string::npos) << text3;
+  EXPECT_EQ(ResultReader(st.output).string_attribute("/material", "not_measured"), "");
 }
 
 // `calibration.search = "decoupled"` through run_calibration, the synthetic lab standing in for

@@ -283,6 +283,10 @@ def calibration_rows(results):
         return None
     with h5py.File(r.path, "r") as f:
         attrs = {k: text(v) for k, v in f["calibration"].attrs.items()} if "calibration" in f else {}
+        # Keys the lab did not measure (written at their defaults, calibration_run.cpp).
+        not_measured = set()
+        if "material" in f and "not_measured" in f["material"].attrs:
+            not_measured = {k for k in text(f["material"].attrs["not_measured"]).split(",") if k}
         sc = f["scene"]
         effective = ""
         if isinstance(sc, h5py.Dataset):
@@ -335,8 +339,18 @@ def calibration_rows(results):
                      fmt(abs(got - want)) if want is not None else "", fmt(tol) if want is not None else "",
                      verdict, conf))
     # k_janssen = 0 is the material file's "not measured" (core/include/silo/core/macro_material.hpp).
-    material = [(k[len("material_"):], "not measured" if k == "material_k_janssen" and v == 0 else fmt(v, r.units.get(k, "")))
-                for k, v in sorted(r.scalars.items()) if k.startswith("material_")]
+    material = []
+    for k, v in sorted(r.scalars.items()):
+        if not k.startswith("material_"):
+            continue
+        key = k[len("material_"):]
+        if key == "k_janssen" and v == 0:
+            value = "not measured"
+        elif key in not_measured:
+            value = fmt(v, r.units.get(k, "")) + " (not measured: the default)"
+        else:
+            value = fmt(v, r.units.get(k, ""))
+        material.append((key, value))
     return attrs, rows, material
 
 
