@@ -210,12 +210,12 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
   // for the stiffness): said in the file the FEM reads and in the log, so that nobody takes it
   // for a calibrated value.
   const std::map<std::string, std::string> needs = {
-      {"janbu_number", "Janbu N, n need biaxial tests at 3 or more confining stresses"},
-      {"janbu_exponent", "Janbu N, n need biaxial tests at 3 or more confining stresses"},
-      {"phi_i", "no biaxial test"},
-      {"psi", "no biaxial test"},
-      {"phi_w", "no wall shear test"},
-      {"phi_r", "no heap test"}};
+      {"janbu_number", "a virtual lab measures Janbu N, n with biaxial tests at 3 or more confining stresses"},
+      {"janbu_exponent", "a virtual lab measures Janbu N, n with biaxial tests at 3 or more confining stresses"},
+      {"phi_i", "a virtual lab measures it with biaxial tests"},
+      {"psi", "a virtual lab measures it with biaxial tests"},
+      {"phi_w", "a virtual lab measures it with wall shear tests"},
+      {"phi_r", "a virtual lab measures it with the heap test"}};
   MaterialKeyNotes notes;
   std::string unmeasured;
   for (const auto& k : macro_material_keys()) {

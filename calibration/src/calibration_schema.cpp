@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "silo/calibration/sequential_confirmation.hpp"
+
 namespace silo::calibration {
 
 const std::vector<std::string>& dem_micro_parameter_names() {
@@ -135,7 +137,18 @@ void add_calibration_schema(Schema& s) {
   s.number("targets.k_tolerance", 0.02).positive().help("a K target is reached within this (issue 5: 0.02)");
   s.number("targets.se_multiple", 2.0).non_negative().max(10).help(
       "a target is reached when |mean - target| + se_multiple x (standard error of the seed mean) is "
-      "within its tolerance (2: the whole 2-se interval inside the band; 0: the plain |mean - target| rule)");
+      "within its tolerance (2: the whole 2-se interval inside the band; 0: the plain |mean - target| rule); "
+      "with targets.interval = \"student_t\" the normal level of a t multiple, and with a sequential "
+      "confirmation the one-look level its per-look z is raised to (calibration.confirm_boundary)");
+  s.string("targets.interval", std::string("student_t")).choices({"student_t", "normal"}).help(
+      "student_t: the se of a seed mean is estimated from its seeds, so se_multiple is taken as the normal "
+      "level of a Student t multiple at seeds - 1 dof (2.52 for z = 2 at 7 seeds; Student 1908); normal: "
+      "se_multiple itself");
+  s.string("calibration.confirm_boundary", std::string("pocock")).choices({"pocock", "repeated"}).help(
+      "sequential confirmation: pocock raises the per-look z so that a wrong verdict over all the looks is as "
+      "likely as one look at targets.se_multiple (2.70 for z = 2 and looks 3, 5, ..., 29, 30; Pocock 1977); "
+      "repeated: se_multiple at every look (a true mean on the band's edge is then read as reached 10-18 % of "
+      "the time, bench/calibration_sequential_results.md)");
 
   s.add_kind({"calibration", {"scene", "calibration", "parameters", "targets"},
               "DEM virtual lab and calibration of macroscopic parameters (Ceres fits, NLopt search)"});
@@ -182,6 +195,17 @@ InverseCalibrationOptions inverse_options_from_scene(const Scene& sc) {
   o.confirm_seeds = static_cast<int>(sc.integer("calibration.confirm_seeds"));
   o.confirm_step = static_cast<int>(sc.integer("calibration.confirm_step"));
   o.max_wall_seconds = sc.number("calibration.max_wall_seconds");
+  const bool student_t = sc.string("targets.interval") == "student_t";
+  for (auto& t : o.targets) t.student_t = student_t;
+  // Every look of a sequential confirmation is a chance to stop on a lucky mean: the targets' z is
+  // raised once, here, so that the search's own verdicts, the confirmation and the report judge
+  // with the same number. The looks are those of one confirmation from K seeds (a later block's
+  // confirmation starts at its cached seeds: fewer looks, so this z is conservative there).
+  const auto looks = confirmation_looks(o.seeds_per_point, o.confirm_step, o.confirm_seeds);
+  if (o.confirm_step > 0 && o.confirm_seeds > o.seeds_per_point && looks.size() > 1 &&
+      sc.string("calibration.confirm_boundary") == "pocock")
+    for (auto& t : o.targets)
+      if (t.se_multiple > 0.0) t.se_multiple = pocock_look_z(looks, t.se_multiple, t.student_t);
   return o;
 }
 

@@ -844,13 +844,14 @@ void write_calibration_report(ResultWriter& w, const CalibrationReport& r, const
     const int seeds = i < r.best_output_seeds.size() && r.best_output_seeds[i] > 0 ? r.best_output_seeds[i] : std::max(r.best_seeds, 1);
     const auto v = judge_target(t, r.best_outputs[i], se, seeds);
     const std::string k = "target_" + t.output;
-    w.write_scalar(k + "_reached", {v.reached ? 1.0 : 0.0, "", "1 if |mean - target| + z se <= tolerance"});
+    w.write_scalar(k + "_reached", {v.reached ? 1.0 : 0.0, "", "1 if |mean - target| + k se <= tolerance"});
     w.write_scalar(k + "_mean", {r.best_outputs[i], "", "the mean the verdict judges (over the seeds of the confirmation, when there is one)"});
     w.write_scalar(k + "_seeds", {double(seeds), "", "seeds behind that mean"});
     w.write_scalar(k + "_se", {se, "", "standard error of the mean over the seeds at the calibrated point"});
-    w.write_scalar(k + "_margin", {v.margin, "", "tolerance - (|mean - target| + z se); >= 0 when reached"});
+    w.write_scalar(k + "_margin", {v.margin, "", "tolerance - (|mean - target| + k se); >= 0 when reached"});
     w.write_scalar(k + "_confidence", {v.confidence, "", "probability that the true mean lies within the tolerance"});
-    w.write_scalar(k + "_z", {t.se_multiple, "", "standard errors added to the miss (targets.se_multiple)"});
+    w.write_scalar(k + "_z", {t.se_multiple, "", "the verdict's normal level z (targets.se_multiple, raised per look by a Pocock boundary)"});
+    w.write_scalar(k + "_multiplier", {v.multiplier, "", "k, the standard errors added to the miss (z, or its Student t equivalent)"});
   }
   w.write_scalar("calibration_points", {double(r.points), "", "evaluations (points of K seeds; a confirmation look at more seeds counts too)"});
   w.write_scalar("calibration_forward_runs", {double(r.forward_runs), "", "new forward (DEM) runs"});

@@ -9,11 +9,73 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
+#include <random>
 
+#include "silo/calibration/student_t.hpp"
 #include "silo/calibration/target_verdict.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
+
+std::vector<int> confirmation_looks(int first_seeds, int step, int max_seeds) {
+  std::vector<int> looks;
+  if (first_seeds < 1 || step < 1) return looks;
+  for (int n = first_seeds;; n = std::min(max_seeds, n + step)) {
+    if (n >= kMinDecisionSeeds) looks.push_back(n);
+    if (n >= max_seeds) break;
+  }
+  return looks;
+}
+
+double pocock_look_z(const std::vector<int>& looks, double z_one_look, bool student_t, int paths) {
+  if (looks.empty()) throw InputError("pocock_look_z: no look (allowed: at least one seed count)");
+  for (int n : looks)
+    if (n < 2) throw InputError(fmt::format("pocock_look_z: a look at {} seeds (allowed: >= 2)", n));
+  if (!(z_one_look > 0.0)) throw InputError(fmt::format("pocock_look_z: z = {} (allowed: > 0)", z_one_look));
+  if (paths < 1000) throw InputError(fmt::format("pocock_look_z: {} paths (allowed: >= 1000)", paths));
+  const int max_n = *std::max_element(looks.begin(), looks.end());
+  // The t statistic (mean - edge) / se at each look of each path, for normal seed outputs whose
+  // true mean sits on the band's edge: "reached" at a look is t <= -k(n) (the far edge of the
+  // band is ignored: the worst case, a tolerance large against the scatter).
+  std::mt19937_64 rng(20261212);  // fixed: the boundary is a property of the design, not of a run
+  auto uniform = [&] { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; };
+  std::vector<double> stat(static_cast<std::size_t>(paths) * looks.size());
+  for (int p = 0; p < paths; ++p) {
+    double sum = 0.0, sum2 = 0.0;
+    std::size_t l = 0;
+    for (int n = 1; n <= max_n; ++n) {
+      const double u1 = uniform(), u2 = uniform();
+      const double x = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);  // Box-Muller
+      sum += x;
+      sum2 += x * x;
+      while (l < looks.size() && n == looks[l]) {
+        const double mean = sum / n, var = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
+        stat[static_cast<std::size_t>(p) * looks.size() + l] = var > 0.0 ? mean / std::sqrt(var / n) : 0.0;
+        ++l;
+      }
+    }
+  }
+  const double alpha = normal_cdf(-z_one_look);
+  auto crossing = [&](double z) {
+    std::vector<double> k;
+    for (int n : looks) k.push_back(student_t ? student_t_quantile(normal_cdf(z), n - 1) : z);
+    int hits = 0;
+    for (int p = 0; p < paths; ++p)
+      for (std::size_t l = 0; l < looks.size(); ++l)
+        if (stat[static_cast<std::size_t>(p) * looks.size() + l] <= -k[l]) {
+          ++hits;
+          break;
+        }
+    return static_cast<double>(hits) / paths;
+  };
+  double lo = 0.5 * z_one_look, hi = z_one_look + 4.0;  // crossing(lo) > alpha > crossing(hi)
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (crossing(mid) > alpha ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 Decision decide_target(const MacroTarget& t, double mean, double se, int seeds) {
   const auto v = judge_target(t, mean, se, seeds);
@@ -21,7 +83,7 @@ Decision decide_target(const MacroTarget& t, double mean, double se, int seeds) 
   // se by chance), too weak to stop a sequential test on.
   if (seeds < kMinDecisionSeeds) return Decision::kUndecided;
   if (v.reached) return Decision::kReached;
-  if (std::abs(v.miss) - t.se_multiple * se > t.tolerance) return Decision::kNotReached;
+  if (std::abs(v.miss) - v.multiplier * se > t.tolerance) return Decision::kNotReached;
   return Decision::kUndecided;
 }
 

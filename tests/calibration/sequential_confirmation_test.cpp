@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "silo/calibration/student_t.hpp"
 #include "silo/calibration/synthetic_models.hpp"
 #include "silo/calibration/target_verdict.hpp"
 #include "silo/core/error.hpp"
@@ -105,6 +108,53 @@ TEST(SequentialConfirmation, StopsUndecidedAtTheSeedRunAndTimeLimits) {
     EXPECT_EQ(c.seeds, 2);
     EXPECT_NE(c.stop_reason.find("time limit"), std::string::npos) << c.stop_reason;
   }
+}
+
+// The Pocock boundary's z: one look needs no raise (the t multiple already has the one-look level);
+// looks at 3, 5, ..., 29, 30 seeds need 2.70 (an independent computation, numpy paths and scipy's t
+// quantiles, gave 2.696); fewer looks need less.
+TEST(SequentialConfirmation, PocockLookZ) {
+  EXPECT_NEAR(pocock_look_z({9}, 2.0, true), 2.0, 0.03);
+  const auto looks = confirmation_looks(3, 2, 30);
+  ASSERT_EQ(looks.size(), 15u);
+  EXPECT_EQ(looks.front(), 3);
+  EXPECT_EQ(looks.back(), 30);
+  EXPECT_EQ(confirmation_looks(2, 2, 20).front(), 4);  // no decision below 3 seeds
+  const double z = pocock_look_z(looks, 2.0, true);
+  EXPECT_NEAR(z, 2.696, 0.03);
+  EXPECT_LT(pocock_look_z(confirmation_looks(3, 2, 9), 2.0, true), z);
+  EXPECT_DOUBLE_EQ(pocock_look_z(looks, 2.0, true), z);  // seeded: the same number every time
+  EXPECT_THROW(pocock_look_z({}, 2.0, true), InputError);
+  EXPECT_THROW(pocock_look_z({1, 3}, 2.0, true), InputError);
+  EXPECT_THROW(pocock_look_z({3}, 0.0, true), InputError);
+}
+
+// What the boundary is for: a true mean on the edge of the band (y = x + N(0, 1), x = 1, target
+// 0 +- 1) must be read as reached at most as often as one look at z = 2 allows, 2.28 %, over the
+// whole confirmation (3 to 30 seeds, 2 per look). 2000 independent confirmations: the binomial sd
+// of the rate is 0.33 %, so 3 sd above 2.28 % is the bound. The same confirmations judged at
+// z = 2 on every look with the normal multiple (the rule before) say "reached" about 18 % of the
+// time, far above it: the check can fail.
+TEST(SequentialConfirmation, PocockBoundaryKeepsTheErrorOfOneLook) {
+  auto model = noisy(1.0);
+  const auto looks = confirmation_looks(3, 2, 30);
+  MacroTarget adjusted{"y", 0.0, 1.0, 1.0};
+  adjusted.student_t = true;
+  adjusted.se_multiple = pocock_look_z(looks, 2.0, true);
+  const MacroTarget repeated{"y", 0.0, 1.0, 1.0};  // z = 2, normal multiple
+  const int reps = 2000;
+  int wrong_adjusted = 0, wrong_repeated = 0;
+  for (int r = 0; r < reps; ++r)
+    for (const MacroTarget* t : std::initializer_list<const MacroTarget*>{&adjusted, &repeated}) {
+      EvaluationCache cache;
+      auto o = opts(3, 30, 2, 1000);
+      o.base_seed = 1 + 100 * static_cast<std::uint64_t>(r);
+      const auto c = confirm_sequentially(model, cache, std::vector<MacroTarget>{*t}, {1.0}, o);
+      if (c.decisions[0] == Decision::kReached) ++(t == &adjusted ? wrong_adjusted : wrong_repeated);
+    }
+  const double one_look = normal_cdf(-2.0), sd = std::sqrt(one_look * (1 - one_look) / reps);
+  EXPECT_LE(static_cast<double>(wrong_adjusted) / reps, one_look + 3 * sd) << wrong_adjusted << " of " << reps;
+  EXPECT_GT(static_cast<double>(wrong_repeated) / reps, 0.10) << wrong_repeated << " of " << reps;
 }
 
 TEST(SequentialConfirmation, RejectsBadOptions) {

@@ -9,6 +9,7 @@
 
 #include "silo/calibration/evaluation_cache.hpp"
 #include "silo/calibration/seed_averaged_objective.hpp"
+#include "silo/calibration/student_t.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
@@ -54,6 +55,26 @@ TEST(TargetVerdict, OneSeedHasNoScatterEstimate) {
   EXPECT_FALSE(judge_target(phi(35.0, 1.0), 36.1, 0.0, 1).reached);
   EXPECT_THROW(judge_target(phi(35.0, 1.0), 35.0, -1.0, 2), InputError);
   EXPECT_THROW(judge_target(phi(35.0, 1.0, -1.0), 35.0, 0.1, 2), InputError);
+}
+
+// The se of a seed mean comes from the same seeds: with student_t the multiple is the t quantile
+// of the normal level Phi(z) at seeds - 1 dof (2.5165 at 6 dof for z = 2, from the cdf of
+// student_t.hpp, itself checked against the printed tables), and the confidence is a t probability.
+TEST(TargetVerdict, StudentTMultipleForAnEstimatedStandardError) {
+  auto t = phi(35.0, 1.0);
+  t.student_t = true;
+  const auto v = judge_target(t, 35.5, 0.19, 7);
+  EXPECT_NEAR(v.multiplier, 2.5165240522, 1e-8);
+  EXPECT_NEAR(v.margin, 1.0 - (0.5 + 2.5165240522 * 0.19), 1e-8);
+  EXPECT_TRUE(v.reached);  // 0.978 <= 1; with 0.2 it would not be (1.003)
+  EXPECT_FALSE(judge_target(t, 35.5, 0.2, 7).reached);
+  EXPECT_TRUE(judge_target(phi(35.0, 1.0), 35.5, 0.2, 7).reached);  // the normal multiple says yes
+  EXPECT_NEAR(v.confidence, student_t_cdf(0.5 / 0.19, 6) - student_t_cdf(-1.5 / 0.19, 6), 1e-12);
+  EXPECT_NE(v.text.find("t with 6 dof"), std::string::npos) << v.text;
+  // One seed has no se to correct: the plain rule, multiple z.
+  EXPECT_EQ(judge_target(t, 35.9, 0.0, 1).multiplier, 2.0);
+  // Many seeds: the normal multiple.
+  EXPECT_NEAR(judge_target(t, 35.0, 0.1, 5001).multiplier, 2.0, 2e-3);
 }
 
 // A model whose output is the target plus a seed-dependent offset of +-3: the mean of two

@@ -320,16 +320,17 @@ def calibration_rows(results):
         if want is not None:
             if "target_" + name + "_reached" in r.scalars:
                 z = r.scalars.get("target_" + name + "_z", 2.0)
+                k = r.scalars.get("target_" + name + "_multiplier", z)  # z, or its Student t equivalent
                 se_t = r.scalars.get("target_" + name + "_se", float("nan"))
                 if r.scalars["target_" + name + "_reached"] >= 0.5:
                     verdict = "yes"
-                elif np.isfinite(se_t) and abs(got - want) - z * se_t <= tol:
+                elif np.isfinite(se_t) and abs(got - want) - k * se_t <= tol:
                     # Neither reached nor missed at z se: more seeds would decide (the three outcomes of
                     # calibration/include/silo/calibration/sequential_confirmation.hpp).
                     verdict = "undecided (se too large)"
                 else:
                     verdict = "NO"
-                verdict += f" (z = {fmt(z)})"
+                verdict += f" (z = {fmt(z)}, k = {fmt(k)})" if abs(k - z) > 1e-9 else f" (z = {fmt(z)})"
                 conf = fmt(r.scalars.get("target_" + name + "_confidence", float("nan")))
             else:
                 verdict = "yes" if abs(got - want) <= tol else "NO"
@@ -463,7 +464,7 @@ def main():
         head = (f"<p>Method: {html.escape(attrs.get('method', 'forward measurement'))}; model "
                 f"{html.escape(attrs.get('model', ''))}; stopped: {html.escape(attrs.get('stop_reason', ''))}.</p>")
         cols = ["quantity", "reached (mean)", "sd over seeds", "se of the mean", "target", "abs. error", "tolerance",
-                "verdict (yes: abs. error + z se <= tolerance; NO: abs. error - z se > tolerance)", "confidence"]
+                "verdict (yes: abs. error + k se <= tolerance; NO: abs. error - k se > tolerance; k = z, or its Student t equivalent)", "confidence"]
         table = ("<table><tr>" + "".join(f"<th>{c}</th>" for c in cols) + "</tr>"
                  + "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows) + "</table>")
         mat = ("<p>Macro material handed to the FEM and analytic stages:</p><table><tr><th>key</th><th>value</th></tr>"

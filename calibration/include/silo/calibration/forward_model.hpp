@@ -29,7 +29,13 @@ struct MacroTarget {
   double tolerance = 0.0;  ///< reached when |predicted - value| + se_multiple se <= tolerance (Table 1: 1 deg, 0.02)
   /// Multiple of the standard error of the seed mean added to the miss before it is compared
   /// with the tolerance (target_verdict.hpp); typical 2, 0 = the plain |mean - value| rule.
+  /// With student_t it is the normal-equivalent level: the multiple applied is the Student t
+  /// quantile of the same one-sided probability Phi(se_multiple) at seeds - 1 degrees of freedom.
   double se_multiple = 2.0;
+  /// The standard error is estimated from the same seeds, so its interval is Student's t, not the
+  /// normal one (Student 1908): at 7 seeds z = 2 becomes 2.52. Scenes set it (targets.interval,
+  /// default "student_t"); false keeps the plain z multiple.
+  bool student_t = false;
 };
 
 class ForwardModel {

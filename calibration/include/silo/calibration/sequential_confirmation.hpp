@@ -7,10 +7,13 @@
 /// reached: |mean - target| - z se > tol). The confirmation stops as soon as every target is
 /// reached, or one target is decided not reached (the point then fails whatever the other
 /// targets do), or `max_seeds` seeds are in, or the next batch does not fit in the remaining
-/// runs or the time limit. Repeated looks at a growing sample make each verdict slightly less
-/// certain than one look at z = 2 (about 5 % instead of 2.3 % per side over ten looks:
-/// Armitage, McPherson & Rowe 1969, J. R. Stat. Soc. A 132:235); the report gives z and the
-/// number of seeds.
+/// runs or the time limit. Repeated looks at a growing sample make a verdict at a fixed z far
+/// less certain than one look (Armitage, McPherson & Rowe 1969, J. R. Stat. Soc. A 132:235):
+/// with a true mean on the edge of the band, looks at 3, 5, ..., 29, 30 seeds and z = 2 say
+/// "reached" about 18 % of the time with the normal multiple and 10 % with Student's, against
+/// 2.3 % for one look at a known sd (bench/calibration_sequential_results.md). The scenes
+/// therefore raise z to the constant per-look level of Pocock (1977, Biometrika 64:191) that
+/// keeps the error over all the looks at the one-look level: pocock_look_z().
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,6 +52,19 @@ struct SequentialConfirmation {
 
 /// Seeds below which nothing is decided (a standard error from 1 degree of freedom is too weak).
 inline constexpr int kMinDecisionSeeds = 3;
+
+/// The seed counts at which a confirmation from `first_seeds`, adding `step` seeds up to
+/// `max_seeds`, can decide (kMinDecisionSeeds and more).
+std::vector<int> confirmation_looks(int first_seeds, int step, int max_seeds);
+
+/// The per-look z of a Pocock boundary: the z such that, with a true mean on the edge of the
+/// tolerance band and normal seed outputs, the probability that any look of `looks` (seed
+/// counts) says "reached" equals the one-look probability Phi(-z_one_look); with `student_t`
+/// each look applies the t quantile of Phi(z) at n - 1 dof (MacroTarget::student_t). By Monte
+/// Carlo over `paths` seeded paths (the same number on every run; its own error about 0.02 in
+/// z at the default 40000). Looks 3, 5, ..., 29, 30 and z = 2: 2.70 with student_t. Throws
+/// InputError for an empty look list, a look below 2 seeds, z <= 0 or fewer than 1000 paths.
+double pocock_look_z(const std::vector<int>& looks, double z_one_look, bool student_t, int paths = 40000);
 
 /// The decision on one target at (mean, se) with the target's z and tolerance; undecided with
 /// fewer than kMinDecisionSeeds seeds.
