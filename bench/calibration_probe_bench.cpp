@@ -6,7 +6,8 @@
 //   TEST: biaxial | wall | heap | oedometer
 //   keys: mu mu_w mu_r kn (micro point), seeds (count, from 1), n (particles of the test),
 //         stress (Pa; biaxial: comma list), eps (biaxial end strain), travel (wall, diameters),
-//         I (inertial number), seed0 (first seed, default 1); heap: pour (s), ke (settling
+//         I (inertial number), seed0 (first seed, default 1); wall: box_v (0: the engine sees
+//         the shear box at rest, the lab of dem-lab/5), curve (print tau / sigma_n); heap: pour (s), ke (settling
 //         fraction), surface_settle (d), surface_window (s), inlet (m/s), clearance (d),
 //         roll_damping, profile (print the surface, diameters); biaxial: stop (peak_stop_strain,
 //         default 0: the full test), servo_i (servo_integral), curve (print the curve and the servo's sigma_xx / sigma3)
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   }
   o.max_axial_strain = num("eps", o.max_axial_strain);
   o.shear_displacement = num("travel", o.shear_displacement);
+  o.shear_box_velocity = num("box_v", 1.0) != 0.0;
   o.inertial_number = num("I", o.inertial_number);
   o.peak_stop_strain = num("stop", 0.0);
   o.servo_integral = num("servo_i", o.servo_integral);
@@ -136,6 +138,22 @@ int main(int argc, char** argv) {
       std::printf("seed %llu: phi_w steady %.2f peak %.2f deg, steps %lld\n", static_cast<unsigned long long>(seed),
                   f.steady.phi_wall_deg.value, f.peak.phi_wall_deg.value,
                   static_cast<long long>(lab.last_stats().steps));
+      // The servo, the two rough plates and where the specimen slips (calibration_dem_results.md
+      // "Wall shear scatter of the cobbles").
+      const auto st = lab.last_stats();
+      std::printf("  sigma_n held: lid %.3f strip %.3f; tau/sigma_n: strip %.3f (chunk sd %.3f) lid %.3f; "
+                  "strip contacts %.1f sliding %.3f; "
+                  "slip profile (x displacement / travel, per diameter band from the strip):",
+                  st.lid_held, st.strip_held, st.strip_friction, st.strip_friction_sd, st.lid_friction,
+                  st.strip_contacts, st.strip_sliding);
+      for (double s : st.slip_profile) std::printf(" %.2f", s);
+      std::printf("\n");
+      if (kv.count("curve")) {
+        std::printf("  curve (displacement/d tau/sigma_n):");
+        for (std::size_t i = 0; i < c.shear_stress.size(); ++i)
+          std::printf(" %.3f %.4f;", c.displacement[i] / o.sizes.mean_diameter, c.shear_stress[i] / sn);
+        std::printf("\n");
+      }
     } else if (test == "heap") {
       // One heap, every reading of its surface (bench/calibration_heap_results.md).
       silo::calibration::HeapSurface surf;

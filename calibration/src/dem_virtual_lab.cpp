@@ -91,6 +91,7 @@ void place_walls(std::vector<WallSegment>& w, const Box& b, double ext, double b
 struct Loads {
   double s[4] = {0, 0, 0, 0};
   double tau_bottom = 0.0;  // shear stress on the bottom wall, +x, Pa
+  double tau_top = 0.0;     // shear stress on the lid, +x, Pa (bench diagnostics)
   int n[4] = {0, 0, 0, 0};
   double sxx() const { return 0.5 * (s[0] + s[1]); }
   double syy() const { return 0.5 * (s[2] + s[3]); }
@@ -98,7 +99,7 @@ struct Loads {
 
 Loads measure(const Engine& e, const Box& b) {
   Loads L;
-  double f[4] = {0, 0, 0, 0}, fx_bottom = 0.0;
+  double f[4] = {0, 0, 0, 0}, fx_bottom = 0.0, fx_top = 0.0;
   for (const auto& c : e.wall_contacts()) {
     const int k = c.segment;
     if (k < 0 || k > 3) continue;
@@ -107,13 +108,14 @@ Loads measure(const Engine& e, const Box& b) {
     if (k == 0) f[0] -= c.fx;
     if (k == 1) f[1] += c.fx;
     if (k == 2) { f[2] -= c.fy; fx_bottom += c.fx; }
-    if (k == 3) f[3] += c.fy;
+    if (k == 3) { f[3] += c.fy; fx_top += c.fx; }
   }
   L.s[0] = f[0] / b.height();
   L.s[1] = f[1] / b.height();
   L.s[2] = f[2] / b.width();
   L.s[3] = f[3] / b.width();
   L.tau_bottom = fx_bottom / b.width();
+  L.tau_top = fx_top / b.width();
   return L;
 }
 
@@ -534,7 +536,18 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
   out.inertial_number = inertial(rate, o_, sigma_n);
   const int total = static_cast<int>(std::ceil(travel / (v * dtc)));
   const int every = std::max(1, total / 200);
+  // The box moves at v along the strip: the engine sees its walls' contacts relative to that
+  // motion, so the lid carries the specimen's top instead of rubbing on it (a lid at rest in the
+  // engine's eyes resisted with 0.3-0.47 sigma_n at mu_w = 0.5 and the push to overcome both
+  // plates broke the specimen inside; bench/calibration_dem_results.md "Wall shear scatter").
+  if (o_.shear_box_velocity)
+    for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{3}}) e.set_wall_velocity(k, v, 0.0);
   double shift = 0.0, tau_sum = 0.0, sn_sum = 0.0;
+  // Diagnostics for bench/ (DemLabStats): they do not enter the curve.
+  const std::vector<double> x_start = e.particles().x;
+  double lid_sn = 0.0, strip_sn = 0.0, lid_tau = 0.0, strip_tau = 0.0, ratio_sum = 0.0, ratio_sq = 0.0;
+  double slide_sum = 0.0, strip_n_sum = 0.0;
+  int diag_n = 0;
   for (int it = 1; it <= total; ++it) {
     sp.box.xl += v * dtc;
     sp.box.xr += v * dtc;
@@ -546,6 +559,25 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
     sp.box.yt += servo_step(L.s[3], sigma_n, sp.box.width(), c.pw.kn, L.n[3], cap);
     tau_sum += L.tau_bottom;
     sn_sum += L.s[2];
+    lid_sn += L.s[3];
+    strip_sn += L.s[2];
+    lid_tau += L.tau_top;
+    strip_tau += L.tau_bottom;
+    {
+      int sliding = 0, on_strip = 0;
+      for (const auto& wc : e.wall_contacts())
+        if (wc.segment == 2) {
+          ++on_strip;
+          if (std::abs(wc.fx) >= 0.98 * m.mu_w * std::abs(wc.fy)) ++sliding;
+        }
+      slide_sum += on_strip > 0 ? static_cast<double>(sliding) / on_strip : 0.0;
+      strip_n_sum += on_strip;
+    }
+    if (L.s[2] > 0.0) {
+      ratio_sum += L.tau_bottom / L.s[2];
+      ratio_sq += (L.tau_bottom / L.s[2]) * (L.tau_bottom / L.s[2]);
+      ++diag_n;
+    }
     if (it % every == 0 && sn_sum > 0.0) {
       out.displacement.push_back(shift);
       // The friction mobilised on the strip, tau / sigma_n (means since the last point), at the
@@ -554,7 +586,31 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
       tau_sum = sn_sum = 0.0;
     }
   }
-  set_stats(work_stats(steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate));
+  DemLabStats stats = work_stats(steps, static_cast<std::int64_t>(e.particles().size()), c.dt, rate);
+  stats.lid_held = lid_sn / total / sigma_n;
+  stats.strip_held = strip_sn / total / sigma_n;
+  stats.lid_friction = lid_sn > 0.0 ? lid_tau / lid_sn : 0.0;
+  stats.strip_friction = strip_sn > 0.0 ? strip_tau / strip_sn : 0.0;
+  stats.strip_sliding = slide_sum / total;
+  stats.strip_contacts = strip_n_sum / total;
+  if (diag_n > 1) {
+    const double mean = ratio_sum / diag_n;
+    stats.strip_friction_sd = std::sqrt(std::max(0.0, ratio_sq / diag_n - mean * mean));
+  }
+  {
+    const auto& p = e.particles();
+    const int bands = std::max(1, static_cast<int>(std::ceil(sp.box.height() / sp.d_mean)));
+    std::vector<double> sum(static_cast<std::size_t>(bands), 0.0);
+    std::vector<int> count(static_cast<std::size_t>(bands), 0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const int b = std::clamp(static_cast<int>((p.y[i] - sp.box.yb) / sp.d_mean), 0, bands - 1);
+      sum[b] += p.x[i] - x_start[i];
+      ++count[b];
+    }
+    for (int b = 0; b < bands; ++b)
+      stats.slip_profile.push_back(count[b] > 0 && shift > 0.0 ? sum[b] / count[b] / shift : 0.0);
+  }
+  set_stats(stats);
   return out;
 }
 

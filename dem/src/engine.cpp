@@ -200,6 +200,8 @@ void Engine::forces(Kick kick) {
   const std::int32_t* cs = nl_.cross_start.data(); const std::int32_t* ck = nl_.cross_k.data();
   const std::int32_t* cj = nl_.cross_j.data();
   const WallSegment* walls = walls_.data();
+  const double* wall_v = wall_v_.data();
+  const auto moving_walls = static_cast<std::int32_t>(wall_v_.size() / 2);
   const PairProperties pp_shared = c_.pp, pw_shared = c_.pw;
   const double dt = c_.dt, half = kick == Kick::kNone ? 0.0 : 0.5 * c_.dt, g = c_.gravity;
   const bool fused = kick == Kick::kFused;
@@ -306,8 +308,14 @@ void Engine::forces(Kick kick) {
             }
             ContactGeometry geo;
             geo.overlap = ov;
-            geo.vn = vxi * nx + vyi * ny;
-            geo.vt = -vxi * ny + vyi * nx + wi * ri;
+            // Relative to the wall's surface (set_wall_velocity); a fixed wall skips the subtraction.
+            double vxr = vxi, vyr = vyi;
+            if (wseg[k] < moving_walls) {
+              vxr -= wall_v[2 * wseg[k]];
+              vyr -= wall_v[2 * wseg[k] + 1];
+            }
+            geo.vn = vxr * nx + vyr * ny;
+            geo.vt = -vxr * ny + vyr * nx + wi * ri;
             geo.m_eff = m[i];
             geo.r_eff = ri;
             geo.dt = dt;
@@ -453,6 +461,15 @@ double Engine::elastic_energy() const {
     }
   }
   return e;
+}
+
+void Engine::set_wall_velocity(std::size_t segment, double vx, double vy) {
+  if (segment >= walls_.size())
+    throw InputError("Engine::set_wall_velocity: segment " + std::to_string(segment) + " (allowed: below " +
+                     std::to_string(walls_.size()) + ", the number of walls)");
+  if (wall_v_.size() < 2 * (segment + 1)) wall_v_.resize(2 * (segment + 1), 0.0);
+  wall_v_[2 * segment] = vx;
+  wall_v_[2 * segment + 1] = vy;
 }
 
 std::vector<WallContact> Engine::wall_contacts() const {

@@ -60,6 +60,12 @@ struct DemLabOptions {
   double inertial_number = 5e-4;
   double max_axial_strain = 0.12;    ///< biaxial: end of the test
   double shear_displacement = 6.0;   ///< wall shear: end of the test, mean diameters
+  /// Wall shear: the engine is told the velocity of the box carried along the strip (lateral
+  /// walls and lid, dem::Engine::set_wall_velocity), so the lid moves with the specimen as the
+  /// cover of a Jenike cell does (ASTM D6128). false: the lab of dem-lab/5, whose engine saw the
+  /// lid at rest, a second rough plate dragging the specimen's top at up to mu_w sigma_n (for A/B
+  /// benches only; bench/calibration_dem_results.md "Wall shear scatter of the cobbles").
+  bool shear_box_velocity = true;
   /// Particle friction while the specimen is consolidated (then the test's own): a low value
   /// gives a dense specimen with a peak and dilatancy. Typical 0.1.
   double preparation_friction = 0.1;
@@ -97,6 +103,18 @@ struct DemLabStats {
   /// recorded point of the curve (its lag while the specimen dilates; typical 1.0-1.3).
   double lateral_held = 0.0;
   std::vector<double> lateral_ratio;
+  /// Wall shear (bench/calibration_dem_results.md "Wall shear scatter of the cobbles"): the
+  /// lid's and the strip's sigma_n / target (means over the shearing; typical 1.0), the lid's
+  /// and the strip's tau / sigma_n (the lid's is negative when it resists the specimen's travel),
+  /// the standard deviation of the strip's tau / sigma_n between chunks of 20 steps (stick-slip)
+  /// and, per band of one mean diameter above the strip (bottom first), the band's mean x
+  /// displacement over the shearing / the box's travel (1: moves with the box, 0: stays on the strip).
+  double lid_held = 0.0, strip_held = 0.0;
+  double lid_friction = 0.0, strip_friction = 0.0, strip_friction_sd = 0.0;
+  /// Wall shear: the fraction of the strip's contacts that slide (|f_t| >= 0.98 mu_w f_n; the
+  /// others stick or roll), mean over the shearing, and the strip's mean contact count.
+  double strip_sliding = 0.0, strip_contacts = 0.0;
+  std::vector<double> slip_profile;
 };
 
 class DemVirtualLab : public VirtualLab {

@@ -94,6 +94,11 @@ class Engine {
   /// pairs within s_i + skin/2, and a particle alone closes at most its reach s_i). The
   /// caller keeps count; used by the servo walls of calibration/.
   std::vector<WallSegment>& walls_within_skin() { return walls_; }
+  /// Velocity of wall segment k's surface (m/s; default 0, a fixed wall), for a wall its owner
+  /// moves between runs (the wall-shear lid of calibration/, carried along with the specimen):
+  /// its contacts' normal and tangential velocities are the particle's relative to it, so their
+  /// friction and damping see the wall's motion. Not saved by save_checkpoint.
+  void set_wall_velocity(std::size_t segment, double vx, double vy);
 
   double kinetic_energy() const;          ///< translational + rotational, J per m
   double gravitational_energy() const;    ///< sum m g y, J per m
@@ -134,6 +139,7 @@ class Engine {
 
   EngineConfig c_;
   std::vector<WallSegment> walls_;
+  std::vector<double> wall_v_;  // (vx, vy) of the first wall_v_.size() / 2 segments; empty: all fixed
   Particles p_;
   NeighborList nl_;
   bool dirty_ = true;
