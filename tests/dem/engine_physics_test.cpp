@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "silo/core/error.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/random.hpp"
 
@@ -65,6 +66,30 @@ TEST(SlidingDisc, EndsRollingAtTwoThirdsOfTheInitialSpeed) {
   const auto& p = eng.particles();
   EXPECT_NEAR(p.vx[0], 2.0 / 3.0 * v0, 1e-3 * v0);
   EXPECT_NEAR(p.w[0] * p.r[0], -p.vx[0], 1e-3 * v0);  // rolling: v = -w r (clockwise)
+}
+
+TEST(SlidingDisc, OnABeltEndsRollingAtAThirdOfTheBeltSpeed) {
+  // A disc at rest on a belt (a wall whose surface moves at u, Engine::set_wall_velocity) is the
+  // disc above thrown at -u in the belt's frame: it ends rolling on the belt at -2/3 u relative
+  // to it, i.e. at u/3 (Galilean invariance of the contact law, which sees relative velocities
+  // only). A wall seen at rest would leave the disc at rest.
+  EngineConfig c;
+  c.pp.kn = 1e6; c.pp.ks = 1e5; c.pp.mu = 0.3;
+  c.pw = c.pp;
+  const double m = disc_mass(kD);
+  c.pw.cn = damping_from_restitution(0.3, m, c.pw.kn);
+  c.pw.cs = 0.2 * c.pw.cn;
+  c.skin = 0.2 * kD;
+  c.dt = 0.1 * std::sqrt(m / c.pw.kn);
+  Engine eng(c, {WallSegment{-10, 0, 10, 0, true, true, WallTag::kBase, true}});
+  const double u = 1.0;
+  eng.set_wall_velocity(0, u, 0.0);
+  eng.add_particle(0.0, 0.5 * kD - m * 9.81 / c.pw.kn, kD, kRho, 0.0, 0.0);
+  eng.run(static_cast<std::int64_t>(0.3 / c.dt));  // slip ends at u / (3 mu g) = 0.11 s
+  const auto& p = eng.particles();
+  EXPECT_NEAR(p.vx[0], u / 3.0, 1e-3 * u);
+  EXPECT_NEAR(p.w[0] * p.r[0], u - p.vx[0], 1e-3 * u);  // rolling on the belt: v - u = -w r
+  EXPECT_THROW(eng.set_wall_velocity(1, u, 0.0), InputError);
 }
 
 struct InclineResult {
