@@ -8,7 +8,9 @@
 # (blocks of one diameter of travel). Cases: the lab of dem-lab/5 (box_v=0: the engine saw the lid
 # at rest) and of dem-lab/6 (box_v=1), a 4 x longer travel, a 4 x larger specimen (twice as wide
 # and high), and the Table 1 sand's wall (mu 0.8, mu_w 0.324, mu_r 0.823, k_n 7.8e6) as the
-# control. One engine thread, tests one after the other (about 15 min of CPU at 8 seeds).
+# control; cob_muwX: the cobbles against a strip of wall friction X (the sweep of mu_w across
+# tan phi_i = 0.41: where the failure leaves the wall); cob_murX: the cobbles with a rolling
+# resistance X (Table 3 has none: do the wall discs roll?). One engine thread, tests one after the other (about 15 min of CPU at 8 seeds).
 # Usage: sh bench/calibration_wall_scatter.sh BUILD_DIR OUT_DIR [SEEDS] [CASES]
 build=${1:?build dir}
 out=${2:?output dir}
@@ -24,6 +26,8 @@ for c in $cases; do
     lab6_travel24) a="$cob box_v=1 n=300 travel=24" ;;
     lab6_n1200) a="$cob box_v=1 n=1200 travel=6" ;;
     lab6_n1200_travel24) a="$cob box_v=1 n=1200 travel=24" ;;
+    cob_muw*) a="mu=1 mu_w=${c#cob_muw} mu_r=0 kn=1e7 stress=50e3 box_v=1 n=300 travel=6" ;;
+    cob_mur*) a="mu=1 mu_w=0.5 mu_r=${c#cob_mur} kn=1e7 stress=50e3 box_v=1 n=300 travel=6" ;;
     sand_lab5) a="$sand box_v=0 n=300 travel=6" ;;
     sand_lab6) a="$sand box_v=1 n=300 travel=6" ;;
     *) echo "unknown case $c"; exit 2 ;;

@@ -193,6 +193,26 @@ TEST(DemVirtualLab, WallShearNeverExceedsTheContactFrictionOfTheStrip) {
   EXPECT_LT(c.inertial_number, 1e-3);
 }
 
+TEST(DemVirtualLab, WallShearLidTravelsWithTheSpecimen) {
+  // The lid is carried along the strip with the specimen, as the cover of a Jenike cell (ASTM
+  // D6128): its contacts move with the top layer, so they do not slide and the lid's friction
+  // stays far below mu_w. A lid the engine saw at rest (lab dem-lab/5) was a second rough plate:
+  // the top layer slid on it over the whole travel at 0.63-0.94 mu_w (cobbles, 8 seeds,
+  // bench/calibration_dem_results.md "Wall shear scatter of the cobbles"). Bound: a third of mu_w.
+  auto o = small_lab();
+  o.shear_displacement = 3.0;
+  const double mu_w = 0.5, sn = 50e3;
+  DemVirtualLab lab(o);
+  lab.wall_shear(micro(1.0, mu_w), sn, 2);
+  const auto st = lab.last_stats();
+  EXPECT_LT(std::abs(st.lid_friction), mu_w / 3.0);
+  // The lid's servo holds sigma_n (proportional: a lag of a few per cent while the layer dilates).
+  EXPECT_NEAR(st.lid_held, 1.0, 0.05);
+  o.shear_box_velocity = false;
+  DemVirtualLab rest(o);
+  EXPECT_NE(rest.identity(), lab.identity()) << "cached readings of the dem-lab/5 wall shear must not be reused";
+}
+
 TEST(DemVirtualLab, RepeatableForASeed) {
   auto o = small_lab();
   o.specimen_particles = 150;
