@@ -7,7 +7,8 @@
 //   keys: mu mu_w mu_r kn (micro point), seeds (count, from 1), n (particles of the test),
 //         stress (Pa; biaxial: comma list), eps (biaxial end strain), travel (wall, diameters),
 //         I (inertial number), seed0 (first seed, default 1); wall: box_v (0: the engine sees
-//         the shear box at rest, the lab of dem-lab/5), curve (print tau / sigma_n); heap: pour (s), ke (settling
+//         the shear box at rest, the lab of dem-lab/5), box_mu (friction of the box's walls, default mu_w),
+//         curve (print tau / sigma_n); heap: pour (s), ke (settling
 //         fraction), surface_settle (d), surface_window (s), inlet (m/s), clearance (d),
 //         roll_damping, profile (print the surface, diameters); biaxial: stop (peak_stop_strain,
 //         default 0: the full test), servo_i (servo_integral), curve (print the curve and the servo's sigma_xx / sigma3)
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   o.max_axial_strain = num("eps", o.max_axial_strain);
   o.shear_displacement = num("travel", o.shear_displacement);
   o.shear_box_velocity = num("box_v", 1.0) != 0.0;
+  o.shear_box_friction = num("box_mu", -1.0);
   o.inertial_number = num("I", o.inertial_number);
   o.peak_stop_strain = num("stop", 0.0);
   o.servo_integral = num("servo_i", o.servo_integral);

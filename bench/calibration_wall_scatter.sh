@@ -6,7 +6,8 @@
 # target, the lid's and the strip's tau / sigma_n, the fraction of sliding strip contacts, the
 # first band's slip / travel and the within-curve standard error of the steady window's mean
 # (blocks of one diameter of travel). Cases: the lab of dem-lab/5 (box_v=0: the engine saw the lid
-# at rest) and of dem-lab/6 (box_v=1), a 4 x longer travel, a 4 x larger specimen (twice as wide
+# at rest) and of dem-lab/6 (box_v=1), a frictionless box (lateral walls and lid, box_mu=0;
+# the strip keeps mu_w), a 4 x longer travel, a 4 x larger specimen (twice as wide
 # and high), and the Table 1 sand's wall (mu 0.8, mu_w 0.324, mu_r 0.823, k_n 7.8e6) as the
 # control; cob_muwX: the cobbles against a strip of wall friction X (the sweep of mu_w across
 # tan phi_i = 0.41: where the failure leaves the wall); cob_murX: the cobbles with a rolling
@@ -24,6 +25,7 @@ for c in $cases; do
     lab5) a="$cob box_v=0 n=300 travel=6" ;;
     lab6) a="$cob box_v=1 n=300 travel=6" ;;
     lab6_travel24) a="$cob box_v=1 n=300 travel=24" ;;
+    lab6_box_mu0) a="$cob box_v=1 box_mu=0 n=300 travel=6" ;;
     lab6_n1200) a="$cob box_v=1 n=1200 travel=6" ;;
     lab6_n1200_travel24) a="$cob box_v=1 n=1200 travel=24" ;;
     cob_muw*) a="mu=1 mu_w=${c#cob_muw} mu_r=0 kn=1e7 stress=50e3 box_v=1 n=300 travel=6" ;;

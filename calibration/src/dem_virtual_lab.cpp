@@ -354,12 +354,12 @@ std::string DemVirtualLab::identity() const {
   // dem-lab/6: the wall shear's box carried with its velocity (the lid no longer a second
   // rough plate); the biaxial, oedometer and heap are those of dem-lab/5.
   return fmt::format("dem-lab/6 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
-                     "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={},box_v={} comp={} tol={} unload={} "
+                     "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={},box_v={},box_mu={} comp={} tol={} unload={} "
                      "peak_stop={},{} servo_i={} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{}",
                      o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
                      o_.restitution, o_.ks_over_kn, o_.cs_over_cn, o_.wall_stiffness_ratio, o_.dt_fraction, o_.preparation_friction,
                      o_.specimen_particles, o_.shear_particles, o_.heap_particles, o_.inertial_number,
-                     o_.max_axial_strain, o_.shear_displacement, o_.shear_box_velocity ? 1 : 0, o_.compaction_speed, o_.servo_tolerance,
+                     o_.max_axial_strain, o_.shear_displacement, o_.shear_box_velocity ? 1 : 0, o_.shear_box_friction, o_.compaction_speed, o_.servo_tolerance,
                      o_.unload_fraction, o_.peak_stop_strain, o_.peak_stop_min_strain, o_.servo_integral, o_.roll_k_factor,
                      o_.roll_damping, heap_fit_method_name(o_.heap_fit), o_.heap_fit_low, o_.heap_fit_high,
                      o_.heap_pour_time, o_.heap_ke_fraction, o_.heap_surface_settle, o_.heap_surface_window,
@@ -544,6 +544,8 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
   // plates broke the specimen inside; bench/calibration_dem_results.md "Wall shear scatter").
   if (o_.shear_box_velocity)
     for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{3}}) e.set_wall_velocity(k, v, 0.0);
+  if (o_.shear_box_friction >= 0.0)
+    for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{3}}) e.set_wall_friction(k, o_.shear_box_friction);
   double shift = 0.0, tau_sum = 0.0, sn_sum = 0.0;
   // Diagnostics for bench/ (DemLabStats): they do not enter the curve.
   const std::vector<double> x_start = e.particles().x;

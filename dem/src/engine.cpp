@@ -202,6 +202,8 @@ void Engine::forces(Kick kick) {
   const WallSegment* walls = walls_.data();
   const double* wall_v = wall_v_.data();
   const auto moving_walls = static_cast<std::int32_t>(wall_v_.size() / 2);
+  const double* wall_mu = wall_mu_.data();
+  const auto own_mu_walls = static_cast<std::int32_t>(wall_mu_.size());
   const PairProperties pp_shared = c_.pp, pw_shared = c_.pw;
   const double dt = c_.dt, half = kick == Kick::kNone ? 0.0 : 0.5 * c_.dt, g = c_.gravity;
   const bool fused = kick == Kick::kFused;
@@ -320,14 +322,15 @@ void Engine::forces(Kick kick) {
             geo.r_eff = ri;
             geo.dt = dt;
             double fn, ft;
+            const double mu_k = wseg[k] < own_mu_walls ? wall_mu[wseg[k]] : pw.mu;
             if constexpr (L == ContactLaw::kLinear) {
               const double cn = linear_normal_damping(geo, pw);
               fn = linear_normal_force(geo, pw, cn);
-              ft = tangential_force(geo, pw.ks, pw.zeta > 0.0 ? pw.cs_over_cn * cn : pw.cs, pw.mu, fn, wxi[k]);
+              ft = tangential_force(geo, pw.ks, pw.zeta > 0.0 ? pw.cs_over_cn * cn : pw.cs, mu_k, fn, wxi[k]);
             } else {
               const HertzStiffness hs = hertz_mindlin_normal(geo, pw);
               fn = hs.fn;
-              ft = tangential_force(geo, hs.kt, hs.ct, pw.mu, fn, wxi[k]);
+              ft = tangential_force(geo, hs.kt, hs.ct, mu_k, fn, wxi[k]);
             }
             const double fcx = -fn * nx - ft * ny, fcy = -fn * ny + ft * nx;
             fxi += fcx;
@@ -470,6 +473,14 @@ void Engine::set_wall_velocity(std::size_t segment, double vx, double vy) {
   if (wall_v_.size() < 2 * (segment + 1)) wall_v_.resize(2 * (segment + 1), 0.0);
   wall_v_[2 * segment] = vx;
   wall_v_[2 * segment + 1] = vy;
+}
+
+void Engine::set_wall_friction(std::size_t segment, double mu) {
+  if (segment >= walls_.size() || !(mu >= 0.0))
+    throw InputError("Engine::set_wall_friction: segment " + std::to_string(segment) + ", mu " + std::to_string(mu) +
+                     " (allowed: segment below " + std::to_string(walls_.size()) + ", mu >= 0)");
+  if (wall_mu_.size() < segment + 1) wall_mu_.resize(segment + 1, c_.pw.mu);
+  wall_mu_[segment] = mu;
 }
 
 std::vector<WallContact> Engine::wall_contacts() const {

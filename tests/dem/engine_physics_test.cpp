@@ -92,6 +92,29 @@ TEST(SlidingDisc, OnABeltEndsRollingAtAThirdOfTheBeltSpeed) {
   EXPECT_THROW(eng.set_wall_velocity(1, u, 0.0), InputError);
 }
 
+TEST(SlidingDisc, OnAFrictionlessWallOfItsOwnKeepsSliding) {
+  // The disc above on a wall given friction 0 (Engine::set_wall_friction) while pw.mu = 0.3: no
+  // tangential force, so it keeps v0 and no spin; an engine that used pw.mu would end it rolling at
+  // 2/3 v0.
+  EngineConfig c;
+  c.pp.kn = 1e6; c.pp.ks = 1e5; c.pp.mu = 0.3;
+  c.pw = c.pp;
+  const double m = disc_mass(kD);
+  c.pw.cn = damping_from_restitution(0.3, m, c.pw.kn);
+  c.pw.cs = 0.2 * c.pw.cn;
+  c.skin = 0.2 * kD;
+  c.dt = 0.1 * std::sqrt(m / c.pw.kn);
+  Engine eng(c, {WallSegment{-10, 0, 10, 0, true, true, WallTag::kBase, true}});
+  eng.set_wall_friction(0, 0.0);
+  const double v0 = 1.0;
+  eng.add_particle(0.0, 0.5 * kD - m * 9.81 / c.pw.kn, kD, kRho, v0, 0.0);
+  eng.run(static_cast<std::int64_t>(0.3 / c.dt));
+  const auto& p = eng.particles();
+  EXPECT_NEAR(p.vx[0], v0, 1e-9 * v0);
+  EXPECT_NEAR(p.w[0], 0.0, 1e-9);
+  EXPECT_THROW(eng.set_wall_friction(0, -0.1), InputError);
+}
+
 struct InclineResult {
   double displacement = 0.0;  // along the slope, m
   double speed_late = 0.0, accel = 0.0;

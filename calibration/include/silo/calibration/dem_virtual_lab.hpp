@@ -66,6 +66,9 @@ struct DemLabOptions {
   /// lid at rest, a second rough plate dragging the specimen's top at up to mu_w sigma_n (for A/B
   /// benches only; bench/calibration_dem_results.md "Wall shear scatter of the cobbles").
   bool shear_box_velocity = true;
+  /// Wall shear: friction of the box's lateral walls and lid (< 0: mu_w, the box of dem-lab/5
+  /// and 6, of the strip's material).
+  double shear_box_friction = -1.0;
   /// Particle friction while the specimen is consolidated (then the test's own): a low value
   /// gives a dense specimen with a peak and dilatancy. Typical 0.1.
   double preparation_friction = 0.1;

@@ -99,6 +99,9 @@ class Engine {
   /// its contacts' normal and tangential velocities are the particle's relative to it, so their
   /// friction and damping see the wall's motion. Not saved by save_checkpoint.
   void set_wall_velocity(std::size_t segment, double vx, double vy);
+  /// Friction coefficient of wall segment k's contacts (default: config().pw.mu), for a wall
+  /// of another material than the others. Not saved by save_checkpoint.
+  void set_wall_friction(std::size_t segment, double mu);
 
   double kinetic_energy() const;          ///< translational + rotational, J per m
   double gravitational_energy() const;    ///< sum m g y, J per m
@@ -139,6 +142,7 @@ class Engine {
 
   EngineConfig c_;
   std::vector<WallSegment> walls_;
+  std::vector<double> wall_mu_;  // friction of the first wall_mu_.size() segments; empty: all pw.mu
   std::vector<double> wall_v_;  // (vx, vy) of the first wall_v_.size() / 2 segments; empty: all fixed
   Particles p_;
   NeighborList nl_;
