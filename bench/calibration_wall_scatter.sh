@@ -10,7 +10,7 @@
 # the strip keeps mu_w), a 4 x longer travel, a 4 x larger specimen (twice as wide
 # and high), and the Table 1 sand's wall (mu 0.8, mu_w 0.324, mu_r 0.823, k_n 7.8e6) as the
 # control; cob_muwX: the cobbles against a strip of wall friction X (the sweep of mu_w across
-# tan phi_i = 0.41: where the failure leaves the wall); cob_murX: the cobbles with a rolling
+# tan phi_i = 0.43: where the failure leaves the wall); cob_murX: the cobbles with a rolling
 # resistance X (Table 3 has none: do the wall discs roll?). One engine thread, tests one after the other (about 15 min of CPU at 8 seeds).
 # Usage: sh bench/calibration_wall_scatter.sh BUILD_DIR OUT_DIR [SEEDS] [CASES]
 build=${1:?build dir}
