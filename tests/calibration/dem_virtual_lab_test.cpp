@@ -193,6 +193,22 @@ TEST(DemVirtualLab, WallShearNeverExceedsTheContactFrictionOfTheStrip) {
   EXPECT_LT(c.inertial_number, 1e-3);
 }
 
+TEST(DemVirtualLab, WallShearSmootherThanTheMaterialSlidesAtTheContactFriction) {
+  // A strip much smoother than the material's internal friction (mu_w = 0.2 against tan phi_i =
+  // 0.43 of mu = 1 discs): the failure is at the wall, every strip contact slides, so Coulomb at
+  // each gives tau = mu_w sigma_n on the strip (the cobbles at mu_w = 0.2 read 11.31 +- 0.00 deg
+  // over 8 seeds). Tolerance 2 %: the few contacts that stick for a moment (1-2 % of them).
+  // Near tan phi_i the wall layer of these discs (no rolling resistance) partly rolls and the
+  // reading wanders (bench/calibration_dem_results.md "Wall shear scatter of the cobbles").
+  auto o = small_lab();
+  o.shear_displacement = 3.0;
+  const double mu_w = 0.2, sn = 50e3;
+  DemVirtualLab lab(o);
+  const auto f = fit_wall_friction({lab.wall_shear(micro(1.0, mu_w), sn, 2)});
+  EXPECT_NEAR(std::tan(f.steady.phi_wall_deg.value * std::numbers::pi / 180.0), mu_w, 0.02 * mu_w);
+  EXPECT_GT(lab.last_stats().strip_sliding, 0.95);
+}
+
 TEST(DemVirtualLab, WallShearLidTravelsWithTheSpecimen) {
   // The lid is carried along the strip with the specimen, as the cover of a Jenike cell (ASTM
   // D6128): its contacts move with the top layer, so they do not slide and the lid's friction
