@@ -74,6 +74,12 @@ void Engine::rebuild() {
 }
 
 void Engine::run(std::int64_t steps) {
+  wall_surface_.assign(walls_.size(), WallSurface{0.0, 0.0, c_.pw.mu});
+  for (std::size_t k = 0; k < walls_.size() && 2 * k + 1 < wall_v_.size(); ++k) {
+    wall_surface_[k].vx = wall_v_[2 * k];
+    wall_surface_[k].vy = wall_v_[2 * k + 1];
+  }
+  for (std::size_t k = 0; k < walls_.size() && k < wall_mu_.size(); ++k) wall_surface_[k].mu = wall_mu_[k];
   const bool roll = rolling();
   const bool rot = !c_.lock_rotation;
   // Compile-time dispatch, once per call (DESIGN.md: dispatch per scene, not per pair). A scene
@@ -200,10 +206,7 @@ void Engine::forces(Kick kick) {
   const std::int32_t* cs = nl_.cross_start.data(); const std::int32_t* ck = nl_.cross_k.data();
   const std::int32_t* cj = nl_.cross_j.data();
   const WallSegment* walls = walls_.data();
-  const double* wall_v = wall_v_.data();
-  const auto moving_walls = static_cast<std::int32_t>(wall_v_.size() / 2);
-  const double* wall_mu = wall_mu_.data();
-  const auto own_mu_walls = static_cast<std::int32_t>(wall_mu_.size());
+  const WallSurface* surface = wall_surface_.data();
   const PairProperties pp_shared = c_.pp, pw_shared = c_.pw;
   const double dt = c_.dt, half = kick == Kick::kNone ? 0.0 : 0.5 * c_.dt, g = c_.gravity;
   const bool fused = kick == Kick::kFused;
@@ -310,19 +313,16 @@ void Engine::forces(Kick kick) {
             }
             ContactGeometry geo;
             geo.overlap = ov;
-            // Relative to the wall's surface (set_wall_velocity); a fixed wall skips the subtraction.
-            double vxr = vxi, vyr = vyi;
-            if (wseg[k] < moving_walls) {
-              vxr -= wall_v[2 * wseg[k]];
-              vyr -= wall_v[2 * wseg[k] + 1];
-            }
+            // Relative to the wall's surface (set_wall_velocity; 0 for a fixed wall).
+            const WallSurface& su = surface[wseg[k]];
+            const double vxr = vxi - su.vx, vyr = vyi - su.vy;
             geo.vn = vxr * nx + vyr * ny;
             geo.vt = -vxr * ny + vyr * nx + wi * ri;
             geo.m_eff = m[i];
             geo.r_eff = ri;
             geo.dt = dt;
             double fn, ft;
-            const double mu_k = wseg[k] < own_mu_walls ? wall_mu[wseg[k]] : pw.mu;
+            const double mu_k = su.mu;
             if constexpr (L == ContactLaw::kLinear) {
               const double cn = linear_normal_damping(geo, pw);
               fn = linear_normal_force(geo, pw, cn);

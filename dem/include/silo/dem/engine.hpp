@@ -144,6 +144,12 @@ class Engine {
   std::vector<WallSegment> walls_;
   std::vector<double> wall_mu_;  // friction of the first wall_mu_.size() segments; empty: all pw.mu
   std::vector<double> wall_v_;  // (vx, vy) of the first wall_v_.size() / 2 segments; empty: all fixed
+  // Every segment's surface (velocity, friction), filled from the two above at each run(): the
+  // kernel reads it without a branch (a fixed wall subtracts 0.0, which leaves the bits as they were).
+  struct WallSurface {
+    double vx = 0.0, vy = 0.0, mu = 0.0;
+  };
+  std::vector<WallSurface> wall_surface_;
   Particles p_;
   NeighborList nl_;
   bool dirty_ = true;
