@@ -74,6 +74,12 @@ void Engine::rebuild() {
 }
 
 void Engine::run(std::int64_t steps) {
+  wall_surface_.assign(walls_.size(), WallSurface{0.0, 0.0, c_.pw.mu});
+  for (std::size_t k = 0; k < walls_.size() && 2 * k + 1 < wall_v_.size(); ++k) {
+    wall_surface_[k].vx = wall_v_[2 * k];
+    wall_surface_[k].vy = wall_v_[2 * k + 1];
+  }
+  for (std::size_t k = 0; k < walls_.size() && k < wall_mu_.size(); ++k) wall_surface_[k].mu = wall_mu_[k];
   const bool roll = rolling();
   const bool rot = !c_.lock_rotation;
   // Compile-time dispatch, once per call (DESIGN.md: dispatch per scene, not per pair). A scene
@@ -200,6 +206,7 @@ void Engine::forces(Kick kick) {
   const std::int32_t* cs = nl_.cross_start.data(); const std::int32_t* ck = nl_.cross_k.data();
   const std::int32_t* cj = nl_.cross_j.data();
   const WallSegment* walls = walls_.data();
+  const WallSurface* surface = wall_surface_.data();
   const PairProperties pp_shared = c_.pp, pw_shared = c_.pw;
   const double dt = c_.dt, half = kick == Kick::kNone ? 0.0 : 0.5 * c_.dt, g = c_.gravity;
   const bool fused = kick == Kick::kFused;
@@ -306,20 +313,24 @@ void Engine::forces(Kick kick) {
             }
             ContactGeometry geo;
             geo.overlap = ov;
-            geo.vn = vxi * nx + vyi * ny;
-            geo.vt = -vxi * ny + vyi * nx + wi * ri;
+            // Relative to the wall's surface (set_wall_velocity; 0 for a fixed wall).
+            const WallSurface& su = surface[wseg[k]];
+            const double vxr = vxi - su.vx, vyr = vyi - su.vy;
+            geo.vn = vxr * nx + vyr * ny;
+            geo.vt = -vxr * ny + vyr * nx + wi * ri;
             geo.m_eff = m[i];
             geo.r_eff = ri;
             geo.dt = dt;
             double fn, ft;
+            const double mu_k = su.mu;
             if constexpr (L == ContactLaw::kLinear) {
               const double cn = linear_normal_damping(geo, pw);
               fn = linear_normal_force(geo, pw, cn);
-              ft = tangential_force(geo, pw.ks, pw.zeta > 0.0 ? pw.cs_over_cn * cn : pw.cs, pw.mu, fn, wxi[k]);
+              ft = tangential_force(geo, pw.ks, pw.zeta > 0.0 ? pw.cs_over_cn * cn : pw.cs, mu_k, fn, wxi[k]);
             } else {
               const HertzStiffness hs = hertz_mindlin_normal(geo, pw);
               fn = hs.fn;
-              ft = tangential_force(geo, hs.kt, hs.ct, pw.mu, fn, wxi[k]);
+              ft = tangential_force(geo, hs.kt, hs.ct, mu_k, fn, wxi[k]);
             }
             const double fcx = -fn * nx - ft * ny, fcy = -fn * ny + ft * nx;
             fxi += fcx;
@@ -453,6 +464,23 @@ double Engine::elastic_energy() const {
     }
   }
   return e;
+}
+
+void Engine::set_wall_velocity(std::size_t segment, double vx, double vy) {
+  if (segment >= walls_.size())
+    throw InputError("Engine::set_wall_velocity: segment " + std::to_string(segment) + " (allowed: below " +
+                     std::to_string(walls_.size()) + ", the number of walls)");
+  if (wall_v_.size() < 2 * (segment + 1)) wall_v_.resize(2 * (segment + 1), 0.0);
+  wall_v_[2 * segment] = vx;
+  wall_v_[2 * segment + 1] = vy;
+}
+
+void Engine::set_wall_friction(std::size_t segment, double mu) {
+  if (segment >= walls_.size() || !(mu >= 0.0))
+    throw InputError("Engine::set_wall_friction: segment " + std::to_string(segment) + ", mu " + std::to_string(mu) +
+                     " (allowed: segment below " + std::to_string(walls_.size()) + ", mu >= 0)");
+  if (wall_mu_.size() < segment + 1) wall_mu_.resize(segment + 1, c_.pw.mu);
+  wall_mu_[segment] = mu;
 }
 
 std::vector<WallContact> Engine::wall_contacts() const {
