@@ -46,10 +46,8 @@ TEST(Energy, ConservedWithoutDamping) {
   EXPECT_LT(worst, 2e-3 * e0) << "after " << eng.step() << " steps";
 }
 
-TEST(SlidingDisc, EndsRollingAtTwoThirdsOfTheInitialSpeed) {
-  // A disc thrown without spin slides on a flat wall until it rolls. Angular momentum about the
-  // contact point is conserved (friction and the normal force act through it, gravity balances
-  // the normal force), so m v0 r = m v r + I v / r: v = v0 / (1 + I/(m r^2)) = 2/3 v0 (I = m r^2/2).
+// A disc on a flat wall, mu = 0.3, restitution 0.3 (the sliding-disc tests below).
+EngineConfig sliding_disc_config() {
   EngineConfig c;
   c.pp.kn = 1e6; c.pp.ks = 1e5; c.pp.mu = 0.3;
   c.pw = c.pp;
@@ -58,6 +56,15 @@ TEST(SlidingDisc, EndsRollingAtTwoThirdsOfTheInitialSpeed) {
   c.pw.cs = 0.2 * c.pw.cn;  // damps the stick oscillation; no effect once rolling (v_t = 0)
   c.skin = 0.2 * kD;
   c.dt = 0.1 * std::sqrt(m / c.pw.kn);
+  return c;
+}
+
+TEST(SlidingDisc, EndsRollingAtTwoThirdsOfTheInitialSpeed) {
+  // A disc thrown without spin slides on a flat wall until it rolls. Angular momentum about the
+  // contact point is conserved (friction and the normal force act through it, gravity balances
+  // the normal force), so m v0 r = m v r + I v / r: v = v0 / (1 + I/(m r^2)) = 2/3 v0 (I = m r^2/2).
+  const EngineConfig c = sliding_disc_config();
+  const double m = disc_mass(kD);
   Engine eng(c, {WallSegment{-10, 0, 10, 0, true, true, WallTag::kBase, true}});
   const double v0 = 1.0;
   eng.add_particle(0.0, 0.5 * kD - m * 9.81 / c.pw.kn, kD, kRho, v0, 0.0);
@@ -73,14 +80,8 @@ TEST(SlidingDisc, OnABeltEndsRollingAtAThirdOfTheBeltSpeed) {
   // disc above thrown at -u in the belt's frame: it ends rolling on the belt at -2/3 u relative
   // to it, i.e. at u/3 (Galilean invariance of the contact law, which sees relative velocities
   // only). A wall seen at rest would leave the disc at rest.
-  EngineConfig c;
-  c.pp.kn = 1e6; c.pp.ks = 1e5; c.pp.mu = 0.3;
-  c.pw = c.pp;
+  const EngineConfig c = sliding_disc_config();
   const double m = disc_mass(kD);
-  c.pw.cn = damping_from_restitution(0.3, m, c.pw.kn);
-  c.pw.cs = 0.2 * c.pw.cn;
-  c.skin = 0.2 * kD;
-  c.dt = 0.1 * std::sqrt(m / c.pw.kn);
   Engine eng(c, {WallSegment{-10, 0, 10, 0, true, true, WallTag::kBase, true}});
   const double u = 1.0;
   eng.set_wall_velocity(0, u, 0.0);
@@ -96,14 +97,8 @@ TEST(SlidingDisc, OnAFrictionlessWallOfItsOwnKeepsSliding) {
   // The disc above on a wall given friction 0 (Engine::set_wall_friction) while pw.mu = 0.3: no
   // tangential force, so it keeps v0 and no spin; an engine that used pw.mu would end it rolling at
   // 2/3 v0.
-  EngineConfig c;
-  c.pp.kn = 1e6; c.pp.ks = 1e5; c.pp.mu = 0.3;
-  c.pw = c.pp;
+  const EngineConfig c = sliding_disc_config();
   const double m = disc_mass(kD);
-  c.pw.cn = damping_from_restitution(0.3, m, c.pw.kn);
-  c.pw.cs = 0.2 * c.pw.cn;
-  c.skin = 0.2 * kD;
-  c.dt = 0.1 * std::sqrt(m / c.pw.kn);
   Engine eng(c, {WallSegment{-10, 0, 10, 0, true, true, WallTag::kBase, true}});
   eng.set_wall_friction(0, 0.0);
   const double v0 = 1.0;
