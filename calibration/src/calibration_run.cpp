@@ -217,12 +217,26 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
       {"phi_w", "a virtual lab measures it with wall shear tests"},
       {"phi_r", "a virtual lab measures it with the heap test"}};
   MaterialKeyNotes notes;
-  std::string unmeasured;
+  std::string unmeasured, not_measured;
   for (const auto& k : macro_material_keys()) {
     const auto why = needs.find(k.key);
-    if (why == needs.end() || std::find(names.begin(), names.end(), k.key) != names.end()) continue;
+    const auto at = std::find(names.begin(), names.end(), k.key);
+    const double written = res.material.*(k.field);
+    if (at != names.end()) {
+      // A seed mean outside the material's range is written at the range's end (material_from_outputs):
+      // said too, with the measured value.
+      const double measured = mean[static_cast<std::size_t>(at - names.begin())];
+      if ((k.key == std::string("psi") || k.key == std::string("janbu_exponent")) && measured != written) {
+        notes[k.key] = fmt::format("measured {:.4g} over the seeds, outside {}: written at the range's end", measured,
+                                   k.range_text());
+        if (st.log) *st.log << "note: material." << k.key << " = " << written << " (" << notes[k.key] << ")\n";
+      }
+      continue;
+    }
+    if (why == needs.end()) continue;
     notes[k.key] = "not measured by this calibration (" + why->second + "): the default";
-    unmeasured += fmt::format("{}{} = {:.4g}", unmeasured.empty() ? "" : ", ", k.key, res.material.*(k.field));
+    unmeasured += fmt::format("{}{} = {:.4g}", unmeasured.empty() ? "" : ", ", k.key, written);
+    not_measured += (not_measured.empty() ? "" : ",") + std::string(k.key);
   }
   if (!unmeasured.empty() && st.log)
     *st.log << "note: not measured by this calibration, written at their defaults (the material file says so): "
@@ -232,8 +246,6 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
   w.write_text("/scene", sc.source_text());
   w.set_attribute("/", "kind", std::string("calibration"));
   write_macro_material(w, res.material);
-  std::string not_measured;
-  for (const auto& [key, note] : notes) not_measured += (not_measured.empty() ? "" : ",") + key;
   w.set_attribute("/material", "not_measured", not_measured);  // comma list; empty: all measured
   w.write_matrix("/calibration/point/outputs", runs.size(), names.size(), all);
   w.write_vector("/calibration/point/parameters", point);

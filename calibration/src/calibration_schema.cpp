@@ -202,10 +202,13 @@ InverseCalibrationOptions inverse_options_from_scene(const Scene& sc) {
   // with the same number. The looks are those of one confirmation from K seeds (a later block's
   // confirmation starts at its cached seeds: fewer looks, so this z is conservative there).
   const auto looks = confirmation_looks(o.seeds_per_point, o.confirm_step, o.confirm_seeds);
-  if (o.confirm_step > 0 && o.confirm_seeds > o.seeds_per_point && looks.size() > 1 &&
-      sc.string("calibration.confirm_boundary") == "pocock")
-    for (auto& t : o.targets)
-      if (t.se_multiple > 0.0) t.se_multiple = pocock_look_z(looks, t.se_multiple, t.student_t);
+  // Every target has the scene's one se_multiple and interval: one Monte Carlo (about 0.1 s).
+  const double z = sc.number("targets.se_multiple");
+  if (o.confirm_step > 0 && o.confirm_seeds > o.seeds_per_point && looks.size() > 1 && z > 0.0 &&
+      sc.string("calibration.confirm_boundary") == "pocock") {
+    const double z_look = pocock_look_z(looks, z, student_t);
+    for (auto& t : o.targets) t.se_multiple = z_look;
+  }
   return o;
 }
 

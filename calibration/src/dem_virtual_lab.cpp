@@ -93,11 +93,13 @@ struct Loads {
   double tau_bottom = 0.0;  // shear stress on the bottom wall, +x, Pa
   double tau_top = 0.0;     // shear stress on the lid, +x, Pa (bench diagnostics)
   int n[4] = {0, 0, 0, 0};
+  int sliding_bottom = 0;   // bottom-wall contacts at |f_t| >= 0.98 strip_mu f_n (with strip_mu > 0)
   double sxx() const { return 0.5 * (s[0] + s[1]); }
   double syy() const { return 0.5 * (s[2] + s[3]); }
 };
 
-Loads measure(const Engine& e, const Box& b) {
+// strip_mu > 0: also count the bottom wall's sliding contacts (the wall shear's diagnostics).
+Loads measure(const Engine& e, const Box& b, double strip_mu = 0.0) {
   Loads L;
   double f[4] = {0, 0, 0, 0}, fx_bottom = 0.0, fx_top = 0.0;
   for (const auto& c : e.wall_contacts()) {
@@ -107,7 +109,11 @@ Loads measure(const Engine& e, const Box& b) {
     // Force of the particle on the wall, pointing out of the box when compressive.
     if (k == 0) f[0] -= c.fx;
     if (k == 1) f[1] += c.fx;
-    if (k == 2) { f[2] -= c.fy; fx_bottom += c.fx; }
+    if (k == 2) {
+      f[2] -= c.fy;
+      fx_bottom += c.fx;
+      if (strip_mu > 0.0 && std::abs(c.fx) >= 0.98 * strip_mu * std::abs(c.fy)) ++L.sliding_bottom;
+    }
     if (k == 3) { f[3] += c.fy; fx_top += c.fx; }
   }
   L.s[0] = f[0] / b.height();
@@ -559,7 +565,7 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
     set_box(sp);
     e.run(kChunk);
     steps += kChunk;
-    const Loads L = measure(e, sp.box);
+    const Loads L = measure(e, sp.box, m.mu_w);
     sp.box.yt += servo_step(L.s[3], sigma_n, sp.box.width(), c.pw.kn, L.n[3], cap);
     tau_sum += L.tau_bottom;
     sn_sum += L.s[2];
@@ -567,16 +573,8 @@ WallShearCurve DemVirtualLab::wall_shear(const std::vector<double>& micro, doubl
     strip_sn += L.s[2];
     lid_tau += L.tau_top;
     strip_tau += L.tau_bottom;
-    {
-      int sliding = 0, on_strip = 0;
-      for (const auto& wc : e.wall_contacts())
-        if (wc.segment == 2) {
-          ++on_strip;
-          if (std::abs(wc.fx) >= 0.98 * m.mu_w * std::abs(wc.fy)) ++sliding;
-        }
-      slide_sum += on_strip > 0 ? static_cast<double>(sliding) / on_strip : 0.0;
-      strip_n_sum += on_strip;
-    }
+    slide_sum += L.n[2] > 0 ? static_cast<double>(L.sliding_bottom) / L.n[2] : 0.0;
+    strip_n_sum += L.n[2];
     if (L.s[2] > 0.0) {
       ratio_sum += L.tau_bottom / L.s[2];
       ratio_sq += (L.tau_bottom / L.s[2]) * (L.tau_bottom / L.s[2]);

@@ -215,14 +215,14 @@ class Driver {
       report_.unreached.push_back(fmt::format(
           "target {} = {:.6g} not reached: the closest point gives {:.6g} +- {:.2g} (off by {:+.4g}, "
           "tolerance {:.3g}, {:.3g} se added: margin {:+.3g}; confidence {:.2f})", t.output, t.value, best_.mean[i],
-          best_.se[i], v.miss, t.tolerance, t.se_multiple, v.margin, v.confidence));
+          best_.se[i], v.miss, t.tolerance, v.multiplier, v.margin, v.confidence));
     }
     if (!report_.unreached.empty()) {
       std::string verdict;
       if (inline_confirmation_ && report_.confirmation.rfind("decided", 0) == 0) {
         verdict = fmt::format("the confirmation decided at the final point ({} seeds) that a target is not met: "
-                              "its whole {}-se interval lies outside the tolerance", report_.best_seeds,
-                              o_.targets.empty() ? 2.0 : o_.targets.front().se_multiple);
+                              "its whole k-se interval (z = {:.3g} per look) lies outside the tolerance",
+                              report_.best_seeds, o_.targets.empty() ? 2.0 : o_.targets.front().se_multiple);
         if (!report_.parameters_at_bounds.empty()) {
           verdict += "; at a bound, a sign the target lies beyond it:";
           for (const auto& b : report_.parameters_at_bounds) verdict += " " + b;

@@ -259,7 +259,7 @@ TEST(CalibrationRun, MaterialFileSaysWhichValuesWereNotMeasured) {
     EXPECT_EQ(line.substr(0, line.find('\n')).find("not measured"), std::string::npos) << key << ":\n" << text;
   }
   EXPECT_EQ(r.material.janbu_n_number, MacroMaterial{}.janbu_n_number);
-  EXPECT_EQ(ResultReader(st.output).string_attribute("/material", "not_measured"), "janbu_exponent,janbu_number,phi_r");
+  EXPECT_EQ(ResultReader(st.output).string_attribute("/material", "not_measured"), "phi_r,janbu_number,janbu_exponent");
   // With three confining stresses (the scene as shipped) the Janbu law is measured: no remark.
   st.output = out / "three.h5";
   const auto r3 = run_calibration(

@@ -31,7 +31,7 @@ struct PointEvaluation {
   double objective_se = 0.0;       ///< delta-method standard error of the objective
   /// Expected objective of a point whose true outputs equal the targets: sum (se_i/scale_i)^2.
   double noise_floor = 0.0;
-  /// Every target reached by the rule of target_verdict.hpp: |mean - target| + z se <= tolerance.
+  /// Every target reached by the rule of target_verdict.hpp: |mean - target| + k se <= tolerance.
   bool within_tolerance = false;
   int new_runs = 0, cache_hits = 0;
 };

@@ -2,9 +2,9 @@
 /// Sequential confirmation of a calibrated point: seeds are added (a few at a time) to the seed
 /// mean until every target's verdict is decided or the runs or the time run out.
 ///
-/// A target is decided (with at least 3 seeds) once the z-se interval of its seed mean lies inside the tolerance band
-/// (reached: |mean - target| + z se <= tol, target_verdict.hpp) or wholly outside it (not
-/// reached: |mean - target| - z se > tol). The confirmation stops as soon as every target is
+/// A target is decided (with at least 3 seeds) once the k-se interval of its seed mean lies inside
+/// the tolerance band (reached: |mean - target| + k se <= tol, k = z or its Student t equivalent,
+/// target_verdict.hpp) or wholly outside it (not reached: |mean - target| - k se > tol). The confirmation stops as soon as every target is
 /// reached, or one target is decided not reached (the point then fails whatever the other
 /// targets do), or `max_seeds` seeds are in, or the next batch does not fit in the remaining
 /// runs or the time limit. Repeated looks at a growing sample make a verdict at a fixed z far
@@ -61,8 +61,9 @@ std::vector<int> confirmation_looks(int first_seeds, int step, int max_seeds);
 /// tolerance band and normal seed outputs, the probability that any look of `looks` (seed
 /// counts) says "reached" equals the one-look probability Phi(-z_one_look); with `student_t`
 /// each look applies the t quantile of Phi(z) at n - 1 dof (MacroTarget::student_t). By Monte
-/// Carlo over `paths` seeded paths (the same number on every run; its own error about 0.02 in
-/// z at the default 40000). Looks 3, 5, ..., 29, 30 and z = 2: 2.70 with student_t. Throws
+/// Carlo over `paths` seeded paths (the same number on every run; its own error, the binomial sd
+/// of the crossing rate over the rate's slope in z, about 0.015 at the default 40000; an
+/// independent numpy/scipy computation gave 2.696 where this gives 2.693). Looks 3, 5, ..., 29, 30 and z = 2: 2.70 with student_t. Throws
 /// InputError for an empty look list, a look below 2 seeds, z <= 0 or fewer than 1000 paths.
 double pocock_look_z(const std::vector<int>& looks, double z_one_look, bool student_t, int paths = 40000);
 
