@@ -21,10 +21,12 @@
 
 #include "silo/calibration/evaluation_cache.hpp"
 #include "silo/calibration/sequential_confirmation.hpp"
-#include "silo/calibration/student_t.hpp"
+#include "silo/core/student_t.hpp"
 #include "silo/calibration/synthetic_models.hpp"
 
 using namespace silo::calibration;
+using silo::normal_cdf;
+using silo::student_t_quantile;
 
 int main(int argc, char** argv) {
   if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {

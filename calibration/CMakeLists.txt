@@ -12,7 +12,6 @@ add_library(silo_calibration
   src/material_io.cpp
   src/evaluation_cache.cpp
   src/target_verdict.cpp
-  src/student_t.cpp
   src/seed_averaged_objective.cpp
   src/inverse_calibration.cpp
   src/decoupled_calibration.cpp

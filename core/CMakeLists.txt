@@ -12,7 +12,9 @@ add_library(silo_core
   src/slice_method.cpp
   src/janssen_fit.cpp
   src/beverloo_fit.cpp
-  src/macro_material_io.cpp)
+  src/macro_material_io.cpp
+  src/student_t.cpp
+  src/consistency.cpp)
 add_library(silo::core ALIAS silo_core)
 add_dependencies(silo_core silo_git_commit)
 target_include_directories(silo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -15,10 +15,11 @@ add_library(silo_dem
   src/discharge.cpp
   src/flow_diagnostics.cpp
   src/discharge_schema.cpp
-  src/beverloo_study.cpp)
+  src/beverloo_study.cpp
+  src/disc_material.cpp)
 add_library(silo::dem ALIAS silo_dem)
 target_include_directories(silo_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings)
+target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings tomlplusplus::tomlplusplus fmt::fmt)
 # sqrt without the errno fallback branch: results are unchanged (no negative arguments occur).
 target_compile_options(silo_dem PRIVATE -fno-math-errno)
 # A build without the rolling-resistance kernels, only to show that a scene without rolling

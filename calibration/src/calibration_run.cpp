@@ -10,9 +10,11 @@
 
 #include "silo/calibration/calibration_schema.hpp"
 #include "silo/calibration/decoupled_calibration.hpp"
+#include "silo/calibration/dem_virtual_lab.hpp"
 #include "silo/calibration/material_io.hpp"
 #include "silo/calibration/synthetic_models.hpp"
 #include "silo/core/error.hpp"
+#include "silo/dem/disc_material.hpp"
 
 namespace silo::calibration {
 namespace {
@@ -67,6 +69,12 @@ std::vector<std::string> target_names(const std::vector<MacroTarget>& ts) {
 bool is_wall_output(const std::string& n) { return n == "phi_w" || n == "phi_w_peak"; }
 
 }  // namespace
+
+std::filesystem::path discs_file_beside(const std::filesystem::path& material_file) {
+  std::filesystem::path p = material_file;
+  p.replace_extension(".discs.toml");
+  return p;
+}
 
 CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettings& st) {
   if (sc.kind() != "calibration")
@@ -242,6 +250,17 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
     *st.log << "note: not measured by this calibration, written at their defaults (the material file says so): "
             << unmeasured << "\n";
   write_macro_material_toml(res.material_file, res.material, nullptr, notes);
+  std::optional<dem::DiscMaterial> discs;
+  if (const auto* dem_lab = dynamic_cast<const DemVirtualLab*>(lab.get())) {
+    discs = lab_disc_material(dem_lab->options(), point);
+    discs->name = base.name;
+    res.discs_file = discs_file_beside(res.material_file);
+    dem::write_disc_material_toml(
+        res.discs_file, *discs,
+        fmt::format("The discs of the virtual lab at the calibrated point of {} (silo calibrate).\n"
+                    "A DEM scene runs them with dem.discs_file = \"{}\".",
+                    sc.string("scene.name"), res.discs_file.filename().string()));
+  }
   ResultWriter w(st.output);
   w.write_text("/scene", sc.source_text());
   w.set_attribute("/", "kind", std::string("calibration"));
@@ -256,11 +275,14 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
     w.write_scalar("point_" + names[i], {mean[i], "", "mean over seeds at the calibrated point"});
     w.write_scalar("point_" + names[i] + "_sd", {sd[i], "", "standard deviation over seeds"});
   }
+  if (discs)
+    for (const auto& k : dem::disc_material_keys()) w.set_attribute("/discs", k.key, (*discs).*(k.field));
   if (res.report) write_calibration_report(w, *res.report);
   if (res.fits) w.write_text("/calibration/fits", format_fit_report(*res.fits));
   if (st.add_provenance) st.add_provenance(w);
   w.commit();
   if (st.log) *st.log << "macro material written to " << res.material_file.string() << "\n";
+  if (st.log && discs) *st.log << "disc material written to " << res.discs_file.string() << "\n";
   return res;
 }
 

@@ -43,18 +43,11 @@ EngineConfig make_config(const DemLabOptions& o, const Micro& m, double wall_mu,
   c.gravity = gravity ? 9.81 : 0.0;
   c.threads = o.threads;
   c.law = dem::ContactLaw::kLinear;
-  const double zeta = dem::damping_ratio_from_restitution(o.restitution);
-  c.pp.kn = m.kn;
-  c.pp.ks = o.ks_over_kn * m.kn;
-  c.pp.zeta = zeta;
-  c.pp.cs_over_cn = o.cs_over_cn;
-  c.pp.mu = m.mu;
-  c.pp.mu_roll = m.mu_r;
-  c.pp.roll_k_factor = o.roll_k_factor;
-  c.pp.roll_eta = o.roll_damping;
-  c.pw = c.pp;
-  c.pw.kn = o.wall_stiffness_ratio * m.kn;
-  c.pw.ks = o.ks_over_kn * c.pw.kn;
+  // The contacts of the disc material the calibration hands to the DEM silo (disc_material.hpp),
+  // with the test's own wall: frictionless platens, a strip of wall friction, a rough floor.
+  const dem::DiscMaterial dm = lab_disc_material(o, {m.mu, m.mu_w, m.mu_r, m.kn});
+  c.pp = dem::particle_pair(dm);
+  c.pw = dem::wall_pair(dm);
   c.pw.mu = wall_mu;
   c.pw.mu_roll = wall_roll;
   c.skin = 0.2 * o.sizes.mean_diameter;
@@ -734,6 +727,28 @@ HeapSurface DemVirtualLab::pour_heap(const std::vector<double>& micro, std::uint
   }
   steps = e.step();
   return surf;
+}
+
+dem::DiscMaterial lab_disc_material(const DemLabOptions& o, const std::vector<double>& micro) {
+  const Micro m = micro_of(micro);
+  dem::DiscMaterial d;
+  d.density = o.density;
+  d.diameter = o.sizes.mean_diameter;
+  d.cov = o.sizes.cov;
+  d.truncation = o.sizes.truncation;
+  d.kn = m.kn;
+  d.ks_over_kn = o.ks_over_kn;
+  d.friction = m.mu;
+  d.wall_friction = m.mu_w;
+  d.rolling_friction = m.mu_r;
+  d.wall_rolling_friction = 0.0;  // the wall-shear strip's (the only wall of wall_friction)
+  d.wall_stiffness_ratio = o.wall_stiffness_ratio;
+  d.restitution = o.restitution;
+  d.cs_ratio = o.cs_over_cn;
+  d.rolling_stiffness_factor = o.roll_k_factor;
+  d.rolling_damping = o.roll_damping;
+  d.time_step_fraction = o.dt_fraction;
+  return d;
 }
 
 void apply_dem_scene(const Scene& d, DemLabOptions& o) {

@@ -12,7 +12,7 @@
 #include <numbers>
 #include <random>
 
-#include "silo/calibration/student_t.hpp"
+#include "silo/core/student_t.hpp"
 #include "silo/calibration/target_verdict.hpp"
 #include "silo/core/error.hpp"
 

@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-#include "silo/calibration/student_t.hpp"
+#include "silo/core/student_t.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {

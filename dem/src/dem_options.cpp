@@ -1,5 +1,7 @@
 #include "silo/dem/dem_options.hpp"
 
+#include "silo/dem/disc_material.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -54,6 +56,28 @@ void read_pair(const Scene& s, const std::string& t, ContactLaw law, const std::
   }
 }
 
+// The scene's particles and contacts replaced by a disc material file (dem.discs_file): the law
+// of the virtual lab, linear with per-pair restitution (disc_material.hpp).
+void apply_disc_material(const Scene& s, const std::string& file, DemOptions& o) {
+  std::filesystem::path p(file);
+  if (p.is_relative()) p = std::filesystem::path(s.origin()).parent_path() / p;
+  if (!std::filesystem::exists(p))
+    throw s.error("dem.discs_file", "an existing discs file ([discs] table, as silo calibrate writes); " +
+                                        p.string() + " does not exist");
+  o.discs = read_disc_material_toml(p);
+  o.discs_file = p;
+  o.density = o.discs.density;
+  o.sizes = o.discs.sizes();
+  EngineConfig& e = o.engine;
+  e.law = ContactLaw::kLinear;
+  e.pp = particle_pair(o.discs);
+  e.pw = wall_pair(o.discs);
+  const double m_mean = disc_mass(o.density, o.sizes.mean_diameter);
+  o.pp_restitution = o.pw_restitution = o.discs.restitution;
+  o.pp_cn_mean = damping_from_restitution(o.discs.restitution, 0.5 * m_mean, e.pp.kn);
+  o.pw_cn_mean = damping_from_restitution(o.discs.restitution, m_mean, e.pw.kn);
+}
+
 }  // namespace
 
 DemOptions dem_options(const Scene& s) {
@@ -87,6 +111,10 @@ DemOptions dem_options(const Scene& s) {
   const double m_mean = disc_mass(o.density, o.sizes.mean_diameter);
   read_pair(s, "pp", e.law, dm, 0.5 * m_mean, &e.pp, &o.pp_restitution, &o.pp_cn_mean);
   read_pair(s, "pw", e.law, dm, m_mean, &e.pw, &o.pw_restitution, &o.pw_cn_mean);
+  for (PairProperties* p : {&e.pp, &e.pw}) {
+    p->roll_k_factor = s.number("dem.contact.rolling_stiffness_factor");
+    p->roll_eta = s.number("dem.contact.rolling_damping");
+  }
   if (e.law == ContactLaw::kHertzMindlin) {
     if (!s.has("dem.contact.youngs_modulus"))
       throw s.error("dem.contact.law", "hertz_mindlin needs dem.contact.youngs_modulus");
@@ -97,11 +125,9 @@ DemOptions dem_options(const Scene& s) {
     e.pp.g_star = E / (4.0 * (2.0 - nu) * (1.0 + nu));
     e.pw.g_star = E / (2.0 * (2.0 - nu) * (1.0 + nu));
   }
-  for (PairProperties* p : {&e.pp, &e.pw}) {
-    p->roll_k_factor = s.number("dem.contact.rolling_stiffness_factor");
-    p->roll_eta = s.number("dem.contact.rolling_damping");
-  }
-  o.pp_contact_duration = linear_contact_duration(0.5 * m_mean, e.pp.kn, o.pp_cn_mean);
+  if (const std::string& file = s.string("dem.discs_file"); !file.empty()) apply_disc_material(s, file, o);
+  o.pp_contact_duration = linear_contact_duration(0.5 * disc_mass(o.density, o.sizes.mean_diameter), e.pp.kn,
+                                                  o.pp_cn_mean);
 
   e.overlap_warn = s.number("dem.safety.overlap_warn");
   e.overlap_stop = s.number("dem.safety.overlap_stop");
@@ -127,7 +153,8 @@ DemOptions dem_options(const Scene& s) {
       throw s.error("dem.time_step.dt", os.str());
     }
   } else {
-    o.dt_fraction = s.number("dem.time_step.fraction");
+    if (!o.discs_file.empty()) o.dt_fraction = o.discs.time_step_fraction;
+    else o.dt_fraction = s.number("dem.time_step.fraction");
     e.dt = o.dt_fraction * o.dt_critical;
   }
   // Rolling stiffness also bounds the step: dt < 2 sqrt(I/k_r) (REFERENCES.md 9).

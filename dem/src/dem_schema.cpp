@@ -40,6 +40,10 @@ void add_dem_schema(Schema& s) {
   s.number("dem.particles.truncation", 2.0).non_negative().max(5).help(
       "the distribution is truncated at mean +- truncation standard deviations (redrawn beyond)");
 
+  s.string("dem.discs_file", std::string("")).help(
+      "disc material TOML ([discs] table, as silo calibrate writes beside its macro material), relative to the "
+      "scene; replaces dem.particles.density, diameter, cov, truncation, every dem.contact key (linear law, "
+      "per-pair restitution) and dem.time_step.fraction, so the silo runs the discs the virtual lab measured");
   s.number("dem.gravity", 9.81).unit(D::kAcceleration).non_negative().help("gravity, along -z");
   s.string("dem.contact.law", std::string("linear")).choices({"linear", "hertz_mindlin"}).help(
       "linear spring-dashpot with tangential spring and Coulomb cap, or Hertz-Mindlin (sphere law "

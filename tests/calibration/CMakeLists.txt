@@ -4,12 +4,12 @@ silo_add_test_executable(silo_calibration_tests
   SOURCES mohr_coulomb_fit_test.cpp curve_fits_test.cpp macro_fit_test.cpp material_io_test.cpp
           evaluation_cache_test.cpp inverse_calibration_test.cpp decoupled_calibration_test.cpp calibration_schema_test.cpp
           virtual_lab_test.cpp heap_surface_fit_test.cpp target_verdict_test.cpp
-          response_surface_test.cpp sequential_confirmation_test.cpp student_t_test.cpp
+          response_surface_test.cpp sequential_confirmation_test.cpp
   LIBRARIES silo::calibration)
 
 # The DEM virtual lab: real disc specimens (seconds each); the heap and longer checks are
 # labelled validation.
-add_executable(silo_calibration_dem_tests dem_virtual_lab_test.cpp)
+add_executable(silo_calibration_dem_tests dem_virtual_lab_test.cpp disc_handover_test.cpp)
 target_link_libraries(silo_calibration_dem_tests PRIVATE silo::calibration silo_warnings GTest::gtest_main)
 target_compile_definitions(silo_calibration_dem_tests PRIVATE
   SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SILO_BINARY_DIR="${PROJECT_BINARY_DIR}")

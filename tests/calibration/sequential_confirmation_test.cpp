@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "silo/calibration/student_t.hpp"
+#include "silo/core/student_t.hpp"
 #include "silo/calibration/synthetic_models.hpp"
 #include "silo/calibration/target_verdict.hpp"
 #include "silo/core/error.hpp"

@@ -9,7 +9,7 @@
 
 #include "silo/calibration/evaluation_cache.hpp"
 #include "silo/calibration/seed_averaged_objective.hpp"
-#include "silo/calibration/student_t.hpp"
+#include "silo/core/student_t.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {

@@ -41,7 +41,12 @@ struct CalibrationRunResult {
   std::optional<MacroFitSummary> fits;
   MacroMaterial material;                   ///< written to calibration.material_output
   std::filesystem::path result_file, material_file, cache_file;
+  /// The disc material at the calibrated point (DEM virtual lab only; empty otherwise).
+  std::filesystem::path discs_file;
 };
+
+/// Where the disc material goes beside a macro material file: <stem>.discs.toml.
+std::filesystem::path discs_file_beside(const std::filesystem::path& material_file);
 
 /// Throws InputError for a bad scene, RunError for a run that failed (or a DEM lab not built).
 CalibrationRunResult run_calibration(const Scene& scene, const CalibrationRunSettings& settings);

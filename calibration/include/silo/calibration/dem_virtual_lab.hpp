@@ -20,6 +20,7 @@
 #include "silo/calibration/heap_surface_fit.hpp"
 #include "silo/calibration/virtual_lab.hpp"
 #include "silo/core/scene.hpp"
+#include "silo/dem/disc_material.hpp"
 #include "silo/dem/size_distribution.hpp"
 
 namespace silo::calibration {
@@ -149,6 +150,11 @@ class DemVirtualLab : public VirtualLab {
   DemLabStats stats_;
   mutable std::mutex stats_mutex_;
 };
+
+/// The disc material of the lab at a point of its micro parameters (friction, wall_friction,
+/// rolling_resistance, stiffness): what a DEM scene runs with dem.discs_file. The lab's tests
+/// build their contacts from it, so the silo and the lab share one description of a contact.
+dem::DiscMaterial lab_disc_material(const DemLabOptions& o, const std::vector<double>& micro);
 
 /// Reads a DEM scene's particles into `o` (DESIGN.md: one description of a particle for the
 /// DEM runs and the lab): dem.particles.{diameter, cov, truncation, density}; dem.contact.law

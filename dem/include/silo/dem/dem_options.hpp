@@ -7,6 +7,7 @@
 #include <string>
 
 #include "silo/core/scene.hpp"
+#include "silo/dem/disc_material.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/filling.hpp"
 #include "silo/dem/size_distribution.hpp"
@@ -44,6 +45,9 @@ struct DemOptions {
   // damping implied by a restitution.
   double pp_restitution = 0.0, pw_restitution = 0.0, pp_cn_mean = 0.0, pw_cn_mean = 0.0;
   double pp_contact_duration = 0.0;  ///< linear law, mean pair, s
+  /// dem.discs_file, resolved (empty: the scene's own particles and contacts), and what it held.
+  std::filesystem::path discs_file;
+  DiscMaterial discs;
 };
 
 /// Throws InputError (through scene.error) for inconsistent keys, e.g. a time step above the

@@ -7,7 +7,7 @@
 //                      + (1 3 ... (nu-3)) / (2 4 ... (nu-2)) cos^(nu-2) theta],
 // exact for integer dof (the seed counts of a calibration). The quantile inverts the cdf by
 // bisection (monotone; 200 halvings of a bracket reach the double's resolution).
-#include "silo/calibration/student_t.hpp"
+#include "silo/core/student_t.hpp"
 
 #include <fmt/format.h>
 
@@ -16,7 +16,7 @@
 
 #include "silo/core/error.hpp"
 
-namespace silo::calibration {
+namespace silo {
 namespace {
 
 // A(t|nu) for t >= 0.
@@ -68,4 +68,4 @@ double student_t_quantile(double p, int dof) {
   return 0.5 * (lo + hi);
 }
 
-}  // namespace silo::calibration
+}  // namespace silo

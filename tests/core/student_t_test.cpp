@@ -1,5 +1,5 @@
 // Student's t distribution (student_t.hpp) against printed tables and closed forms.
-#include "silo/calibration/student_t.hpp"
+#include "silo/core/student_t.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "silo/core/error.hpp"
 
-namespace silo::calibration {
+namespace silo {
 namespace {
 
 TEST(StudentT, QuantilesMatchTheTables) {
@@ -45,4 +45,4 @@ TEST(StudentT, CdfMatchesClosedFormsAndTheNormalLimit) {
 }
 
 }  // namespace
-}  // namespace silo::calibration
+}  // namespace silo
