@@ -3,7 +3,7 @@
 // inverse calibration (bench/calibration_table1_results.md) and to look at the Mohr-Coulomb
 // envelope against sigma_3 (bench/calibration_envelope_results.md).
 // Usage: calibration_probe_bench TEST key=value...
-//   TEST: biaxial | wall | heap | oedometer
+//   TEST: biaxial | wall | heap | oedometer | fill
 //   keys: mu mu_w mu_r kn (micro point), seeds (count, from 1), n (particles of the test),
 //         stress (Pa; biaxial: comma list), eps (biaxial end strain), travel (wall, diameters),
 //         I (inertial number), seed0 (first seed, default 1); wall: box_v (0: the engine sees
@@ -11,7 +11,8 @@
 //         curve (print tau / sigma_n); heap: pour (s), ke (settling
 //         fraction), surface_settle (d), surface_window (s), inlet (m/s), clearance (d),
 //         roll_damping, profile (print the surface, diameters); biaxial: stop (peak_stop_strain,
-//         default 0: the full test), servo_i (servo_integral), curve (print the curve and the servo's sigma_xx / sigma3)
+//         default 0: the full test), servo_i (servo_integral), curve (print the curve and the servo's sigma_xx / sigma3);
+//         fill: drop (m), v_in (m/s), flux (kg/s per m of slot), fill_n (discs), fill_width (diameters)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -49,7 +50,7 @@ void summary(const char* what, const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: calibration_probe_bench biaxial|wall|heap|oedometer key=value...\n");
+    std::fprintf(stderr, "usage: calibration_probe_bench biaxial|wall|heap|oedometer|fill key=value...\n");
     return 2;
   }
   const std::string test = argv[1];
@@ -82,6 +83,8 @@ int main(int argc, char** argv) {
   o.heap_surface_window = num("surface_window", o.heap_surface_window);
   o.heap_inlet_speed = num("inlet", o.heap_inlet_speed);
   o.heap_slot_clearance = num("clearance", o.heap_slot_clearance);
+  o.fill_particles = static_cast<int>(num("fill_n", o.fill_particles));
+  o.fill_width = num("fill_width", o.fill_width);
   DemVirtualLab lab(o);
   std::printf("probe %s: mu %g mu_w %g mu_r %g kn %g\n", test.c_str(), micro[0], micro[1], micro[2], micro[3]);
   std::vector<double> main_value;
@@ -193,6 +196,13 @@ int main(int argc, char** argv) {
       main_value.push_back(f.k0_loading.value);
       std::printf("seed %llu: K0 %.3f, steps %lld\n", static_cast<unsigned long long>(seed), f.k0_loading.value,
                   static_cast<long long>(lab.last_stats().steps));
+    } else if (test == "fill") {
+      FillConditions fc{num("drop", 15.0), num("v_in", 5.0), num("flux", 2667.0)};
+      const auto r = lab.fill(micro, fc, seed);
+      main_value.push_back(r.lateral_ratio);
+      std::printf("seed %llu: K_fill %.3f, mu_fill %.3f, H %.2f m, bulk density %.0f, steps %lld\n",
+                  static_cast<unsigned long long>(seed), r.lateral_ratio, r.wall_friction, r.surface_height,
+                  r.bulk_density, static_cast<long long>(lab.last_stats().steps));
     } else {
       std::fprintf(stderr, "unknown test %s\n", test.c_str());
       return 2;
@@ -203,7 +213,7 @@ int main(int argc, char** argv) {
                 static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
     std::fflush(stdout);
   }
-  summary(test == "biaxial" ? "phi (c = 0, peak, deg)" : test == "oedometer" ? "K0" : "angle (deg)", main_value);
+  summary(test == "biaxial" ? "phi (c = 0, peak, deg)" : test == "oedometer" ? "K0" : test == "fill" ? "K_fill" : "angle (deg)", main_value);
   std::printf("wall time per seed %.2f s\n", total / seeds);
   return 0;
 }

@@ -16,7 +16,8 @@ add_library(silo_dem
   src/flow_diagnostics.cpp
   src/discharge_schema.cpp
   src/beverloo_study.cpp
-  src/disc_material.cpp)
+  src/disc_material.cpp
+  src/filled_state.cpp)
 add_library(silo::dem ALIAS silo_dem)
 target_include_directories(silo_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings tomlplusplus::tomlplusplus fmt::fmt)

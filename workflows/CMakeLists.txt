@@ -26,6 +26,7 @@ add_library(silo_workflows
   src/ensemble.cpp
   src/full_schema.cpp
   src/pipeline.cpp
+  src/pipeline_links.cpp
   src/run_analytic.cpp
   src/run_calibration.cpp
   src/run_dem.cpp

@@ -37,8 +37,45 @@ MacroMaterial material_from_outputs(const std::vector<std::string>& names, const
     // fabric), so a seed mean can fall just below 0 by scatter (cobbles, dem-lab/5: 0.08 +- 0.12
     // between seeds); the material's range is 0 <= n <= 1 (core/src/macro_material_io.cpp).
     if (n == "janbu_exponent") m.janbu_exponent = std::clamp(y[i], 0.0, 1.0);
+    // The fill test measures the lateral ratio and wall friction a silo fill develops, and the
+    // bulk density of a poured fill (after the oedometer's in the output order, so it wins).
+    if (n == "k_fill") m.k_janssen = y[i];
+    if (n == "mu_fill") m.mu_fill = y[i];
+    if (n == "fill_density" && y[i] > 0.0) m.density = y[i];
   }
   return m;
+}
+
+// Poisson's ratio of the material: the FEM fills with an elastic-plastic solid whose lateral
+// ratio below yield is the elastic uniaxial-strain one, K = nu / (1 - nu) (plane strain, e.g.
+// Timoshenko & Goodier 1970), so nu = K / (1 + K) carries a measured K into the FEM. The
+// biaxial's initial slopes (nu 0.25 for the cobbles) are the discs' small-strain stiffness, not
+// the ratio a fill locks in (docs/calibration.md). K >= 1 has no elastic nu below 0.5: the
+// largest nu the FEM accepts, 0.49 (K = 0.96), is written and said.
+void choose_poisson(const Scene& sc, const std::vector<std::string>& names, MacroMaterial& m, std::ostream* log) {
+  const std::string from = sc.string("calibration.poisson_from");
+  const bool has_fill = std::find(names.begin(), names.end(), "k_fill") != names.end();
+  const bool has_k0 = m.k0 > 0.0;
+  std::string source;
+  double k = 0.0;
+  if (from == "k_fill" && has_fill && m.k_janssen > 0.0) {
+    source = "K_fill";
+    k = m.k_janssen;
+  } else if (from != "biaxial" && has_k0) {
+    source = "K0";
+    k = m.k0;
+  }
+  if (source.empty()) return;
+  constexpr double kMaxNu = 0.49;
+  const double biaxial_nu = m.poisson;
+  m.poisson = std::min(k / (1.0 + k), kMaxNu);
+  if (log)
+    *log << fmt::format("Poisson's ratio {:.4g} = {} / (1 + {}) from {} = {:.4g}{} (the biaxial's initial slope gave "
+                        "{:.4g}; calibration.poisson_from = \"biaxial\" keeps that)\n",
+                        m.poisson, source, source, source, k,
+                        k / (1.0 + k) > kMaxNu ? fmt::format(", capped at {} (K = {:.3g})", kMaxNu, kMaxNu / (1 - kMaxNu))
+                                               : "",
+                        biaxial_nu);
 }
 
 VirtualLabPlan plan_from_scene(const Scene& sc, int parallel_tests) {
@@ -51,6 +88,9 @@ VirtualLabPlan plan_from_scene(const Scene& sc, int parallel_tests) {
                                                              p.oedometer_stress));
   p.wall_normal_stresses = sc.number_list("calibration.wall_normal_stresses");
   p.heap = sc.boolean("calibration.heap");
+  p.fill = sc.boolean("calibration.fill_test");
+  p.fill_conditions = {sc.number("calibration.fill_drop_height"), sc.number("calibration.fill_inlet_speed"),
+                       sc.number("calibration.fill_feed_flux")};
   p.biaxial.mohr_coulomb.fit_cohesion = sc.boolean("calibration.fit_cohesion");
   if (p.biaxial.mohr_coulomb.fit_cohesion && p.confining_stresses.size() < 3)
     throw sc.error("calibration.confining_stresses", "at least 3 stresses when calibration.fit_cohesion = true");
@@ -185,19 +225,7 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
     if (st.log)
       *st.log << "material: the target outputs are the confirmed seed means (" << res.report->confirmation << ")\n";
   }
-  // The FEM fills with an elastic-plastic solid whose lateral ratio below yield is the elastic
-  // uniaxial-strain one, K0 = nu / (1 - nu) (REFERENCES.md, K0 of a linear-elastic fill): a nu taken
-  // from the biaxial's initial slopes (0.25 for the cobbles, against K0 = 0.57, i.e. nu = 0.36; the
-  // discs' small-strain stiffness is not their virgin-loading K0) would give the FEM a K0 of 0.33.
-  // So nu follows the measured K0 unless the scene asks for the biaxial's.
-  if (sc.string("calibration.poisson_from") == "k0" && res.material.k0 > 0.0 && res.material.k0 < 1.0) {
-    const double biaxial_nu = res.material.poisson;
-    res.material.poisson = res.material.k0 / (1.0 + res.material.k0);
-    if (st.log)
-      *st.log << fmt::format("Poisson's ratio {:.4g} = K0 / (1 + K0) from K0 = {:.4g} (the biaxial's initial slope "
-                             "gave {:.4g}; calibration.poisson_from = \"biaxial\" keeps that)\n",
-                             res.material.poisson, res.material.k0, biaxial_nu);
-  }
+  choose_poisson(sc, names, res.material, st.log);
   // The weight the FEM gets: a measured bulk density of the user's wins over the lab's.
   if (sc.has("calibration.bulk_density")) {
     res.material.density = sc.number("calibration.bulk_density");

@@ -48,10 +48,26 @@ void add_calibration_schema(Schema& s) {
   s.number("calibration.bulk_density", std::nullopt).unit(D::kDensity).positive().max(2.0e4).optional().help(
       "a measured bulk density that replaces the virtual lab's in the material written (kg/m^3; "
       "unset: the oedometer's value)");
-  s.string("calibration.poisson_from", std::string("k0")).choices({"k0", "biaxial"}).help(
-      "Poisson's ratio of the material written: k0 = K0 / (1 + K0), so that the FEM's elastic "
-      "uniaxial strain reproduces the oedometer's K0 (used when the oedometer ran); biaxial = the "
+  s.string("calibration.poisson_from", std::string("k_fill")).choices({"k_fill", "k0", "biaxial"}).help(
+      "Poisson's ratio of the material written: k_fill = K_fill / (1 + K_fill) from the fill test (when it "
+      "ran; else as k0), so that the FEM's elastic uniaxial strain reproduces the lateral ratio a silo fill "
+      "locks in (docs/calibration.md); k0 = K0 / (1 + K0) from the oedometer (when it ran); biaxial = the "
       "initial volumetric slope of the biaxial tests");
+  s.boolean("calibration.fill_test", false).help(
+      "run the fill test: a small silo of the silo's walls filled at the silo's impact speed and feed flux, "
+      "settled; outputs k_fill (lateral pressure ratio, slice equilibrium), mu_fill (developed wall friction), "
+      "fill_density");
+  s.number("calibration.fill_drop_height", 15.0).unit(D::kLength).non_negative().max(1000).help(
+      "fill test: the silo's drop from the filling slot to the surface at mid-filling (exercise 2: slot at "
+      "25 m, a 20 m fill: 15 m); silo pipeline sets it from its dem_fill scene");
+  s.number("calibration.fill_inlet_speed", 5.0).unit(D::kVelocity).non_negative().max(100).help(
+      "fill test: the silo's inlet speed (dem.fill.inlet_speed)");
+  s.number("calibration.fill_feed_flux", 2667.0).positive().max(1e6).help(
+      "fill test: the silo's feed rate per slot width, kg/s per m of slot per m of thickness "
+      "(exercise 2: 4000 kg/s/m through 1.5 m)");
+  s.integer("calibration.fill_particles", 600).min(100).max(100000).help(
+      "fill test: discs of the small silo (600 fill about 2.7 widths at 0.8 solid fraction)");
+  s.number("calibration.fill_width", 15.0).min(6).max(1000).help("fill test: width of the small silo, mean diameters");
   s.number_list("calibration.wall_normal_stresses", std::vector<double>{25e3, 50e3, 100e3})
       .unit(D::kPressure).positive().help("wall shear: normal stresses on the strip (at least 1)");
   s.boolean("calibration.heap", true).help("run the heap (angle of repose) test");
@@ -132,6 +148,9 @@ void add_calibration_schema(Schema& s) {
   s.number("targets.phi_r", std::nullopt).unit(D::kAngle).positive().max(90, false).optional().help(
       "target angle of repose (Table 1: 35 deg)");
   s.number("targets.k0", std::nullopt).positive().max(10).optional().help("target K0 (oedometer)");
+  s.number("targets.k_fill", std::nullopt).positive().max(10).optional().help(
+      "target lateral pressure ratio of the fill test (needs calibration.fill_test = true; the test depends on "
+      "every micro parameter, wall friction included, so not with calibration.search = \"decoupled\")");
   s.number("targets.angle_tolerance", 1.0).unit(D::kAngle).positive().help(
       "a friction-angle target is reached within this (issue 5: 1 deg)");
   s.number("targets.k_tolerance", 0.02).positive().help("a K target is reached within this (issue 5: 0.02)");
@@ -172,6 +191,14 @@ InverseCalibrationOptions inverse_options_from_scene(const Scene& sc) {
   for (const char* t : {"phi_i", "phi_w", "phi_r"})
     if (sc.has(std::string("targets.") + t)) o.targets.push_back({t, sc.number(std::string("targets.") + t), at, at});
   if (sc.has("targets.k0")) o.targets.push_back({"k0", sc.number("targets.k0"), kt, kt});
+  if (sc.has("targets.k_fill")) {
+    if (!sc.boolean("calibration.fill_test"))
+      throw sc.error("targets.k_fill", "a k_fill target needs calibration.fill_test = true");
+    if (sc.string("calibration.search") == "decoupled")
+      throw sc.error("targets.k_fill", "no k_fill target with calibration.search = \"decoupled\" (the fill test "
+                                       "depends on the wall friction, which the decoupled search sets last)");
+    o.targets.push_back({"k_fill", sc.number("targets.k_fill"), kt, kt});
+  }
   for (auto& t : o.targets) t.se_multiple = sc.number("targets.se_multiple");
   // A wall rougher than the solid is sheared inside the solid, next to the wall: the wall
   // friction a wall shear test measures is at most phi_i, so such a pair cannot be reached (and

@@ -12,7 +12,9 @@
 
 #include "silo/core/error.hpp"
 #include "silo/dem/engine.hpp"
+#include "silo/dem/filled_state.hpp"
 #include "silo/dem/filling.hpp"
+#include "silo/dem/probes.hpp"
 #include "silo/dem/pair_properties.hpp"
 
 namespace silo::calibration {
@@ -335,7 +337,7 @@ DemVirtualLab::DemVirtualLab(DemLabOptions options) : o_(std::move(options)) {
 
 std::vector<bool> DemVirtualLab::parameters_used(LabTest test) const {
   // friction, wall_friction, rolling_resistance, stiffness
-  if (test == LabTest::kWallShear) return {true, true, true, true};
+  if (test == LabTest::kWallShear || test == LabTest::kFill) return {true, true, true, true};
   return {true, false, true, true};
 }
 
@@ -354,7 +356,8 @@ std::string DemVirtualLab::identity() const {
   // rough plate); the biaxial, oedometer and heap are those of dem-lab/5.
   return fmt::format("dem-lab/6 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
                      "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={},box_v={},box_mu={} comp={} tol={} unload={} "
-                     "peak_stop={},{} servo_i={} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{}",
+                     "peak_stop={},{} servo_i={} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{} "
+                     "fill={},{},{}",
                      o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
                      o_.restitution, o_.ks_over_kn, o_.cs_over_cn, o_.wall_stiffness_ratio, o_.dt_fraction, o_.preparation_friction,
                      o_.specimen_particles, o_.shear_particles, o_.heap_particles, o_.inertial_number,
@@ -362,7 +365,8 @@ std::string DemVirtualLab::identity() const {
                      o_.unload_fraction, o_.peak_stop_strain, o_.peak_stop_min_strain, o_.servo_integral, o_.roll_k_factor,
                      o_.roll_damping, heap_fit_method_name(o_.heap_fit), o_.heap_fit_low, o_.heap_fit_high,
                      o_.heap_pour_time, o_.heap_ke_fraction, o_.heap_surface_settle, o_.heap_surface_window,
-                     o_.heaps_per_test, o_.heap_inlet_speed, o_.heap_slot_clearance);
+                     o_.heaps_per_test, o_.heap_inlet_speed, o_.heap_slot_clearance, o_.fill_particles,
+                     o_.fill_width, o_.fill_slot_fraction);
 }
 
 std::vector<std::string> DemVirtualLab::parameter_names() const {
@@ -751,6 +755,71 @@ dem::DiscMaterial lab_disc_material(const DemLabOptions& o, const std::vector<do
   return d;
 }
 
+FillReading DemVirtualLab::fill(const std::vector<double>& micro, const FillConditions& fc, std::uint64_t seed) {
+  const Micro m = micro_of(micro);
+  const double d = o_.sizes.mean_diameter, g = 9.81;
+  // The silo's walls and base: particle-wall contacts of wall friction mu_w (disc_material.hpp).
+  auto c = make_config(o_, m, m.mu_w, 0.0, true, o_.sizes.min_diameter());
+  dem::SiloGeometry geo;
+  geo.width = o_.fill_width * d;
+  // Expected fill height at a solid fraction of 0.8 (a poured 2D packing of these discs is 0.80-0.84).
+  const double disc_area = o_.fill_particles * std::numbers::pi * d * d / 4.0 * (1.0 + o_.sizes.cov * o_.sizes.cov);
+  const double h_fill = disc_area / 0.8 / geo.width;
+  dem::FillOptions f;
+  f.slot_width = std::max(o_.fill_slot_fraction * geo.width, 3.0 * o_.sizes.max_diameter());
+  f.band_height = 2.0 * o_.sizes.max_diameter();
+  f.slot_height = h_fill + f.band_height;
+  // The stream reaches the surface at the silo's speed v^2 = v_in^2 + 2 g drop at the middle of
+  // this fill: it leaves the slot at v_s^2 = v^2 - 2 g (slot - h_fill / 2).
+  const double v_impact2 = fc.inlet_speed * fc.inlet_speed + 2.0 * g * fc.drop_height;
+  const double v2 = v_impact2 - 2.0 * g * (f.slot_height - 0.5 * h_fill);
+  f.inlet_speed = std::sqrt(std::max(v2, 0.25));
+  // Walls tall enough that even an elastic rebound at the impact speed, v^2 / (2 g) above the
+  // surface, stays inside (the silo's own walls rise far above its fill).
+  geo.height = f.slot_height + std::max(2.0 * f.band_height, v_impact2 / (2.0 * g));
+  f.feed_rate = fc.feed_flux * f.slot_width;
+  f.density = o_.density;
+  f.diameters = dem::sample_diameters(o_.sizes, static_cast<std::size_t>(o_.fill_particles), seed);
+  f.seed = seed;
+  f.ke_fraction = 1e-4;
+  f.min_settle_time = 0.5;
+  f.max_time = 60.0;
+  c.speed_limit = 10.0 * (std::sqrt(2.0 * g * geo.height) + f.inlet_speed);
+  Engine e(c, dem::build_silo_walls(geo));
+  const auto sum = dem::fill_and_settle(e, f, nullptr);
+  if (sum.inserted != o_.fill_particles)
+    throw RunError(fmt::format("DEM fill test: {} of {} discs entered in {} s", sum.inserted, o_.fill_particles, f.max_time));
+  if (!sum.settled)
+    throw RunError(fmt::format("DEM fill test: the fill did not settle in {} s (kinetic energy per disc {:.3g} J/m "
+                               "above {:.3g})", f.max_time, sum.ke_per_particle, sum.ke_threshold));
+  // Wall forces averaged over 20 snapshots spanning 5 periods of the column's slowest vertical
+  // mode, T = 4 H sqrt(rho / k_n), or of a disc's rattle sqrt(d / g) if longer (as the silo
+  // runner averages them, workflows/src/run_dem.cpp).
+  const double period = std::max(4.0 * h_fill * std::sqrt(o_.density / m.kn), std::sqrt(d / g));
+  constexpr int kSamples = 20;
+  const auto every = std::max<std::int64_t>(1, static_cast<std::int64_t>(5.0 * period / (kSamples - 1) / c.dt));
+  std::vector<dem::WallForces> left, right;
+  for (int k = 0; k < kSamples; ++k) {
+    if (k > 0) e.run(every);
+    left.push_back(dem::wall_forces(e, dem::WallTag::kLeft));
+    right.push_back(dem::wall_forces(e, dem::WallTag::kRight));
+  }
+  const auto wl = dem::merge_snapshots(left), wr = dem::merge_snapshots(right);
+  const dem::FillExtent extent = dem::fill_extent(e.particles(), geo, 2.0 * d, g);
+  // The silo runner's probes: a Gaussian kernel of 3 d, points 0.5 d apart.
+  const auto cgl = dem::coarse_grained_profile(wl, 3.0 * d, 0.5 * d, "left");
+  const auto cgr = dem::coarse_grained_profile(wr, 3.0 * d, 0.5 * d, "right");
+  auto mean = dem::mean_profile(cgl.z, cgl, cgr, "mean");
+  mean.vertical = dem::slice_vertical_stress(e.particles(), g, geo.width, {&wl, &wr}, mean.z);
+  FillReading r;
+  r.surface_height = extent.surface.mean_height;
+  r.lateral_ratio = dem::slice_lateral_ratio(mean, 0.0, r.surface_height);
+  r.wall_friction = dem::developed_wall_friction({&wl, &wr});
+  r.bulk_density = extent.bulk_unit_weight / g;
+  set_stats(work_stats(e.step(), o_.fill_particles, c.dt, 0.0));
+  return r;
+}
+
 void apply_dem_scene(const Scene& d, DemLabOptions& o) {
   if (d.kind() != "dem")
     throw InputError(fmt::format("{}: scene kind '{}' (allowed: dem, for calibration.dem_scene)", d.origin(), d.kind()));
@@ -808,6 +877,8 @@ DemLabOptions dem_lab_options_from_scene(const Scene& sc, const SceneLoader& loa
   o.heaps_per_test = static_cast<int>(sc.integer("calibration.heaps_per_test"));
   o.heap_fit_low = band[0];
   o.heap_fit_high = band[1];
+  o.fill_particles = static_cast<int>(sc.integer("calibration.fill_particles"));
+  o.fill_width = sc.number("calibration.fill_width");
   return o;
 }
 

@@ -25,6 +25,10 @@ void note_inertia(MacroFitSummary& s, const VirtualLabPlan& plan, double inertia
 
 }  // namespace
 
+FillReading VirtualLab::fill(const std::vector<double>&, const FillConditions&, std::uint64_t) {
+  throw RunError("this virtual lab has no fill test (calibration.fill_test needs model = \"dem_virtual_lab\")");
+}
+
 std::string VirtualLabPlan::description() const {
   std::string s = "biaxial[";
   for (double v : confining_stresses) s += fmt::format("{},", v);
@@ -37,6 +41,10 @@ std::string VirtualLabPlan::description() const {
                    density_stress);
   for (double v : wall_normal_stresses) s += fmt::format("{},", v);
   s += fmt::format("] steady={} adhesion={} heap={}", wall.steady_fraction, wall.fit_adhesion, heap);
+  // Only when on, so that a plan without it keeps its cache entries.
+  if (fill)
+    s += fmt::format(" fill[drop={} v_in={} flux={}]", fill_conditions.drop_height, fill_conditions.inlet_speed,
+                     fill_conditions.feed_flux);
   return s;
 }
 
@@ -67,6 +75,7 @@ struct SeedCurves {
   OedometerCurve oedometer;
   std::vector<WallShearCurve> wall;
   double repose = 0.0;
+  FillReading fill;
 };
 
 struct Task {
@@ -116,6 +125,7 @@ std::vector<MacroFitSummary> run_virtual_lab(VirtualLab& lab, const VirtualLabPl
   // Longest first (measured: heap and wall shear cost the most, bench/calibration_dem_results.md).
   std::vector<Task> tasks;
   for (std::size_t k = 0; k < seeds.size(); ++k) {
+    if (plan.fill) tasks.push_back({LabTest::kFill, k, 0});
     if (plan.heap) tasks.push_back({LabTest::kHeap, k, 0});
     for (std::size_t i = 0; i < ws.size(); ++i) tasks.push_back({LabTest::kWallShear, k, i});
     if (plan.oedometer_stress > 0.0) tasks.push_back({LabTest::kOedometer, k, 0});
@@ -134,6 +144,7 @@ std::vector<MacroFitSummary> run_virtual_lab(VirtualLab& lab, const VirtualLabPl
       case LabTest::kOedometer: c.oedometer = lab.oedometer(micro, plan.oedometer_stress, seed); break;
       case LabTest::kWallShear: c.wall[t.item] = lab.wall_shear(micro, ws[t.item], seed); break;
       case LabTest::kHeap: c.repose = lab.repose_angle_deg(micro, seed); break;
+      case LabTest::kFill: c.fill = lab.fill(micro, plan.fill_conditions, seed); break;
     }
   });
   std::vector<MacroFitSummary> out;
@@ -155,6 +166,7 @@ std::vector<MacroFitSummary> run_virtual_lab(VirtualLab& lab, const VirtualLabPl
       s.wall = fit_wall_friction(c.wall, plan.wall);
     }
     if (plan.heap) s.repose_deg = Estimate{c.repose, 0.0};
+    if (plan.fill) s.fill = c.fill;
     out.push_back(std::move(s));
   }
   return out;
@@ -166,7 +178,7 @@ MacroFitSummary run_virtual_lab(VirtualLab& lab, const VirtualLabPlan& plan,
 }
 
 VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<std::string>& outputs) {
-  bool biaxial = false, oedometer = false, wall = false, heap = false;
+  bool biaxial = false, oedometer = false, wall = false, heap = false, fill = false;
   for (const auto& n : outputs) {
     if (n == "phi_i" || n == "phi_cs" || n == "psi" || n == "poisson" || n == "janbu_number" ||
         n == "janbu_exponent")
@@ -177,15 +189,19 @@ VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<st
       wall = true;
     else if (n == "phi_r")
       heap = true;
+    else if (n == "k_fill" || n == "mu_fill" || n == "fill_density")
+      fill = true;
     else if (n != "inertial_number")
       throw InputError(fmt::format("virtual lab: output '{}' (allowed: phi_i, phi_cs, psi, poisson, "
-                                   "janbu_number, janbu_exponent, k0, density, phi_w, phi_w_peak, phi_r)", n));
+                                   "janbu_number, janbu_exponent, k0, density, phi_w, phi_w_peak, phi_r, "
+                                   "k_fill, mu_fill, fill_density)", n));
   }
   VirtualLabPlan p = full;
   if (!biaxial) p.confining_stresses.clear();
   if (!oedometer) p.oedometer_stress = 0.0;
   if (!wall) p.wall_normal_stresses.clear();
   p.heap = heap && full.heap;
+  p.fill = fill && full.fill;
   return p;
 }
 
@@ -200,6 +216,7 @@ VirtualLabModel::VirtualLabModel(VirtualLab& lab, VirtualLabPlan plan) : lab_(la
   if (plan_.oedometer_stress > 0.0) add(LabTest::kOedometer);
   if (!plan_.wall_normal_stresses.empty()) add(LabTest::kWallShear);
   if (plan_.heap) add(LabTest::kHeap);
+  if (plan_.fill) add(LabTest::kFill);
 }
 
 std::string VirtualLabModel::identity() const {
@@ -215,6 +232,7 @@ std::vector<std::string> VirtualLabModel::output_names() const {
   if (plan_.oedometer_stress > 0.0) n.insert(n.end(), {"k0", "density"});
   if (!plan_.wall_normal_stresses.empty()) n.insert(n.end(), {"phi_w", "phi_w_peak"});
   if (plan_.heap) n.push_back("phi_r");
+  if (plan_.fill) n.insert(n.end(), {"k_fill", "mu_fill", "fill_density"});
   n.push_back("inertial_number");
   return n;
 }
@@ -241,6 +259,7 @@ std::vector<double> VirtualLabModel::outputs_of(const MacroFitSummary& s) const 
     y.push_back(s.wall->peak.phi_wall_deg.value);
   }
   if (s.repose_deg) y.push_back(s.repose_deg->value);
+  if (s.fill) y.insert(y.end(), {s.fill->lateral_ratio, s.fill->wall_friction, s.fill->bulk_density});
   y.push_back(s.max_inertial_number);
   return y;
 }

@@ -40,6 +40,8 @@ const std::vector<MacroMaterialKey>& macro_material_keys() {
       {"k0", &MacroMaterial::k0, 0.0, 10.0, true, "", "measured K0 (0: unknown)"},
       {"k_janssen", &MacroMaterial::k_janssen, 0.0, 10.0, true, "",
        "measured lateral pressure ratio with wall friction (0: unknown)"},
+      {"mu_fill", &MacroMaterial::mu_fill, 0.0, 10.0, true, "",
+       "wall friction a silo fill developed, wall shear / normal force (0: unknown)"},
   };
   return keys;
 }

@@ -1,7 +1,8 @@
 """Validation report of a silo pipeline: one self-contained HTML file (plots embedded as PNG)
 plus a short Markdown summary, from the stage result files (HDF5).
 
-Usage: python3 report.py --out DIR [--profile P] [--total-seconds S] STAGE=RESULT.h5 ...
+Usage: python3 report.py --out DIR [--profile P] [--total-seconds S] [--consistency FILE.h5]
+                         [--validation same_material|reproduction] STAGE=RESULT.h5 ...
 Sections appear for the stages the pipeline ran; every number comes from a result file.
 """
 import argparse
@@ -129,30 +130,55 @@ def series_figure(results):
     return png(fig)
 
 
-def consistency(results):
-    """RMS difference between FEM and DEM mean wall normal pressure over the vertical wall,
-    against the mean width of the DEM band there."""
-    by = {r.stage: r for r in results}
-    fem, dem = by.get("fem_fill"), by.get("dem_fill")
-    if not fem or not dem:
+def read_consistency(path):
+    """The consistency figures the pipeline computed (consistency.h5, core/consistency.hpp):
+    read and drawn here, never computed."""
+    out = {"verdict": "", "items": []}
+    with h5py.File(path, "r") as f:
+        g = f["consistency"]
+        out["verdict"] = text(g.attrs.get("verdict", ""))
+        for name, c in g.items():
+            item = {k: (text(v) if isinstance(v, (bytes, str)) else float(v)) for k, v in c.attrs.items()}
+            item["name"] = name
+            for k in ("z", "model", "mean", "lower", "upper"):
+                item[k] = c[k][()] if k in c else np.array([])
+            out["items"].append(item)
+    order = ["filled", "discharge_t0p2", "discharge_t1", "discharge_ratio_t0p2", "discharge_ratio_t1"]
+    out["items"].sort(key=lambda i: order.index(i["name"]) if i["name"] in order else len(order))
+    return out
+
+
+def consistency_figure(c):
+    items = [i for i in c["items"] if len(i["z"])]
+    if not items:
         return None
-    pick = lambda r, pred: next((p for (st, src), p in sorted(r.profiles.items()) if st == "filled" and pred(src)), None)
-    pf = pick(fem, lambda s: "janssen" not in s and ("mean" in s or s.startswith("fem")))
-    pd = pick(dem, lambda s: "janssen" not in s and "mean" in s)
-    if pf is None or pd is None:
-        return None
-    lo, hi = max(pf["z"].min(), pd["z"].min()), min(pf["z"].max(), pd["z"].max())
-    if not hi > lo + 0.5 * (pd["z"].max() - pd["z"].min()):
-        return None  # the FEM and DEM scenes do not share a silo: no comparison to make
-    zz = np.linspace(lo, hi, 200)
-    f_fem = np.interp(zz, np.sort(pf["z"]), pf["normal"][np.argsort(pf["z"])])
-    f_dem = np.interp(zz, np.sort(pd["z"]), pd["normal"][np.argsort(pd["z"])])
-    rms = float(np.sqrt(np.mean((f_fem - f_dem) ** 2)))
-    band = float("nan")
-    if "normal_p05" in pd and "normal_p95" in pd:
-        o = np.argsort(pd["z"])
-        band = float(np.mean(np.interp(zz, pd["z"][o], pd["normal_p95"][o]) - np.interp(zz, pd["z"][o], pd["normal_p05"][o])))
-    return rms, band
+    fig, axes = plt.subplots(1, len(items), figsize=(4.2 * len(items), 6), sharey=True, squeeze=False)
+    for ax, i in zip(axes[0], items):
+        ratio = i["name"].startswith("discharge_ratio")
+        k = 1.0 if ratio else 1e-3
+        ax.fill_betweenx(i["z"], i["lower"] * k, i["upper"] * k, color="tab:orange", alpha=0.3, label="DEM: " + i.get("band", ""))
+        ax.plot(i["mean"] * k, i["z"], color="tab:orange", label="DEM mean")
+        ax.plot(i["model"] * k, i["z"], color="tab:blue", label="FEM")
+        ax.set_title(f"{i['name']}: {i.get('verdict', '')}", fontsize=9)
+        ax.set_xlabel("discharge / filled pressure (-)" if ratio else "wall normal pressure (kPa)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("z (m)")
+    fig.tight_layout()
+    return png(fig)
+
+
+def consistency_rows(c):
+    rows = []
+    for i in c["items"]:
+        ratio = i["name"].startswith("discharge_ratio")
+        unit = "" if ratio else "kPa"
+        k = 1.0 if ratio else 1e-3
+        rows.append([i["name"], i.get("what", ""), str(int(i.get("members", 0))), i.get("band", ""),
+                     f"{fmt(i.get('z0'))}-{fmt(i.get('z1'))} m", fmt(100 * i.get("fraction_inside", float("nan")), "%"),
+                     fmt(i.get("rms", float("nan")) * k, unit), fmt(i.get("mean_half_width", float("nan")) * k, unit),
+                     fmt(i.get("rms_over_half_width")), i.get("verdict", ""), i.get("reason", "")])
+    return rows
 
 
 def instant_name(names, t_want=1.0):
@@ -368,6 +394,8 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--profile", default="")
     ap.add_argument("--total-seconds", type=float, default=float("nan"))
+    ap.add_argument("--consistency", default="", help="consistency.h5 written by silo pipeline")
+    ap.add_argument("--validation", default="same_material", choices=["same_material", "reproduction"])
     ap.add_argument("stages", nargs="+")
     a = ap.parse_args()
     results = [Result(*s.split("=", 1)) for s in a.stages]
@@ -375,6 +403,37 @@ def main():
     os.makedirs(figs_dir, exist_ok=True)
 
     sections = []  # (title, html body, markdown lines)
+
+    if a.consistency:
+        c = read_consistency(a.consistency)
+        if a.validation == "same_material":
+            lead = (f"<p class='verdict'>FEM against the full-scale DEM silo of the same material, after filling: "
+                    f"<b>{html.escape(c['verdict'].upper())}</b></p>"
+                    "<p>Consistent: the FEM lies inside the DEM 5-95% band over at least 80% of the wall between 10% "
+                    "and 90% of the fill height, and RMS(FEM - DEM mean) is at most the band's mean half-width; "
+                    "undecided: fewer than 5 DEM members (a Student t interval of the mean is shown instead of a band).</p>")
+            md_lead = [f"**FEM against the DEM silo of the same material, after filling: {c['verdict'].upper()}**", ""]
+        else:
+            lead = ("<p class='verdict'><b>Reproduction, not a consistency check</b>: the FEM and DEM stages run their "
+                    "scenes as written (the benchmark's own pairing may model two different materials), so these "
+                    "figures compare the two; they do not validate one against the other.</p>")
+            md_lead = ["**Reproduction, not a consistency check** (the stages may model different materials)", ""]
+        cols = ["comparison", "what", "DEM members", "band", "range", "FEM inside the band", "RMS(FEM - DEM mean)",
+                "mean band half-width", "RMS / half-width", "verdict", "why"]
+        rows = consistency_rows(c)
+        table = ("<table><tr>" + "".join(f"<th>{x}</th>" for x in cols) + "</tr>"
+                 + "".join("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in r) + "</tr>" for r in rows) + "</table>")
+        img = consistency_figure(c)
+        body = lead + table
+        md = md_lead + ["| " + " | ".join(cols[:-1]) + " |", "|" + "---|" * (len(cols) - 1)]
+        md += ["| " + " | ".join(r[:-1]) + " |" for r in rows]
+        if img:
+            with open(os.path.join(figs_dir, "consistency.png"), "wb") as f:
+                f.write(img)
+            body += f'<img src="data:image/png;base64,{base64.b64encode(img).decode()}">'
+            md += ["", "![consistency](report/consistency.png)"]
+        sections.append(("Verdict: FEM against the DEM silo" if a.validation == "same_material"
+                         else "FEM against DEM (reproduction)", body, md))
 
     rows, md = [], []
     for r in results:
@@ -487,14 +546,6 @@ def main():
                  + "</table>")
         md += ["| stage | quantity | value |", "|---|---|---|"] + [f"| {a} | {b} | {c} |" for a, b, c in rows]
         sections.append(("Discharge: flow rate, flow channel and effective transition", body, md))
-
-    c = consistency(results)
-    if c:
-        rms, band = c
-        sections.append(("Consistency: FEM against the DEM ensemble",
-                         f"<p>RMS difference of the wall normal pressure over the vertical wall: <b>{fmt(rms / 1e3, 'kPa')}</b>; "
-                         f"mean width of the DEM 5-95% band: <b>{fmt(band / 1e3, 'kPa')}</b>.</p>",
-                         [f"RMS(FEM - DEM mean) = {fmt(rms / 1e3, 'kPa')}; DEM band {fmt(band / 1e3, 'kPa')}"]))
 
     sc_rows, sc_md = [], []
     for r in results:

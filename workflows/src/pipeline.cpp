@@ -2,6 +2,7 @@
 
 #include "child_run.hpp"
 #include "ensemble.hpp"
+#include "pipeline_links.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -12,12 +13,14 @@
 #include <iostream>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
 
+#include "silo/calibration/calibration_run.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/provenance.hpp"
 #include "silo/core/scene.hpp"
@@ -35,15 +38,18 @@ struct StageSpec {
   std::vector<std::string> depends_on;
 };
 
-// Execution order. A stage's cache key includes the keys of the stages it depends on.
+// Execution order. A stage's cache key includes the keys of the stages it depends on; with
+// pipeline.validation = "same_material" the DEM silo runs the calibration's discs and the
+// analytic and FEM stages the DEM fill's solid (pipeline_links.hpp), so those links are
+// dependencies too (dropped in "reproduction", where each stage runs its scene as written).
 const std::vector<StageSpec>& stage_specs() {
   static const std::vector<StageSpec> specs = {
       {"calibration", "DEM virtual lab and calibration of the macro material", {}},
-      {"analytic", "closed-form reference: Janssen, EN 1991-4, slice method", {"calibration"}},
-      {"fem_fill", "FEM filling with the (calibrated) material", {"calibration"}},
-      {"fem_discharge", "FEM discharge (flow initiation)", {"calibration", "fem_fill"}},
-      {"dem_fill", "full-scale DEM filling (ensemble)", {}},
-      {"dem_discharge", "full-scale DEM discharge (ensemble)", {"dem_fill"}},
+      {"dem_fill", "full-scale DEM filling (ensemble)", {"calibration"}},
+      {"dem_discharge", "full-scale DEM discharge (ensemble)", {"calibration", "dem_fill"}},
+      {"analytic", "closed-form reference: Janssen, EN 1991-4, slice method", {"calibration", "dem_fill"}},
+      {"fem_fill", "FEM filling with the (calibrated) material", {"calibration", "dem_fill"}},
+      {"fem_discharge", "FEM discharge (flow initiation)", {"calibration", "dem_fill", "fem_fill"}},
   };
   return specs;
 }
@@ -66,6 +72,13 @@ void add_pipeline_schema(Schema& s) {
   s.string("pipeline.output_dir", std::string(""))
       .help("folder of the results, cache, logs and report; empty: results/<scene.name>");
   s.boolean("pipeline.report", true).help("write report.html and summary.md after the stages");
+  s.string("pipeline.validation", std::string("same_material"))
+      .choices({"same_material", "reproduction"})
+      .help("same_material: one material end to end (the DEM silo runs the discs the calibration found, the "
+            "calibration's fill test copies the DEM silo's filling, the analytic and FEM stages get the DEM fill's "
+            "solid: bulk density, surface height, repose) and the report's FEM-DEM figures are a consistency "
+            "check; reproduction: every stage runs its scene as written (e.g. the benchmark's own pairing of two "
+            "materials) and the figures compare, they do not check");
   for (const char* profile : {"quick", "full"}) {
     for (const auto& st : stage_specs()) {
       s.string(fmt::format("pipeline.{}.{}", profile, st.name), std::string(""))
@@ -239,6 +252,94 @@ void publish(const fs::path& cached, const fs::path& result) {
 
 }  // namespace
 
+namespace {
+
+// A stage's scene, parsed and validated (every check the run makes) before any stage runs, so
+// that a typo in the last stage's scene does not surface after an hour of computing.
+struct ParsedStage {
+  const StageSpec* spec = nullptr;
+  std::string text, origin;
+  std::vector<std::string> overrides;
+  std::optional<Scene> scene;
+};
+
+Scene parse_and_check(const ParsedStage& p) {
+  Scene scene = Scene::from_text(p.text, p.origin, full_schema(), p.overrides);
+  RunContext check;
+  check.check_only = true;
+  std::ostringstream sink;
+  check.log = &sink;
+  if (scene.kind() == "analytic") run_analytic_scene(scene, check);
+  else if (scene.kind() == "dem") run_dem_scene(scene, check);
+  else if (scene.kind() == "fem") run_fem_scene(scene, check);
+  else if (scene.kind() == "calibration") run_calibration_scene(scene, check);
+  else
+    throw InputError(fmt::format("{}: stage {} needs a scene of an engine kind, not '{}'", p.origin, p.spec->name,
+                                 scene.kind()));
+  return scene;
+}
+
+std::vector<ParsedStage> parse_stages(const Scene& pipe, const std::string& profile, const fs::path& file,
+                                      bool embedded) {
+  std::vector<ParsedStage> out;
+  for (const auto& spec : stage_specs()) {
+    const std::string ref = pipe.string(fmt::format("pipeline.{}.{}", profile, spec.name));
+    if (ref.empty()) continue;
+    ParsedStage p;
+    p.spec = &spec;
+    p.text = stage_scene_text(ref, file, embedded, &p.origin);
+    p.overrides = pipe.string_list(fmt::format("pipeline.{}.{}_set", profile, spec.name));
+    p.scene = parse_and_check(p);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+ParsedStage* find_stage(std::vector<ParsedStage>& stages, const std::string& name) {
+  for (auto& p : stages)
+    if (name == p.spec->name) return &p;
+  return nullptr;
+}
+
+// Links decided from the scenes alone: the calibration's fill test copies the DEM silo's
+// filling (its inputs, not its results: the calibration must not see the silo it is checked
+// against).
+void link_scenes(std::vector<ParsedStage>& stages, std::ostream& log) {
+  ParsedStage* cal = find_stage(stages, "calibration");
+  const ParsedStage* fill = find_stage(stages, "dem_fill");
+  if (!cal || !fill || !cal->scene->boolean("calibration.fill_test")) return;
+  const auto extra = fill_test_overrides(*fill->scene);
+  cal->overrides.insert(cal->overrides.end(), extra.begin(), extra.end());
+  cal->scene = parse_and_check(*cal);
+  std::string joined;
+  for (const auto& e : extra) joined += (joined.empty() ? "" : ", ") + e;
+  log << "calibration: the fill test copies dem_fill's filling (" << joined << ")\n";
+}
+
+bool hands_discs_over(const std::vector<ParsedStage>& stages, bool same_material) {
+  for (const auto& p : stages)
+    if (std::string(p.spec->name) == "calibration") return same_material && p.scene->string("calibration.model") == "dem_virtual_lab";
+  return false;
+}
+
+// The runtime link: the analytic and FEM stages get the solid the DEM filling made.
+void link_dem_solid(Stage& st, const fs::path& dem_fill_result, const fs::path& calibrated_material, const fs::path& dir,
+                    const std::string& dem_key, std::ostream& log) {
+  const DemSolid solid = read_dem_solid(dem_fill_result);
+  const fs::path material = dir / fmt::format("dem-solid-{}.material.toml", dem_key);
+  const auto extra = write_dem_solid_material(calibrated_material, solid, material, st.name == "analytic");
+  // Replace the calibrated material override (the DEM-solid material carries it).
+  std::erase_if(st.overrides, [](const std::string& o) {
+    return o.rfind("fem.material_file=", 0) == 0 || o.rfind("analytic.material_file=", 0) == 0;
+  });
+  st.overrides.insert(st.overrides.end(), extra.begin(), extra.end());
+  log << fmt::format("{}: the DEM fill's solid: surface {:.4g} m, unit weight {:.6g} N/m^3, repose {:.3g} deg "
+                     "({} member(s))\n", st.name, solid.surface_height, solid.unit_weight, solid.repose_deg,
+                     solid.members);
+}
+
+}  // namespace
+
 int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream& log) {
   const bool embedded_default = file.empty();
   std::string pipeline_text;
@@ -260,41 +361,30 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   const std::string profile = opt.profile.empty() ? pipe.string("pipeline.profile") : opt.profile;
   if (profile != "quick" && profile != "full")
     throw InputError(fmt::format("--profile {}: allowed: quick, full", profile));
+  const bool same_material = pipe.string("pipeline.validation") == "same_material";
   fs::path out = opt.output_dir;
   if (out.empty()) out = pipe.string("pipeline.output_dir");
   if (out.empty()) out = fs::path("results") / pipe.string("scene.name");
   for (const char* sub : {"scenes", "cache", "logs"}) fs::create_directories(out / sub);
 
-  // Resolve and validate every stage before running any, so that a typo in the last stage's
-  // scene does not surface after an hour of computing.
+  std::vector<ParsedStage> parsed = parse_stages(pipe, profile, file, embedded_default);
+  if (parsed.empty())
+    throw InputError(fmt::format("{}: profile '{}' names no stage scene (pipeline.{}.<stage>)", origin, profile, profile));
+  if (same_material) link_scenes(parsed, log);
+  const bool discs = hands_discs_over(parsed, same_material);
+
   std::vector<Stage> stages;
   std::map<std::string, std::string> keys;
-  fs::path calibrated_material;
+  fs::path calibrated_material, calibrated_discs;
   std::map<std::string, SceneEntry> fill_entries;
   fs::path fill_cached;
   int fill_seeds = 0;
-  for (const auto& spec : stage_specs()) {
-    const std::string ref = pipe.string(fmt::format("pipeline.{}.{}", profile, spec.name));
-    if (ref.empty()) continue;
-    std::string scene_origin;
-    const std::string text = stage_scene_text(ref, file, embedded_default, &scene_origin);
-    const auto overrides = pipe.string_list(fmt::format("pipeline.{}.{}_set", profile, spec.name));
-    const Scene scene = Scene::from_text(text, scene_origin, full_schema(), overrides);
-    {
-      RunContext check;
-      check.check_only = true;
-      std::ostringstream sink;
-      check.log = &sink;
-      if (scene.kind() == "analytic") run_analytic_scene(scene, check);
-      else if (scene.kind() == "dem") run_dem_scene(scene, check);
-      else if (scene.kind() == "fem") run_fem_scene(scene, check);
-      else if (scene.kind() == "calibration") run_calibration_scene(scene, check);
-      else throw InputError(fmt::format("{}: stage {} needs a scene of an engine kind, not '{}'", scene_origin,
-                                        spec.name, scene.kind()));
-    }
+  for (const auto& ps : parsed) {
+    const StageSpec& spec = *ps.spec;
+    const Scene& scene = *ps.scene;
     Stage st;
     st.name = spec.name;
-    st.overrides = overrides;
+    st.overrides = ps.overrides;
     st.seeds = static_cast<int>(pipe.integer(fmt::format("pipeline.{}.{}_seeds", profile, spec.name)));
     std::string key_text = scene.effective_toml() + fmt::format("\nseeds={}\nversion={}\ncommit={}\n", st.seeds,
                                                                 silo_version(), silo_git_commit());
@@ -320,28 +410,35 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
       }
       key_text += fmt::format("threads_each={}\n", each);
     }
-    for (const auto& dep : spec.depends_on)
-      if (keys.count(dep)) key_text += dep + "=" + keys[dep] + "\n";
+    const bool is_dem = st.name.rfind("dem_", 0) == 0;
+    for (const auto& dep : spec.depends_on) {
+      if (!keys.count(dep)) continue;
+      if (dep == "calibration" && is_dem && !discs) continue;      // the DEM runs its own discs
+      if (dep == "dem_fill" && !is_dem && !same_material) continue;  // the FEM runs its own solid
+      key_text += dep + "=" + keys[dep] + "\n";
+    }
     st.key = content_hash(key_text);
     keys[st.name] = st.key;
     st.scene_file = out / "scenes" / (st.name + ".toml");
     {
       std::ofstream f(st.scene_file);
-      f << text;
+      f << ps.text;
     }
     st.cached = out / "cache" / fmt::format("{}-{}.h5", st.name, st.key);
     st.result = out / (st.name + ".h5");
-    // The chain: the calibration writes its macro material under a name of its own key, and the
-    // analytic and FEM stages read it unchanged (their keys include the calibration's, so they rerun with it).
-    // Added after validation, since the file exists only once the calibration has run.
+    // The chain: the calibration writes its macro material (and, for a DEM lab, its discs) under
+    // a name of its own key; the other stages read them unchanged (their keys include the
+    // calibration's). Added after validation, since the files exist only once it has run.
     if (st.name == "calibration") {
       calibrated_material = fs::absolute(out / "cache" / fmt::format("calibration-{}.material.toml", st.key));
+      calibrated_discs = calibration::discs_file_beside(calibrated_material);
       st.overrides.push_back("calibration.material_output=" + calibrated_material.filename().string());
     }
     if (st.name.rfind("fem_", 0) == 0 && !calibrated_material.empty())
       st.overrides.push_back("fem.material_file=" + calibrated_material.string());
     if (st.name == "analytic" && !calibrated_material.empty())
       st.overrides.push_back("analytic.material_file=" + calibrated_material.string());
+    if (is_dem && discs) st.overrides.push_back("dem.discs_file=" + calibrated_discs.string());
     if (st.name == "dem_fill") {
       fill_entries = scene.entries();
       fill_cached = fs::absolute(st.cached);
@@ -362,20 +459,22 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     }
     stages.push_back(std::move(st));
   }
-  if (stages.empty())
-    throw InputError(fmt::format("{}: profile '{}' names no stage scene (pipeline.{}.<stage>)", origin, profile, profile));
 
-  log << fmt::format("pipeline {} ({} profile): {} stages into {}\n", pipe.string("scene.name"), profile,
+  log << fmt::format("pipeline {} ({} profile, {}): {} stages into {}\n", pipe.string("scene.name"), profile,
+                     same_material ? "one material end to end" : "reproduction: each stage's scene as written",
                      stages.size(), out.string());
+  if (discs) log << "dem stages: run the discs the calibration finds (dem.discs_file)\n";
   const fs::path timings_file = out / "cache" / "timings.txt";
   auto timings = read_timings(timings_file);
   WallClock total;
-  std::map<std::string, double> stage_seconds;
+  const Stage* dem_fill_stage = nullptr;
   for (std::size_t i = 0; i < stages.size(); ++i) {
-    const Stage& st = stages[i];
+    Stage& st = stages[i];
     if (fs::exists(st.cached)) {
       log << fmt::format("[{}/{}] {:<14} cached ({})\n", i + 1, stages.size(), st.name, st.cached.filename().string());
     } else {
+      if (same_material && dem_fill_stage && (st.name == "analytic" || st.name.rfind("fem_", 0) == 0))
+        link_dem_solid(st, dem_fill_stage->cached, calibrated_material, out / "cache", dem_fill_stage->key, log);
       WallClock c;
       run_stage(st, i, stages.size(), opt.threads, timings.count(st.name) ? timings[st.name] : 0.0,
                 out / "logs" / (st.name + ".log"), log);
@@ -383,7 +482,24 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
       write_timings(timings_file, timings);
     }
     publish(st.cached, st.result);
+    if (st.name == "dem_fill") dem_fill_stage = &st;
   }
+
+  ConsistencyInputs ci;
+  ci.same_material = same_material;
+  for (const auto& st : stages) {
+    if (st.name == "fem_fill") ci.fem_fill = st.result;
+    if (st.name == "fem_discharge") ci.fem_discharge = st.result;
+    if (st.name == "dem_fill") ci.dem_fill = st.result;
+    if (st.name == "dem_discharge") ci.dem_discharge = st.result;
+  }
+  if (const ParsedStage* f = find_stage(parsed, "dem_fill"); f && f->scene->string("geometry.bottom") == "hopper")
+    ci.wall_foot = f->scene->number("geometry.hopper_height");
+  const fs::path consistency_file = out / "consistency.h5";
+  const std::string verdict = write_consistency(ci, consistency_file, log);
+  if (!verdict.empty())
+    log << fmt::format("pipeline verdict ({}): FEM against the DEM silo after filling: {}\n",
+                       same_material ? "one material" : "reproduction, not a consistency check", verdict);
 
   if (pipe.boolean("pipeline.report")) {
     const fs::path script = out / "cache" / "report.py";
@@ -393,6 +509,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     }
     std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' --out '{}' --profile {} --total-seconds {:.1f}", SILO_PYTHON,
                                   script.string(), out.string(), profile, total.seconds());
+    if (!verdict.empty()) cmd += fmt::format(" --consistency '{}'", consistency_file.string());
+    cmd += fmt::format(" --validation {}", same_material ? "same_material" : "reproduction");
     for (const auto& st : stages) cmd += fmt::format(" '{}={}'", st.name, st.result.string());
     const fs::path report_log = out / "logs" / "report.log";
     cmd += " > '" + report_log.string() + "' 2>&1";

@@ -17,6 +17,7 @@
 #include "silo/core/result_store.hpp"
 #include "silo/dem/dem_options.hpp"
 #include "silo/dem/engine.hpp"
+#include "silo/dem/filled_state.hpp"
 #include "silo/dem/filling.hpp"
 #include "silo/dem/probes.hpp"
 #include "silo/dem/checkpoint.hpp"
@@ -248,25 +249,13 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   // Filled-state report.
   const auto& p = eng.particles();
   const double w = o.silo.width;
-  const dem::SurfaceProfile surf = dem::surface_profile(p, w, o.surface_bin);
-  double solid_area = 0.0, mass = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    solid_area += 3.141592653589793 * p.r[i] * p.r[i];
-    mass += p.m[i];
-  }
-  // Area of the fill below the mean surface; the hopper's two triangles are not silo volume.
-  double fill_area = w * surf.mean_height;
-  if (o.silo.hopper_height > 0) {
-    // Outside the inclined walls below h = min(H0, h_t): (W - B)/2 (1 - z/h_t) wide on each side
-    // at height z, i.e. (W - B)(h - h^2/(2 h_t)) in all (the two triangles when h = h_t).
-    const double hh = std::min(o.silo.hopper_height, surf.mean_height);
-    fill_area -= (w - o.silo.outlet_width) * (hh - hh * hh / (2.0 * o.silo.hopper_height));
-  }
-  const double gamma = fill_area > 0 ? mass * o.engine.gravity / fill_area : 0.0;
+  const dem::FillExtent extent = dem::fill_extent(p, o.silo, o.surface_bin, o.engine.gravity);
+  const dem::SurfaceProfile& surf = extent.surface;
+  const double gamma = extent.bulk_unit_weight;
   scalar("surface_height_mean", surf.mean_height, "m", "H0: mean height of the top surface");
   scalar("repose_angle_deg", surf.repose_deg, "deg", "mean slope of the two sides of the top surface (convex > 0)");
   scalar("bulk_unit_weight", gamma, "N/m^3", "weight of the fill / area below the mean surface");
-  scalar("porosity", fill_area > 0 ? 1.0 - solid_area / fill_area : 0.0, "", "1 - disc area / fill area");
+  scalar("porosity", extent.porosity, "", "1 - disc area / fill area");
   out.write_vector("/profiles/filled/surface/x", surf.x, "m");
   out.write_vector("/profiles/filled/surface/z", surf.z, "m");
 
@@ -283,7 +272,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
                      eq.weight, eq.base_force, eq.wall_force, eq.error);
 
   FilledState filled_state;  // for the discharge
-  filled_state.porosity = fill_area > 0 ? 1.0 - solid_area / fill_area : 0.0;
+  filled_state.porosity = extent.porosity;
   filled_state.surface_height = surf.mean_height;
   if (o.wall_pressure) {
     const dem::WallForces left = dem::merge_snapshots(snap_left);
@@ -304,7 +293,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
            "(left - right) / mean of the total normal wall forces");
     scalar("wall_friction_left", nl > 0 ? sl / nl : 0.0, "", "developed wall friction, left: shear / normal force");
     scalar("wall_friction_right", nr > 0 ? sr / nr : 0.0, "", "developed wall friction, right");
-    scalar("wall_friction_global", (nl + nr) > 0 ? (sl + sr) / (nl + nr) : 0.0, "", "developed wall friction, both walls");
+    scalar("wall_friction_global", dem::developed_wall_friction({&left, &right}), "", "developed wall friction, both walls");
 
     const int nma = o.moving_average_count;
     const auto cgl = dem::coarse_grained_profile(left, o.kernel_width, o.profile_spacing, "dem_left_cg");
@@ -313,15 +302,11 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
     // Lateral pressure ratio K = p_h / sigma_v with sigma_v from the slice equilibrium.
     cgm.vertical = dem::slice_vertical_stress(p, o.engine.gravity, w, {&left, &right}, cgm.z);
     {
-      double sum_p = 0, sum_v = 0;
       std::vector<double> kz;
-      for (std::size_t k = 0; k < cgm.size(); ++k) {
+      for (std::size_t k = 0; k < cgm.size(); ++k)
         kz.push_back(cgm.vertical[k] > 0 ? cgm.normal[k] / cgm.vertical[k] : 0.0);
-        const double zr = cgm.z[k] - o.silo.hopper_height, hr = surf.mean_height - o.silo.hopper_height;
-        if (zr >= 0.2 * hr && zr <= 0.8 * hr) { sum_p += cgm.normal[k]; sum_v += cgm.vertical[k]; }
-      }
       out.write_vector("/profiles/filled/dem_mean_cg/lateral_ratio", kz);
-      scalar("lateral_pressure_ratio", sum_v > 0 ? sum_p / sum_v : 0.0, "",
+      scalar("lateral_pressure_ratio", dem::slice_lateral_ratio(cgm, o.silo.hopper_height, surf.mean_height), "",
              "sum p_h / sum sigma_v (slice equilibrium) between 20% and 80% of the fill height");
     }
     // Moving average over nma contacts in each snapshot, then averaged over the snapshots on

@@ -51,4 +51,23 @@ struct WallShearCurve {
   double inertial_number = 0.0;        ///< as BiaxialCurve::inertial_number
 };
 
+/// How the silo the material is for is filled (the fill test copies it): the speed at which the
+/// stream reaches the surface, sqrt(inlet_speed^2 + 2 g drop_height), and the feed flux through
+/// the filling slot.
+struct FillConditions {
+  double drop_height = 15.0;   ///< m, from the slot to the surface at the middle of the filling
+  double inlet_speed = 5.0;    ///< m/s, of the stream leaving the slot
+  double feed_flux = 2667.0;   ///< kg/s per m of slot width, per m of thickness
+};
+
+/// The fill test's reading: a small silo filled as the silo is, settled.
+struct FillReading {
+  /// Lateral pressure ratio sum p_h / sum sigma_v (slice equilibrium) between 20 % and 80 % of
+  /// the fill height: what the silo's walls feel (dem/filled_state.hpp, as the DEM silo reads it).
+  double lateral_ratio = 0.0;
+  double wall_friction = 0.0;   ///< developed wall friction: wall shear / normal force
+  double surface_height = 0.0;  ///< m
+  double bulk_density = 0.0;    ///< kg/m^3: mass / area below the mean surface
+};
+
 }  // namespace silo::calibration

@@ -88,6 +88,13 @@ struct DemLabOptions {
   /// size"). The integral part learns the wall's speed, so the error falls to zero (within 1-3 %
   /// at 0.05, the default since dem-lab/5).
   double servo_integral = 0.05;
+  /// Fill test: a small flat-bottomed silo of the silo's walls (wall friction mu_w), filled
+  /// through a centred slot of fill_slot_fraction of its width at the silo's impact speed and
+  /// feed flux (FillConditions), settled. fill_width in mean diameters; fill_particles sets
+  /// the fill height (about 2.7 widths at the defaults).
+  int fill_particles = 600;
+  double fill_width = 15.0;
+  double fill_slot_fraction = 0.3;
   double roll_k_factor = 2.25;       ///< EPSD k_r = factor k_n mu_r^2 R^2 (dem/rolling_resistance.hpp)
   double roll_damping = 0.0;         ///< EPSD rolling damping ratio eta_r
   int threads = 1;                   ///< engine threads of each test
@@ -131,6 +138,7 @@ class DemVirtualLab : public VirtualLab {
                            std::uint64_t seed) override;
   WallShearCurve wall_shear(const std::vector<double>& micro, double sigma_n, std::uint64_t seed) override;
   double repose_angle_deg(const std::vector<double>& micro, std::uint64_t seed) override;
+  FillReading fill(const std::vector<double>& micro, const FillConditions& conditions, std::uint64_t seed) override;
   /// The settled heap's surface (the highest disc top per bin of one mean diameter, above the
   /// floor's tooth tips): repose_angle_deg reads it with options().heap_fit. Throws RunError if
   /// the heap does not settle in 40 s.

@@ -60,6 +60,8 @@ struct MacroFitSummary {
   /// 1335 for the Table 3 cobbles; bulk_density_fit.hpp); se 0 for one specimen (the scatter
   /// is over seeds).
   std::optional<Estimate> bulk_density;
+  /// The fill test's reading (virtual_lab.hpp), one specimen (the scatter is over seeds).
+  std::optional<FillReading> fill;
   bool use_peak_friction = true;       ///< phi of the material: peak (true) or critical state
   bool use_peak_wall_friction = false; ///< phi_w of the material: peak or steady (default)
   double max_inertial_number = 0.0;    ///< largest inertial number of the curves (0: unknown)

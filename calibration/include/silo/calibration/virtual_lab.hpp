@@ -17,8 +17,9 @@
 
 namespace silo::calibration {
 
-/// The four virtual tests.
-enum class LabTest { kBiaxial, kOedometer, kWallShear, kHeap };
+/// The virtual tests.
+enum class LabTest { kBiaxial, kOedometer, kWallShear, kHeap, kFill };
+
 
 class VirtualLab {
  public:
@@ -38,6 +39,10 @@ class VirtualLab {
                                     std::uint64_t seed) = 0;
   /// Angle of repose of a poured heap, degrees.
   virtual double repose_angle_deg(const std::vector<double>& micro, std::uint64_t seed) = 0;
+  /// A small silo filled under `conditions` (impact speed and feed flux of the silo), settled.
+  /// Default: RunError (a lab without the test).
+  virtual FillReading fill(const std::vector<double>& micro, const FillConditions& conditions,
+                           std::uint64_t seed);
   /// True if the tests may be called concurrently on this object (each call builds its own
   /// specimen); VirtualLabModel then runs the tests of a point on VirtualLabPlan::parallel_tests
   /// threads. Default false.
@@ -64,6 +69,8 @@ struct VirtualLabPlan {
   double density_stress = 0.0;
   std::vector<double> wall_normal_stresses = {25e3, 50e3, 100e3};  ///< Pa; empty: no wall test
   bool heap = true;                         ///< run the heap test
+  bool fill = false;                        ///< run the fill test (outputs k_fill, mu_fill)
+  FillConditions fill_conditions;
   /// Quasi-static check: a curve whose inertial number exceeds this adds a warning.
   double max_inertial_number = 1e-3;
   BiaxialSeriesOptions biaxial;
@@ -97,7 +104,8 @@ VirtualLabPlan plan_for_outputs(const VirtualLabPlan& full, const std::vector<st
 /// deg), phi_cs, psi, poisson, janbu_number, janbu_exponent (biaxial; Janbu with 3 or more
 /// confining stresses); k0, density (oedometer; bulk density in kg/m^3, 0 if the lab's curve
 /// has no solid fraction); phi_w
-/// (steady), phi_w_peak (wall shear); phi_r (heap); inertial_number (largest of all curves).
+/// (steady), phi_w_peak (wall shear); phi_r (heap); k_fill, mu_fill, fill_density (fill test);
+/// inertial_number (largest of all curves).
 class VirtualLabModel : public ForwardModel {
  public:
   VirtualLabModel(VirtualLab& lab, VirtualLabPlan plan);

@@ -19,6 +19,7 @@ struct MacroMaterial {
   double poisson = 0.3;
   double k0 = 0.0;               ///< measured K0 (0: unknown)
   double k_janssen = 0.0;        ///< measured lateral pressure ratio with wall friction (0: unknown)
+  double mu_fill = 0.0;          ///< wall friction a silo fill developed, shear / normal (0: unknown)
 };
 
 }  // namespace silo

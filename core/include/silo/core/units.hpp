@@ -8,6 +8,10 @@
 
 namespace silo {
 
+/// Standard gravity, m/s^2: the benchmark's g and every engine's default.
+inline constexpr double kGravity = 9.81;
+
+
 enum class Dimension {
   kNone,           ///< dimensionless (ratios, coefficients, counts)
   kLength,         ///< m
