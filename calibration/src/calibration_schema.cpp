@@ -65,9 +65,11 @@ void add_calibration_schema(Schema& s) {
   s.number("calibration.fill_feed_flux", 2667.0).positive().max(1e6).help(
       "fill test: the silo's feed rate per slot width, kg/s per m of slot per m of thickness "
       "(exercise 2: 4000 kg/s/m through 1.5 m)");
-  s.integer("calibration.fill_particles", 600).min(100).max(100000).help(
-      "fill test: discs of the small silo (600 fill about 2.7 widths at 0.8 solid fraction)");
-  s.number("calibration.fill_width", 15.0).min(6).max(1000).help("fill test: width of the small silo, mean diameters");
+  s.integer("calibration.fill_particles", 2000).min(100).max(100000).help(
+      "fill test: discs of the small silo (2000 fill about 0.8 widths of 50 d at 0.8 solid fraction)");
+  s.number("calibration.fill_width", 50.0).min(6).max(1000).help(
+      "fill test: width of the small silo, mean diameters (the lateral ratio falls with it: 1.00 / 0.96 / 0.92 at "
+      "15 / 30 / 50 d for the Table 3 cobbles, bench/fill_test_results.md; 50 d: the benchmark silos' W / d)");
   s.number_list("calibration.wall_normal_stresses", std::vector<double>{25e3, 50e3, 100e3})
       .unit(D::kPressure).positive().help("wall shear: normal stresses on the strip (at least 1)");
   s.boolean("calibration.heap", true).help("run the heap (angle of repose) test");

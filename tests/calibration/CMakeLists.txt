@@ -9,7 +9,7 @@ silo_add_test_executable(silo_calibration_tests
 
 # The DEM virtual lab: real disc specimens (seconds each); the heap and longer checks are
 # labelled validation.
-add_executable(silo_calibration_dem_tests dem_virtual_lab_test.cpp disc_handover_test.cpp)
+add_executable(silo_calibration_dem_tests dem_virtual_lab_test.cpp disc_handover_test.cpp fill_test_test.cpp)
 target_link_libraries(silo_calibration_dem_tests PRIVATE silo::calibration silo_warnings GTest::gtest_main)
 target_compile_definitions(silo_calibration_dem_tests PRIVATE
   SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SILO_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -140,7 +140,30 @@ struct Stage {
   std::string key;
   fs::path cached;      // output_dir/cache/<name>-<key>.h5
   fs::path result;      // output_dir/<name>.h5
+  // What the key is made of, finalised just before the stage runs: its own inputs, the keys of
+  // the stages it depends on and, for a DEM stage running the calibration's discs, the discs
+  // file itself (so that a calibration change that leaves the discs alone keeps the DEM).
+  std::string key_text;
+  std::vector<std::string> key_deps;
+  bool keyed_by_discs = false;
+  bool resumes_fill = false;
 };
+
+// The stage's key and cache path from its inputs, its dependencies' keys and the discs.
+void finalise_key(Stage& st, const std::map<std::string, std::string>& keys, const fs::path& discs, const fs::path& out) {
+  std::string text = st.key_text;
+  for (const auto& dep : st.key_deps)
+    if (const auto it = keys.find(dep); it != keys.end()) text += dep + "=" + it->second + "\n";
+  if (st.keyed_by_discs) {
+    std::ifstream in(discs);
+    if (!in) throw RunError("pipeline: the calibration wrote no discs file " + discs.string());
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text += "discs=" + content_hash(ss.str()) + "\n";
+  }
+  st.key = content_hash(text);
+  st.cached = out / "cache" / fmt::format("{}-{}.h5", st.name, st.key);
+}
 
 std::map<std::string, double> read_timings(const fs::path& f) {
   std::map<std::string, double> t;
@@ -377,7 +400,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   std::map<std::string, std::string> keys;
   fs::path calibrated_material, calibrated_discs;
   std::map<std::string, SceneEntry> fill_entries;
-  fs::path fill_cached;
+  bool has_fill = false;
   int fill_seeds = 0;
   for (const auto& ps : parsed) {
     const StageSpec& spec = *ps.spec;
@@ -394,10 +417,9 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     const auto threads_per_member = [&](int seeds) { return ensemble_threads_per_member(seeds, total_threads); };
     // The DEM discharge resumes the settled packings of the DEM filling instead of filling again,
     // when nothing that shapes the filled state differs (the discharge then equals a refill).
-    const std::string fill_differs = st.name == "dem_discharge" && !fill_cached.empty()
+    const std::string fill_differs = st.name == "dem_discharge" && has_fill
                                          ? filled_state_difference(fill_entries, scene.entries()) : "";
-    const bool resumes_fill = st.name == "dem_discharge" && !fill_cached.empty() && fill_differs.empty() &&
-                              st.seeds <= fill_seeds;
+    const bool resumes_fill = st.name == "dem_discharge" && has_fill && fill_differs.empty() && st.seeds <= fill_seeds;
     if (scene.kind() == "dem") {
       int each = threads_per_member(st.seeds);
       if (resumes_fill) {
@@ -412,24 +434,23 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     }
     const bool is_dem = st.name.rfind("dem_", 0) == 0;
     for (const auto& dep : spec.depends_on) {
-      if (!keys.count(dep)) continue;
-      if (dep == "calibration" && is_dem && !discs) continue;      // the DEM runs its own discs
+      if (dep == "calibration" && is_dem) continue;                  // the discs themselves, below
       if (dep == "dem_fill" && !is_dem && !same_material) continue;  // the FEM runs its own solid
-      key_text += dep + "=" + keys[dep] + "\n";
+      st.key_deps.push_back(dep);
     }
-    st.key = content_hash(key_text);
-    keys[st.name] = st.key;
+    st.keyed_by_discs = is_dem && discs;
+    st.key_text = key_text;
     st.scene_file = out / "scenes" / (st.name + ".toml");
     {
       std::ofstream f(st.scene_file);
       f << ps.text;
     }
-    st.cached = out / "cache" / fmt::format("{}-{}.h5", st.name, st.key);
     st.result = out / (st.name + ".h5");
     // The chain: the calibration writes its macro material (and, for a DEM lab, its discs) under
-    // a name of its own key; the other stages read them unchanged (their keys include the
-    // calibration's). Added after validation, since the files exist only once it has run.
+    // a name of its own key; the other stages read them unchanged. Added after validation, since
+    // the files exist only once it has run.
     if (st.name == "calibration") {
+      finalise_key(st, keys, {}, out);
       calibrated_material = fs::absolute(out / "cache" / fmt::format("calibration-{}.material.toml", st.key));
       calibrated_discs = calibration::discs_file_beside(calibrated_material);
       st.overrides.push_back("calibration.material_output=" + calibrated_material.filename().string());
@@ -441,21 +462,17 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     if (is_dem && discs) st.overrides.push_back("dem.discs_file=" + calibrated_discs.string());
     if (st.name == "dem_fill") {
       fill_entries = scene.entries();
-      fill_cached = fs::absolute(st.cached);
       fill_seeds = st.seeds;
+      has_fill = true;
     }
-    if (st.name == "dem_discharge" && !fill_cached.empty()) {
-      if (resumes_fill) {
-        const std::string ck = fill_seeds == 1 ? fill_cached.string() + ".checkpoint"
-                                               : fill_cached.string() + ".seed-{seed}.checkpoint";
-        st.overrides.push_back("dem.fill.source=checkpoint");
-        st.overrides.push_back("dem.fill.checkpoint_file=" + ck);
+    st.resumes_fill = resumes_fill;
+    if (st.name == "dem_discharge" && has_fill) {
+      if (resumes_fill)
         log << "dem_discharge: resumes the settled packings of dem_fill\n";
-      } else {
+      else
         log << fmt::format("dem_discharge: fills again ({})\n",
                            fill_differs.empty() ? fmt::format("{} seeds, dem_fill has {}", st.seeds, fill_seeds)
                                                 : "its filling differs from dem_fill's in " + fill_differs);
-      }
     }
     stages.push_back(std::move(st));
   }
@@ -470,6 +487,14 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   const Stage* dem_fill_stage = nullptr;
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Stage& st = stages[i];
+    if (st.key.empty()) finalise_key(st, keys, calibrated_discs, out);
+    keys[st.name] = st.key;
+    if (st.resumes_fill && dem_fill_stage) {
+      const std::string fill = fs::absolute(dem_fill_stage->cached).string();
+      st.overrides.push_back("dem.fill.source=checkpoint");
+      st.overrides.push_back("dem.fill.checkpoint_file=" +
+                             (dem_fill_stage->seeds == 1 ? fill + ".checkpoint" : fill + ".seed-{seed}.checkpoint"));
+    }
     if (fs::exists(st.cached)) {
       log << fmt::format("[{}/{}] {:<14} cached ({})\n", i + 1, stages.size(), st.name, st.cached.filename().string());
     } else {

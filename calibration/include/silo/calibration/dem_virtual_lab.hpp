@@ -91,9 +91,12 @@ struct DemLabOptions {
   /// Fill test: a small flat-bottomed silo of the silo's walls (wall friction mu_w), filled
   /// through a centred slot of fill_slot_fraction of its width at the silo's impact speed and
   /// feed flux (FillConditions), settled. fill_width in mean diameters; fill_particles sets
-  /// the fill height (about 2.7 widths at the defaults).
-  int fill_particles = 600;
-  double fill_width = 15.0;
+  /// the fill height (about 0.8 widths at the defaults). The lateral ratio falls with the width
+  /// (walls order the packing): 1.00 / 0.96 / 0.92 at 15 / 30 / 50 d for the cobbles dropped
+  /// 20 m, sd 0.12 / 0.07 / 0.04 over seeds (bench/fill_test_results.md); 50 d is the width of
+  /// the benchmark's silos (W = 5 m of 0.1 m discs).
+  int fill_particles = 2000;
+  double fill_width = 50.0;
   double fill_slot_fraction = 0.3;
   double roll_k_factor = 2.25;       ///< EPSD k_r = factor k_n mu_r^2 R^2 (dem/rolling_resistance.hpp)
   double roll_damping = 0.0;         ///< EPSD rolling damping ratio eta_r
