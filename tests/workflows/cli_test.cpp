@@ -142,7 +142,16 @@ TEST(Cli, PipelineWritesAReportWithNumbersAndRerunsFromCache) {
   EXPECT_GE(sections, 7u) << summary;
   for (const char* stage : {"calibration", "analytic", "fem_fill", "fem_discharge", "dem_fill", "dem_discharge"})
     EXPECT_NE(summary.find(std::string("| ") + stage + " |"), std::string::npos) << stage << " missing:\n" << summary;
-  EXPECT_NE(summary.find("Consistency"), std::string::npos) << summary;
+  // One verdict, the same in the log, the result file (consistency.h5) and the report: ci.toml's
+  // two DEM members make no band, so it is "undecided".
+  EXPECT_NE(summary.find("Verdict: FEM against the DEM silo"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("after filling: UNDECIDED"), std::string::npos) << summary;
+  EXPECT_NE(first.output.find("FEM against the DEM silo after filling: undecided"), std::string::npos) << first.output;
+  ASSERT_TRUE(fs::exists(dir / "consistency.h5"));
+  const Outcome shown = run_silo("show --json " + (dir / "consistency.h5").string());
+  ASSERT_EQ(shown.exit_code, 0) << shown.output;
+  const auto jc = nlohmann::json::parse(shown.output);
+  EXPECT_TRUE(jc["scalars"].contains("consistency_filled_rms_over_half_width")) << jc.dump();
   // ci.toml's discharge differs from its filling only in discharge keys: it must not fill again.
   EXPECT_NE(first.output.find("dem_discharge: resumes the settled packings of dem_fill"), std::string::npos)
       << first.output;
