@@ -1,4 +1,4 @@
-// 2D Beverloo fit: Q = C rho_b sqrt(g) (B - k d)^(3/2) (REFERENCES.md section 4).
+// 2D Beverloo fit: Q = C rho_b sqrt(g) (B - k d)^(3/2) (docs/models.md "Beverloo's law in 2D").
 // Start values from the linearisation Q^(2/3) = (C rho_b sqrt g)^(2/3) (B - k d), a straight
 // line in B; then weighted least squares in Q (Ceres), with standard errors
 // Cov = s^2 (J^T W J)^-1, s^2 = RSS_w / (n - 2) (Seber & Wild 1989, ch. 2).

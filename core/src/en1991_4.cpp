@@ -2,8 +2,8 @@
 //
 // Sources and how sure each formula is:
 // - Janssen form, Table 3.1 combinations, patch loads, slender discharge factors: encalmo
-//   (arturopala/encalmo, CircularSilos.scala, ParticulateSolid.scala) [V], REFERENCES.md 2.1,
-//   2.2, 2.7, 2.8.
+//   (arturopala/encalmo, CircularSilos.scala, ParticulateSolid.scala) [V]; docs/models.md
+//   "EN 1991-4 on vertical walls".
 // - Intermediate/squat filling (h_o, n, Y_R, z_V): Dlubal knowledge base 001450 [V]; the
 //   same expressions are in Thanheiser's sandTES Silo class [V]; en1991_4_test.cpp
 //   reproduces Dlubal's printed z_o, h_o and p_vf.
@@ -11,7 +11,7 @@
 //   (EN 5.3.2.1): sandTES [V] (an implementation independent of encalmo). They join the
 //   slender values 1.15/1.10 at h_c/d_c = 2 and the squat value 1 at h_c/d_c = 1.
 // - C_pe = 0.272 C_op (h_c/d_c - 1 + E) for h_c/d_c <= 1.2: sandTES [V] only (one source).
-// - K_m = 1.1 (1 - sin phi_im) when K is not measured: EN 4.2.2(5) [M], REFERENCES.md 2.3;
+// - K_m = 1.1 (1 - sin phi_im) when K is not measured: EN 4.2.2(5) [M] (docs/models.md);
 //   it gives 0.453 for phi_im = 36 deg against Table E.1's 0.45 for sand.
 #include "silo/core/en1991_4.hpp"
 
@@ -130,7 +130,7 @@ EnPressures en_filling_pressures(const EnSolid& s, const EnGeometry& g, EnLoadCa
        << " is a retaining silo (EN 5.4), not implemented (allowed: h_c/d_c > 0.4)";
     throw InputError(os.str());
   }
-  // EN 5.3.1.1 (eq. 5.71-5.80), REFERENCES.md 2.6.
+  // EN 5.3.1.1 (eq. 5.71-5.80), as in the Dlubal worked example 001450 (en1991_4_test.cpp).
   const double tan_r = std::tan(rad(s.phi_r_deg));
   const double h_o = (plane ? 0.25 : 1.0 / 6.0) * g.d_c * tan_r;
   const double z_o = g.hydraulic_radius / (v.k * v.mu);

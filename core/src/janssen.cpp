@@ -1,6 +1,6 @@
 // Janssen (1895) slice solution for vertical walls; see janssen.hpp for the balance.
-// Closed forms: EN 1991-4:2006 eq. 5.1-5.6 as transcribed in REFERENCES.md 2.1 [V], with a
-// surcharge term from the same linear ODE (REFERENCES.md 3 [D]).
+// Closed forms: EN 1991-4:2006 eq. 5.1-5.6 as encalmo implements them [V], with a surcharge
+// term from the same linear ODE [D] (docs/models.md "Janssen").
 #include "silo/core/janssen.hpp"
 
 #include <cmath>
@@ -75,7 +75,7 @@ double janssen_wall_shear(const JanssenParams& p, double depth) {
 double janssen_asymptotic_pressure(const JanssenParams& p) {
   check(p);
   if (p.mu == 0.0) return std::numeric_limits<double>::infinity();
-  // p_ho = gamma K z0 = gamma A / (mu U) (EN 1991-4 eq. 5.2; REFERENCES.md 2.1).
+  // p_ho = gamma K z0 = gamma A / (mu U) (EN 1991-4 eq. 5.2).
   return p.unit_weight * p.hydraulic_radius / p.mu;
 }
 

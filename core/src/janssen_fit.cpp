@@ -1,6 +1,6 @@
 // Janssen-curve fit (Ceres Levenberg-Marquardt, automatic derivatives).
-// Model: p(z) = gamma R / mu (1 - exp(-mu k (H0 - z) / R)) (exercises.md "What every run
-// must report"; Janssen 1895, EN 1991-4 eq. 5.1 with R = A/U).
+// Model: p(z) = gamma R / mu (1 - exp(-mu k (H0 - z) / R)) (docs/benchmark.md "What every
+// run reports"; Janssen 1895, EN 1991-4 eq. 5.1 with R = A/U).
 // Standard errors: Cov = s^2 (J^T W J)^-1 with s^2 = 2 cost / (n - p), the usual
 // Gauss-Newton asymptotic covariance of a (weighted) nonlinear least-squares estimate
 // (e.g. Seber & Wild 1989, Nonlinear Regression, ch. 2); ceres::Covariance gives

@@ -11,7 +11,7 @@ struct UnitRow {
 };
 
 // First row of each table is the SI unit. Per-metre-of-thickness quantities accept both the
-// "/m" spelling and the explicit form of exercises.md ("N/m per m" written N/m/m).
+// "/m" spelling and the explicit "N/m per m" of the benchmark's tables, written N/m/m.
 std::vector<UnitRow> rows(Dimension d) {
   switch (d) {
     case Dimension::kNone: return {{"1", 1.0}, {"-", 1.0}, {"%", 0.01}};

@@ -2,7 +2,7 @@
 /// Fit of the 2D Beverloo law to discharge rates measured at several outlet widths
 /// (Ceres, hidden in the .cpp). For a plane (slot) outlet of width B, per metre of thickness:
 ///   Q = C rho_b sqrt(g) (B - k d)^(3/2)
-/// (Beverloo et al. 1961 with the 2D exponent 3/2: REFERENCES.md section 4 [D]; a free-fall
+/// (Beverloo et al. 1961 with the 2D exponent 3/2 [D], docs/models.md; a free-fall
 /// arch of radius B/2 gives C ~ 0.785 with rho_b the bulk density).
 #include <string>
 #include <vector>

@@ -1,7 +1,7 @@
 #pragma once
 /// EN 1991-4:2006 (Eurocode 1, Part 4: silos) filling and discharge pressures on vertical
 /// walls, characteristic-value load cases, discharge factors and patch-load coefficients.
-/// Formulas as in REFERENCES.md section 2 (checked against encalmo's implementation, the
+/// Formulas as in docs/models.md (checked against encalmo's implementation, the
 /// independent sandTES implementation and the Dlubal worked example; see en1991_4.cpp).
 /// For a plane silo the characteristic dimension d_c is the width W and A/U = W/2.
 
@@ -62,7 +62,7 @@ struct EnPressures {
 /// rectangular silo whose heap is a ridge: h_o is the height of the level surface holding
 /// the same volume above the highest wall contact, i.e. the mean height of the heap, 1/3
 /// of the cone height r tan phi_r, 1/2 of the triangle height (W/2) tan phi_r),
-/// n = -(1 + tan phi_r)(1 - h_o/z_o) and Y_R (EN 5.3.1.1, REFERENCES.md 2.6); p = 0 above
+/// n = -(1 + tan phi_r)(1 - h_o/z_o) and Y_R (EN 5.3.1.1, Dlubal 001450); p = 0 above
 /// h_o. Throws InputError for a retaining silo (h_c/d_c <= 0.4, EN 5.4: not implemented).
 EnPressures en_filling_pressures(const EnSolid& s, const EnGeometry& g, EnLoadCase c, double z,
                                  bool plane = true);
@@ -79,7 +79,7 @@ EnDischargeFactors discharge_factors(double h_c, double d_c);
 EnPressures en_discharge_pressures(const EnSolid& s, const EnGeometry& g, EnLoadCase c, double z,
                                    bool plane = true);
 
-/// Patch-load coefficients (recorded, not applied in 2D: REFERENCES.md 2.7), with E = 2e/d_c:
+/// Patch-load coefficients (recorded, not applied in 2D: docs/models.md), with E = 2e/d_c:
 /// C_pf = 0.21 C_op (1 + 2E^2)(1 - exp(-1.5 (h_c/d_c - 1))) with e = e_f (EN 5.2.1.2);
 /// C_pe = 0.42 C_op (1 + 2E^2)(1 - exp(-1.5 (h_c/d_c - 1))) with e = max(e_f, e_o) for
 /// h_c/d_c > 1.2, and 0.272 C_op (h_c/d_c - 1 + E) below (EN 5.3.2.2); both taken >= 0.

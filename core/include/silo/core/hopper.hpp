@@ -2,7 +2,7 @@
 /// Hopper pressures: the general hopper equation of EN 1991-4 section 6 with filling and
 /// discharge F values, and the Walker-type plane wedge slice. x is measured up from the apex.
 ///
-/// Slice balance (derived in REFERENCES.md 2.9 [D], re-derived in hopper.cpp):
+/// Slice balance (derived in hopper.cpp; docs/models.md "Hoppers"):
 ///   x dp_v/dx = -gamma x + n p_v,  n = S (F (1 + mu cot beta) - 1),  S = 1 wedge, S = 2 cone,
 /// solved by p_v = gamma h/(n-1) [(x/h) - (x/h)^n] + p_vft (x/h)^n (EN eq. 6.2).
 /// For the cone this is EN's n = S(1-b) mu cot beta (filling, eq. 6.8) and

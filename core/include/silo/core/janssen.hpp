@@ -3,7 +3,7 @@
 /// hydraulic radius R = A/U (plane silo of width W with two friction walls: R = W/2).
 /// Slice balance: dsigma_v/dz = gamma - (mu K / R) sigma_v, z the depth below the surface,
 /// so sigma_v = gamma z0 (1 - exp(-z/z0)) + q0 exp(-z/z0) with z0 = R/(K mu)
-/// (EN 1991-4 eq. 5.1-5.6 in the notation of REFERENCES.md 2.1; plane form 3).
+/// (EN 1991-4 eq. 5.1-5.6; the plane form with R = W/2, docs/models.md "Janssen").
 
 namespace silo {
 

@@ -1,7 +1,7 @@
 #pragma once
 /// Least-squares fit of a Janssen curve to a wall-pressure profile (Ceres, hidden in the .cpp):
 ///   p(z) = gamma R / mu (1 - exp(-mu k (H0 - z) / R)),  R = A/U (W/2 plane)
-/// (exercises.md "What every run must report"). Fits k and mu, optionally H0; standard
+/// (docs/benchmark.md "What every run reports"). Fits k and mu, optionally H0; standard
 /// errors from the covariance scaled by the residual variance.
 #include <string>
 #include <vector>

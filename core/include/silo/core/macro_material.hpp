@@ -1,5 +1,5 @@
 #pragma once
-/// The macroscopic material that calibration/ writes and fem/ reads unchanged (DESIGN.md):
+/// The macro material that calibration/ writes and fem/ reads unchanged (docs/architecture.md):
 /// Mohr-Coulomb strength with Janbu pressure-dependent elasticity and wall friction.
 #include <string>
 

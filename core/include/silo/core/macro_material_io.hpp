@@ -1,7 +1,7 @@
 #pragma once
 /// Reading the macro material (what calibration/ writes, fem/ reads unchanged): a TOML
 /// `[material]` table, or the `/material` group of a result file. Here in core so that the FEM
-/// can read a calibrated material without depending on calibration/ (DESIGN.md modules).
+/// can read a calibrated material without depending on calibration/ (docs/architecture.md).
 ///
 /// TOML keys (SI units, angles in degrees): name, density [kg/m^3], phi_i, psi, phi_w, phi_r
 /// [deg], cohesion [Pa], janbu_number, janbu_exponent, p_atm [Pa], poisson, k0, k_janssen.

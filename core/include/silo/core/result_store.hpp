@@ -1,5 +1,5 @@
 #pragma once
-/// One HDF5 file per run (DESIGN.md "Results"): /scene, /provenance, /scalars, /series,
+/// One HDF5 file per run (docs/results.md): /scene, /provenance, /scalars, /series,
 /// /profiles, /fields, /checkpoint. Writes go to a hidden temporary file beside the target
 /// and are renamed into place on commit(), so a killed run never leaves a half-written result.
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 /// The declaration of every scene key, once: type, default, unit, allowed range and help.
-/// Modules add their keys through explicit functions (no static self-registration, STYLE.md 3);
+/// Modules add their keys through explicit functions (no static self-registration);
 /// `silo schema` prints them all and the scene parser checks files against them.
 #include <cstdint>
 #include <deque>

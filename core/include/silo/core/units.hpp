@@ -1,6 +1,6 @@
 #pragma once
 /// Physical dimensions of scene keys and the unit names accepted for each. Inside the
-/// program everything is SI per metre of thickness (DESIGN.md "Numbers and units"); files
+/// program everything is SI per metre of thickness (docs/architecture.md, core/); files
 /// may name other units, converted once here. Angles are degrees in files, radians inside.
 #include <string>
 #include <string_view>

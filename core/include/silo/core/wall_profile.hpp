@@ -1,5 +1,6 @@
 #pragma once
-/// Wall pressure against height: the one type dem/ and fem/ exchange through core (DESIGN.md).
+/// Wall pressure against height: the one type dem/ and fem/ exchange through core
+/// (docs/architecture.md "What may include what").
 #include <string>
 #include <vector>
 
