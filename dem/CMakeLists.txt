@@ -1,4 +1,4 @@
-# silo_dem: see DESIGN.md "Modules". Sources are listed explicitly.
+# silo_dem: see docs/architecture.md "Modules". Sources are listed explicitly.
 add_library(silo_dem
   src/dem_schema.cpp
   src/dem_options.cpp

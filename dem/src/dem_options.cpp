@@ -130,7 +130,7 @@ DemOptions dem_options(const Scene& s) {
     o.dt_fraction = s.number("dem.time_step.fraction");
     e.dt = o.dt_fraction * o.dt_critical;
   }
-  // Rolling stiffness also bounds the step: dt < 2 sqrt(I/k_r) (REFERENCES.md 9).
+  // Rolling stiffness also bounds the step: dt < 2 sqrt(I/k_r) (docs/models.md).
   if (e.pp.mu_roll > 0 || e.pw.mu_roll > 0) {
     const double r = 0.5 * d_min, m = disc_mass(o.density, d_min), inertia = 0.5 * m * r * r;
     for (const PairProperties* p : {&e.pp, &e.pw}) {

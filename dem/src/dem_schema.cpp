@@ -75,7 +75,7 @@ void add_dem_schema(Schema& s) {
   s.string("dem.fill.packing_file", std::string("")).help(
       "CSV with columns x, y, d (m), '#' comments; relative to the scene file");
   s.number("dem.fill.slot_fraction", 0.3).positive().max(1).help(
-      "feed-hopper slot width as a fraction of W (exercises.md: 0.3 W, centred)");
+      "feed-hopper slot width as a fraction of W (the benchmark's 0.3 W, centred)");
   s.number("dem.fill.slot_height", std::nullopt).unit(D::kLength).positive().optional().help(
       "height of the slot above the outlet level; default: top of the silo walls");
   s.number("dem.fill.band_height", 0.4).unit(D::kLength).positive().help(

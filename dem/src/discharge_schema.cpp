@@ -7,7 +7,7 @@ void add_discharge_schema(Schema& s) {
   s.boolean("dem.discharge.enabled", false).help(
       "after the filled-state probes, open the outlet gate (t = 0) and discharge");
   s.number("dem.discharge.max_time", 8.0).unit(D::kTime).positive().max(1e4).help(
-      "discharge duration after the gate opens, s (exercises.md: 8 s; the run also stops when "
+      "discharge duration after the gate opens, s (the benchmark's 8 s; the run also stops when "
       "the flow stops)");
   s.number("dem.discharge.removal_depth", 1.0).unit(D::kLength).positive().help(
       "discs whose centre falls this far below the outlet are removed and counted, m");
@@ -23,7 +23,7 @@ void add_discharge_schema(Schema& s) {
       "cell side of the coarse-grained velocity field, m (about 2 mean diameters)");
   s.number_list("dem.discharge.instants", std::vector<double>{0.2, 1.0, 2.0, 4.0, 8.0}).help(
       "times after the gate opens at which fields and wall pressure profiles are taken, s "
-      "(exercises.md: 0.2, 1, 2, 4, 8 s; t = 0 is the filled state)");
+      "(the benchmark's 0.2, 1, 2, 4, 8 s; t = 0 is the filled state)");
   s.number("dem.discharge.profile_window", 0.1).unit(D::kTime).positive().help(
       "wall pressure and velocity at an instant t are averaged over the samples in [t, t + window), s");
   s.number("dem.discharge.rate_window", 0.2).unit(D::kTime).positive().help(

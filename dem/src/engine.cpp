@@ -82,7 +82,7 @@ void Engine::run(std::int64_t steps) {
   for (std::size_t k = 0; k < walls_.size() && k < wall_mu_.size(); ++k) wall_surface_[k].mu = wall_mu_[k];
   const bool roll = rolling();
   const bool rot = !c_.lock_rotation;
-  // Compile-time dispatch, once per call (DESIGN.md: dispatch per scene, not per pair). A scene
+  // Compile-time dispatch, once per call (per scene, not per pair: docs/architecture.md). A scene
   // without rolling resistance runs the kRoll = false kernels: the same machine code as a build
   // with SILO_DEM_NO_ROLLING, which leaves the rolling kernels out (bench/dem_pay_for_what_is_asked.sh).
 #ifdef SILO_DEM_NO_ROLLING

@@ -1,5 +1,5 @@
 #pragma once
-/// Errors of the three tiers (docs/architecture.md): debug asserts for invariants (assert), always-on
+/// Errors of the three tiers: debug asserts for invariants (assert), always-on
 /// input checks (InputError, exit status 2), and run failures (RunError, exit status 1).
 /// Solver outcomes that are results ("did not converge") are returned, not thrown.
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #pragma once
-/// Beverloo check of the engine (exercises.md "Simpler tests for truth": DEM discharge rate
+/// Beverloo check of the engine (docs/benchmark.md "Tests for truth": DEM discharge rate
 /// against Beverloo's law): one small silo is filled and settled once with a closed flat base;
 /// its packing is then discharged through each outlet width B in turn (each in a fresh engine
 /// whose base has a gate of width B; the filled state does not depend on B, because the gate

@@ -1,5 +1,5 @@
 #pragma once
-/// The immutable input of every contact kernel (STYLE.md 2): what the pair looks like now.
+/// The immutable input of every contact kernel: what the pair looks like now.
 /// In 2D the tangential direction is t = (-n_y, n_x), n the unit normal from i to j (or from
 /// the particle to the wall), so tangential quantities are scalars along t and the tangential
 /// spring turns with the contact without a projection.

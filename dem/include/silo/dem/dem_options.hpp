@@ -1,5 +1,5 @@
 #pragma once
-/// The plain options of a DEM scene, built once from a validated Scene (STYLE.md 6), with the
+/// The plain options of a DEM scene, built once from a validated Scene, with the
 /// derived numbers the run reports (critical step, the damping or restitution it did not take
 /// as input).
 #include <cstdint>

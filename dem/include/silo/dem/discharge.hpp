@@ -1,5 +1,5 @@
 #pragma once
-/// Discharge of a filled silo (exercises.md, exercises 2 and 3): the outlet gate opens at t = 0
+/// Discharge of a filled silo (exercises 2 and 3): the outlet gate opens at t = 0
 /// (its segments become inactive), discs whose centre falls more than `removal_depth` below the
 /// outlet are removed and counted, and the run goes on to `max_time` or until the flow stops.
 ///

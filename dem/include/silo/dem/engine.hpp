@@ -1,7 +1,7 @@
 #pragma once
 /// The 2D disc engine: velocity Verlet over Verlet neighbour lists, with the contact law chosen
 /// once per run (a template per law and physics term, so a scene that does not ask for rolling
-/// resistance or rotation does not pay for it; DESIGN.md "Performance habits").
+/// resistance or rotation does not pay for it; docs/architecture.md "Extension points").
 ///
 /// Particles are split into one contiguous chunk per thread. A step is:
 ///  (A) half kick and drift (Verlet 1967; Swope et al. 1982, velocity form), fused into (C) of
@@ -51,7 +51,7 @@ struct EngineConfig {
   std::string failure_dump;    ///< if set, the state is written there (CSV) before a RunError
 };
 
-/// The critical step sqrt(m_min/k_max) (REFERENCES.md 9): m_min the smallest particle mass;
+/// The critical step sqrt(m_min/k_max) (docs/models.md): m_min the smallest particle mass;
 /// k_max the largest of the normal and tangential stiffnesses, particle and wall. For
 /// Hertz-Mindlin k is the tangent stiffness 2 E* sqrt(R* delta) at delta = overlap_warn d_min.
 double critical_time_step(const EngineConfig& c, double m_min, double r_min);

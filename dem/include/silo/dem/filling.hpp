@@ -1,5 +1,5 @@
 #pragma once
-/// Central-chute filling (exercises.md "Filling (DEM)"): particles enter through a feed-hopper
+/// Central-chute filling (docs/benchmark.md "DEM filling"): particles enter through a feed-hopper
 /// slot centred above the silo, at a stated height and feed rate, and fall freely; the run then
 /// waits until the kinetic energy has decayed.
 ///
@@ -29,7 +29,7 @@ namespace silo::dem {
 
 struct FillOptions {
   double slot_centre = 0.0;   ///< x of the slot centre, m
-  double slot_width = 1.5;    ///< m; 0.3 W (exercises.md)
+  double slot_width = 1.5;    ///< m; 0.3 W in the benchmark
   double slot_height = 25.0;  ///< z of the slot, m; default: top of the silo walls
   double band_height = 0.4;   ///< m; a few particle diameters
   double inlet_speed = 2.0;   ///< downward speed of the particles entering, m/s

@@ -1,11 +1,11 @@
 #pragma once
-/// Flow diagnostics of a discharging silo (exercises.md, exercises 2 and 3): a coarse-grained
+/// Flow diagnostics of a discharging silo (exercises 2 and 3, docs/benchmark.md): a coarse-grained
 /// velocity field, flowing and stagnant zones, the flow-channel boundary and the effective
 /// transition.
 ///
 /// Velocity field: mass-weighted mean velocity of the discs whose centre lies in each square
-/// cell of side `cell` (binning, the zeroth-order coarse graining of Goldhirsch 2010;
-/// REFERENCES.md 6), and the solid fraction of the cell (disc areas by centre / cell area).
+/// cell of side `cell` (binning, the zeroth-order coarse graining of Goldhirsch 2010,
+/// Granular Matter 12:239), and the solid fraction of the cell (disc areas by centre / cell area).
 /// Flowing zone: cells whose mean speed exceeds `flowing_speed` (stated in the scene,
 /// dem.discharge.flowing_speed); cells with discs but slower are stagnant; empty cells neither.
 /// Channel boundary: in each row, the outermost flowing cells connected to the centre line

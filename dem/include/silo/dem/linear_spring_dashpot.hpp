@@ -1,6 +1,6 @@
 #pragma once
 /// Linear spring-dashpot normal force (Cundall & Strack 1979): F_n = k_n delta + c_n v_n,
-/// cut at zero so that the contact never attracts (REFERENCES.md 9; the cut makes the realised
+/// cut at zero so that the contact never attracts (docs/models.md; the cut makes the realised
 /// restitution slightly larger than the nominal one, Schwager & Poeschel 2007).
 #include <cmath>
 
@@ -10,7 +10,7 @@
 namespace silo::dem {
 
 /// Normal damping of the pair: the constant c_n, or 2 zeta sqrt(m_eff k_n) with per-pair
-/// damping (REFERENCES.md 9 [V]).
+/// damping (docs/models.md "Damping and restitution").
 inline double linear_normal_damping(const ContactGeometry& g, const PairProperties& p) {
   return p.zeta > 0.0 ? 2.0 * p.zeta * std::sqrt(g.m_eff * p.kn) : p.cn;
 }

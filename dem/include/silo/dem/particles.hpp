@@ -1,5 +1,5 @@
 #pragma once
-/// Discs as rods of unit length (exercises.md: everything per metre of thickness), stored as a
+/// Discs as rods of unit length (everything per metre of thickness), stored as a
 /// structure of arrays so that each loop streams only the fields it uses.
 #include <cstddef>
 #include <cstdint>

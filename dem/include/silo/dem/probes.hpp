@@ -1,5 +1,5 @@
 #pragma once
-/// Probes of a filled silo (exercises.md "What every run must report"): wall pressure and shear
+/// Probes of a filled silo (docs/benchmark.md "What every run reports"): wall pressure and shear
 /// profiles (moving average over a number of wall contacts, and coarse-grained traction with a
 /// Gaussian kernel), the top surface and angle of repose, bulk unit weight and porosity, and
 /// the vertical equilibrium of the whole fill. Each reads the engine's state; nothing runs in
@@ -38,7 +38,7 @@ WallForces merge_snapshots(const std::vector<WallForces>& snapshots);
 WallPressureProfile moving_average_profile(const WallForces& w, int count, const std::string& label);
 
 /// Coarse-grained traction t(s) = sum_c f_c phi(s - s_c) (interaction force density at the
-/// contact points, Weinhart et al. 2012; REFERENCES.md 6), with a Gaussian phi of standard
+/// contact points, Weinhart et al. 2012, Granular Matter 14), with a Gaussian phi of standard
 /// deviation `width`, cut at 3 width, divided by the part of the kernel that lies on the wall
 /// (so that the ends of the wall are not under-read). Evaluated at points `spacing` apart. Pa.
 WallPressureProfile coarse_grained_profile(const WallForces& w, double width, double spacing,

@@ -1,6 +1,6 @@
 #pragma once
 /// Rolling resistance of the elastic-plastic spring-dashpot type (EPSD, "type C" of Ai, Chen,
-/// Rotter & Ooi 2011, Powder Technology 206:269-282; REFERENCES.md 5 [V]):
+/// Rotter & Ooi 2011, Powder Technology 206:269-282; docs/models.md):
 ///   dM_k = -k_r dtheta_r, dtheta_r = (w_i - w_j) dt,  k_r = f kn mu_r^2 R_r^2,
 ///   |M_k| <= M_m = mu_r R_r F_n,  damping M_d = -C_r (w_i - w_j), C_r = eta_r 2 sqrt(I_r k_r),
 ///   switched off at full mobilisation. R_r = r_eff; I_r = [1/(I_i + m_i r_i^2) + 1/(I_j + m_j r_j^2)]^-1.

@@ -83,7 +83,7 @@ struct Point2 {
 /// Segments joining the points in order; interior joints have a cap on one side only.
 std::vector<WallSegment> polyline(const std::vector<Point2>& points, WallTag tag);
 
-/// The silo of exercises.md: vertical walls at x = -W/2 and +W/2 from z = 0 (or from the hopper
+/// The benchmark's silo: vertical walls at x = -W/2 and +W/2 from z = 0 (or from the hopper
 /// transition) to z = H, a flat base or a wedge hopper of height h_t from W down to the outlet B,
 /// and a closed gate of width B at z = 0 (B = 0: a flat closed base).
 struct SiloGeometry {
@@ -98,7 +98,7 @@ std::vector<WallSegment> build_silo_walls(const SiloGeometry& g);
 /// The same segments, two-sided.
 std::vector<WallSegment> build_silo_walls_two_sided(const SiloGeometry& g);
 
-/// The feed hopper above the silo (exercises.md, central-chute filling): two two-sided walls
+/// The feed hopper above the silo (central-chute filling, docs/benchmark.md): two two-sided walls
 /// tagged kFeed, from the slot edges (slot_centre -+ slot_width/2, slot_height) up and outward at
 /// angle_deg from the vertical to hopper_height above the slot, with round ends (the slot edges).
 /// Left wall first. Throws InputError for a non-positive slot width or height, or an angle
