@@ -1,5 +1,5 @@
-# silo_fem: see DESIGN.md "Modules". Sources are listed explicitly.
-# Eigen's sparse solvers live in src/linear_solver.cpp only (BUILD-NOTES.md compile times).
+# silo_fem: see docs/architecture.md "Modules". Sources are listed explicitly.
+# Eigen's sparse solvers live in src/linear_solver.cpp only (they are slow to compile).
 add_library(silo_fem
   src/fem_schema.cpp
   src/elastic_law.cpp

@@ -2,7 +2,7 @@
 
 namespace silo::fem {
 
-// Every key of the "fem" scene kind, once (STYLE.md 6). Geometry and solid keys are core's.
+// Every key of the "fem" scene kind, once. Geometry and solid keys are core's.
 void add_fem_schema(Schema& s) {
   using D = Dimension;
   s.string("fem.material_file", std::string(""))
@@ -10,7 +10,7 @@ void add_fem_schema(Schema& s) {
             "replaces solid.density, phi_i, phi_w, phi_r and the fem.material strength and Janbu keys");
   s.string("fem.material.model", std::string("mohr_coulomb"))
       .choices({"mohr_coulomb", "drucker_prager", "elastic"})
-      .help("plasticity: Mohr-Coulomb (exercises.md Table 1), Drucker-Prager matched to it in plane "
+      .help("plasticity: Mohr-Coulomb (benchmark Table 1), Drucker-Prager matched to it in plane "
             "strain, or none");
   s.string("fem.material.elasticity", std::string("janbu"))
       .choices({"janbu", "linear"})
@@ -38,7 +38,7 @@ void add_fem_schema(Schema& s) {
   s.string("fem.loading.method", std::string("gravity"))
       .choices({"gravity", "layers"})
       .help("gravity: switched on over the whole body in increments; layers: progressive filling, "
-            "each layer placed stress-free on the current surface (exercises.md)");
+            "each layer placed stress-free on the current surface (both allowed by the benchmark)");
   s.integer("fem.loading.gravity_steps", 10).min(1).max(10000).help(
       "gravity increments (the Janbu modulus is updated per increment)");
   s.integer("fem.loading.layers", 20).min(1).max(10000).help(

@@ -1,5 +1,5 @@
 #pragma once
-/// The material interface of the FEM (DESIGN.md "Extension points", STYLE.md 4): a strain
+/// The material interface of the FEM (docs/architecture.md "Extension points"): a strain
 /// increment and the converged quadrature-point state in; stress, consistent tangent, new state
 /// and a status out. Plane strain: vectors are (xx, yy, zz, xy) with engineering shear strain
 /// gamma_xy = 2 eps_xy and the out-of-plane stress sigma_zz kept. Tension is positive.
@@ -34,7 +34,7 @@ struct MaterialUpdate {
 };
 
 /// Elasticity shared by all materials: linear (constant E) or Janbu, E = N p_a (sigma_3/p_a)^n
-/// (Janbu 1963; exercises.md Table 1), with sigma_3 the minor principal compressive stress and
+/// (Janbu 1963; the benchmark's Table 1), with sigma_3 the minor principal compressive stress and
 /// a floor that keeps E positive near the free surface. The modulus of an increment is taken
 /// from the converged stress at its start (a hypoelastic, explicit-in-modulus update), so the
 /// stress path depends weakly on the number of load steps; bench/ measures that.

@@ -3,7 +3,7 @@
 /// Raphson with a backtracking line search under a watchdog (NonlinearOptions::watchdog), and
 /// SUNDIALS KINSOL (Newton with its line search, the tangent factorised in KINSOL's
 /// preconditioner setup so that its GMRES converges in one iteration). Non-convergence is
-/// returned in the summary, never thrown (STYLE.md 7).
+/// returned in the summary, never thrown.
 #include <string>
 #include <vector>
 

@@ -95,7 +95,7 @@ struct DischargeOptions {
   bool stop_on_gate_tension = false;
   /// Length of the windows over which the wall pressures are averaged (wall_windows.hpp), m.
   /// Typical 1 m: about 0.2 W on the exercise silos (W = 5 m), EN 1991-4's patch band
-  /// pi d_c / 16 (REFERENCES.md 2.7), and the outlet width B; measured
+  /// pi d_c / 16 (EN 5.2.1.2, docs/models.md), and the outlet width B; measured
   /// (bench/fem_discharge_results.md): the window means converge with the mesh where the
   /// pointwise peaks do not. Scene key fem.discharge.pressure_window.
   double pressure_window = 1.0;
@@ -209,7 +209,7 @@ DischargeResult run_discharge(const FillOptions& fill, const DischargeOptions& o
 /// Jenike's mass-flow limit of the hopper half-angle, rad, for a conical hopper,
 ///   theta_c = 90 deg - 0.5 arccos((1 - sin delta) / (2 sin delta)) - phi_w
 /// (Arnold & McLean 1976 fit of Jenike 1964 Bulletin 123 charts [M]); a plane (wedge) hopper
-/// allows a half-angle about 8-12 deg larger (REFERENCES.md [M]); `plane` adds 8 deg (the
+/// allows a half-angle about 8-12 deg larger (docs/models.md [M]); `plane` adds 8 deg (the
 /// conservative end). delta: effective angle of internal friction, phi_w: wall friction, rad.
 double jenike_mass_flow_limit(double delta, double phi_w, bool plane);
 

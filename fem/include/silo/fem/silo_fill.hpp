@@ -1,7 +1,7 @@
 #pragma once
 /// Filling of a plane silo (exercises 1A, 1B, 2, 3): incremented gravity over the whole body, or
 /// progressive filling in N layers, each placed stress-free on the current surface with its top
-/// at the angle of repose, each converged before the next (exercises.md "Filling (FEM)").
+/// at the angle of repose, each converged before the next (docs/benchmark.md "FEM filling").
 #include <iosfwd>
 #include <string>
 #include <vector>

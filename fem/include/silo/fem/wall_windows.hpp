@@ -6,7 +6,7 @@
 /// segment of fixed length converges (the traction of such a singularity, r^(lambda - 1) with
 /// 0 < lambda < 1, is integrable; Williams 1952, J. Appl. Mech. 19:526). The force over a
 /// window is what a wall panel carries, so it is also the design quantity (EN 1991-4 applies
-/// its patch load over a band of height s = pi d_c / 16, about 0.2 d_c, REFERENCES.md 2.7 [V]).
+/// its patch load over a band of height s = pi d_c / 16, about 0.2 d_c, EN 5.2.1.2 [V]).
 #include <vector>
 
 #include "silo/fem/mesh.hpp"
