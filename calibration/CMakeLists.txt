@@ -1,5 +1,5 @@
-# silo_calibration: see DESIGN.md "Modules". Sources are listed explicitly.
-# Ceres and NLopt stay private: no public header includes them (STYLE.md, BUILD-NOTES.md).
+# silo_calibration: see docs/architecture.md "Modules". Sources are listed explicitly.
+# Ceres and NLopt stay private: no public header includes them (docs/architecture.md).
 add_library(silo_calibration
   src/least_squares.cpp
   src/mohr_coulomb_fit.cpp

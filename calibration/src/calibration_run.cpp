@@ -1,4 +1,4 @@
-// The calibration runner behind `silo calibrate` (DESIGN.md "The chain", step 2).
+// The calibration runner behind `silo calibrate` (docs/calibration.md).
 #include "silo/calibration/calibration_run.hpp"
 
 #include <fmt/format.h>
@@ -178,7 +178,7 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
       *st.log << "material: the target outputs are the confirmed seed means (" << res.report->confirmation << ")\n";
   }
   // The FEM fills with an elastic-plastic solid whose lateral ratio below yield is the elastic
-  // uniaxial-strain one, K0 = nu / (1 - nu) (REFERENCES.md, K0 of a linear-elastic fill): a nu taken
+  // uniaxial-strain one, K0 = nu / (1 - nu) (an elastic fill in 1D compression): a nu taken
   // from the biaxial's initial slopes (0.25 for the cobbles, against K0 = 0.57, i.e. nu = 0.36; the
   // discs' small-strain stiffness is not their virgin-loading K0) would give the FEM a K0 of 0.33.
   // So nu follows the measured K0 unless the scene asks for the biaxial's.

@@ -13,7 +13,7 @@
 // than to a constant confinement; reading that with d sigma_3 = 0 gives nu = 0 or r > 1.
 // The initial tangent of q comes from Kondner's (1963) hyperbola q = eps/(a + b eps), initial
 // slope 1/a, used by Duncan & Chang (1970, J. Soil Mech. Found. Div. ASCE 96(SM5):1629-1653).
-// The Janbu law E = N p_a (sigma_3/p_a)^n is Janbu (1963), as written in exercises.md Table 1.
+// The Janbu law E = N p_a (sigma_3/p_a)^n is Janbu (1963), as the benchmark's Table 1 writes it.
 #include "silo/calibration/elastic_fit.hpp"
 
 #include <ceres/ceres.h>

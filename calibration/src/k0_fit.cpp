@@ -1,6 +1,6 @@
 // K0 from an oedometer test.
 // Loading: sigma_h = K0 sigma_v through the origin (normally consolidated, K0 constant; Jaky
-// 1944 for the link with phi, not used here: K0 is measured directly, REFERENCES.md sec. 5).
+// 1944 for the link with phi, not used here: K0 is measured directly, docs/models.md).
 // Unloading: Mayne & Kulhawy (1982), "K0-OCR relationships in soil", J. Geotech. Eng. Div. ASCE
 // 108(GT6):851-872 (citation checked against the ASCE record; alpha = sin phi is their proposal,
 // as quoted by secondary sources): K0 = K0_nc OCR^alpha with OCR = sigma_v,max/sigma_v, i.e.

@@ -1,4 +1,4 @@
-// Reduction of a biaxial series and assembly of the macro material (DESIGN.md "The chain").
+// Reduction of a biaxial series and assembly of the macro material (docs/calibration.md).
 // Critical state: the stress state at large strain where the deviator is steady (Schofield &
 // Wroth 1968, "Critical State Soil Mechanics"); peak: the largest deviator of each curve.
 #include "silo/calibration/macro_fit.hpp"

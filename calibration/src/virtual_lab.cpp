@@ -1,4 +1,4 @@
-// Virtual lab plan runner and its forward-model adapter (DESIGN.md "The chain": curves of the
+// Virtual lab plan runner and its forward-model adapter (docs/calibration.md: curves of the
 // virtual tests -> Ceres fits -> macro values).
 #include "silo/calibration/virtual_lab.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The curves a virtual test returns (DESIGN.md "Virtual test"), as plain vectors, so that the
+/// The curves a virtual test returns (docs/calibration.md), as plain vectors, so that the
 /// fits work the same on DEM output, synthetic data or laboratory data. Sign convention of soil
 /// mechanics: compression positive (stresses and strains). 2D: a disc packing is read as a
 /// plane-strain continuum (the FEM is plane strain), so eps_v = eps_1 + eps_3.

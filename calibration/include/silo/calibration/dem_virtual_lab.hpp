@@ -1,6 +1,6 @@
 #pragma once
-/// The DEM virtual lab: the four virtual tests of issue 5 run on small 2D disc specimens with
-/// the engine of dem/ (DESIGN.md "Virtual test"). Walls are moved between short runs of the
+/// The DEM virtual lab: four virtual tests on small 2D disc specimens with the engine of dem/
+/// (docs/calibration.md "Virtual tests"). Walls are moved between short runs of the
 /// engine (a servo on the stress they measure, or a prescribed velocity); gravity is off except
 /// in the heap. Micro parameters, in order: friction (particle-particle mu), wall_friction
 /// (particle-wall mu_w, used by the wall-shear strip only: the biaxial and oedometer platens are
@@ -150,7 +150,7 @@ class DemVirtualLab : public VirtualLab {
   mutable std::mutex stats_mutex_;
 };
 
-/// Reads a DEM scene's particles into `o` (DESIGN.md: one description of a particle for the
+/// Reads a DEM scene's particles into `o` (one description of a particle for the
 /// DEM runs and the lab): dem.particles.{diameter, cov, truncation, density}; dem.contact.law
 /// (must be linear); ks/kn of dem.contact.pp; pw kn / pp kn; the restitution of dem.contact.pp
 /// (or, given its cn, the restitution of the mean-size pair); pp cs_ratio; rolling stiffness

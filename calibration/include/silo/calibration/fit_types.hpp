@@ -1,6 +1,6 @@
 #pragma once
 /// Small value types shared by every curve fit of calibration/: an estimate with its standard
-/// error, and the outcome of a least-squares solve (a result, not an exception: STYLE.md 7).
+/// error, and the outcome of a least-squares solve (a result, not an exception).
 #include <string>
 
 namespace silo::calibration {

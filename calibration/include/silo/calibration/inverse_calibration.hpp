@@ -1,6 +1,6 @@
 #pragma once
 /// Inverse calibration: the micro parameters, within bounds, whose predicted macroscopic values
-/// reach given targets (exercises.md Table 1: phi_i = 35 deg, phi_w = 18 deg, ...).
+/// reach given targets (the benchmark's Table 1: phi_i = 35 deg, phi_w = 18 deg, ...).
 ///
 /// Search (NLopt, derivative-free): an optional global stage of Latin-hypercube points in the
 /// unit cube of the free parameters, then a local search (BOBYQA by default) from the best of

@@ -22,7 +22,7 @@ struct BiaxialSeriesOptions {
   MohrCoulombFitOptions mohr_coulomb;
   DilatancyFitOptions dilatancy;
   InitialStiffnessOptions stiffness;
-  double p_atm = 1e5;  ///< Janbu reference pressure, Pa (exercises.md Table 1: 100 000)
+  double p_atm = 1e5;  ///< Janbu reference pressure, Pa (benchmark Table 1: 100 000)
 };
 
 /// Biaxial tests at three or more confining stresses, reduced to macroscopic parameters.

@@ -27,7 +27,7 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<StressState>& failure_states,
                                 const MohrCoulombFitOptions& options = {});
 
 /// Principal stress ratio at failure of a cohesionless Mohr-Coulomb material,
-/// sigma1/sigma3 = (1 + sin phi)/(1 - sin phi) (DESIGN.md "Accuracy habits").
+/// sigma1/sigma3 = (1 + sin phi)/(1 - sin phi) (Lambe & Whitman 1969; docs/models.md).
 double mohr_coulomb_stress_ratio(double phi_deg);
 
 }  // namespace silo::calibration

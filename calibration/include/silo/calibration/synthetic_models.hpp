@@ -1,6 +1,6 @@
 #pragma once
 /// Cheap forward models with known answers, to test the calibration pipeline before any DEM run
-/// (STYLE.md 11: "calibration is tested on a known answer first"). Not physics.
+/// (calibration is tested on a known answer first: docs/calibration.md). Not physics.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,7 +31,7 @@ class LinearSyntheticModel : public ForwardModel {
   int calls_ = 0;
 };
 
-/// A smooth made-up surrogate shaped like the trends of 2D disc DEM (REFERENCES.md sec. 5, [M]):
+/// A smooth made-up surrogate shaped like the trends of 2D disc DEM (docs/models.md, [M]):
 /// parameters in the DEM virtual lab's order (friction mu, wall_friction mu_w,
 /// rolling_resistance mu_r, stiffness: ignored, fix it), outputs
 ///   sin(phi_i) = s0 + (s_sat(mu_r) - s0) (1 - exp(-mu/0.2)),  s0 = sin 6 deg,

@@ -1,6 +1,6 @@
 #pragma once
-/// The virtual lab: the virtual tests one specimen description can run (DESIGN.md "Virtual
-/// test": drives a DEM specimen and returns curves), a plan of which tests at which stresses,
+/// The virtual lab: the virtual tests one specimen description can run (each drives a DEM
+/// specimen and returns curves; docs/calibration.md), a plan of which tests at which stresses,
 /// and the forward model that runs the plan and reduces the curves by the Ceres fits.
 ///
 /// The DEM engine implements VirtualLab (one class per specimen kind, in calibration/ on top of
