@@ -1,7 +1,7 @@
 #pragma once
 /// Seed ensembles: `silo run SCENE --seeds N` runs N realisations (seeds s, s+1, ...) as child
 /// processes, in parallel where cores allow, and writes one result holding every member and
-/// the mean and band of every profile, series and scalar (DESIGN.md: the scatter is measured).
+/// the mean and band of every profile, series and scalar (the scatter is measured, not guessed).
 #include <algorithm>
 #include <filesystem>
 #include <string>

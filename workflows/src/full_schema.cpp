@@ -14,7 +14,7 @@ void write_scene_group(ResultWriter& out, const Scene& scene) {
   out.set_attribute("/scene", "name", scene.string("scene.name"));
 }
 
-// The explicit registry of every module's keys (STYLE.md 3): built once, on first use.
+// The explicit registry of every module's keys (none registers itself): built once, on first use.
 const Schema& full_schema() {
   static const Schema schema = [] {
     Schema s;

@@ -26,7 +26,7 @@ bool run_embedded_script(const char* text, const std::string& name, const std::s
       return false;
     }
   }
-  // Debian's python3 has matplotlib and h5py (BUILD-NOTES.md); a pyenv python3 on PATH may not.
+  // Debian's python3 has matplotlib and h5py (docs/architecture.md); a pyenv python3 may not.
   const std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' {} 2>&1", SILO_PYTHON, script.string(), args);
   const int rc = std::system(cmd.c_str());
   fs::remove(script, ec);

@@ -111,8 +111,8 @@ void apply_material_file(const Scene& s, const std::string& file, AnalyticOption
   o.phi_r_deg = m.phi_repose_deg;
   o.mu = std::tan(o.phi_w_deg * kDeg);
   // A measured ratio wins over the EN estimate: the Janssen K measured with wall friction as it
-  // is, else EN 1991-4's allowance K = 1.1 K0 for wall friction over a measured K0 (REFERENCES.md
-  // section on EN 1991-4 K_m), else 1.1 (1 - sin phi_i) of the calibrated angle.
+  // is, else EN 1991-4's allowance K = 1.1 K0 for wall friction over a measured K0 (docs/models.md
+  // "The lateral pressure ratio K"), else 1.1 (1 - sin phi_i) of the calibrated angle.
   o.k_from_phi = m.k_janssen <= 0.0 && m.k0 <= 0.0;
   o.k = m.k_janssen > 0.0 ? m.k_janssen : m.k0 > 0.0 ? 1.1 * m.k0 : 1.1 * (1.0 - std::sin(o.phi_i_deg * kDeg));
 }
