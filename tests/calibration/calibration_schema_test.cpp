@@ -77,7 +77,7 @@ TEST(CalibrationSchema, BadScenesAreRefused) {
   EXPECT_NO_THROW(inverse_options_from_scene(equal));
 }
 
-// Every file of data/calibration parses and converts (STYLE.md 12: scenes in data/ run in CTest;
+// Every file of data/calibration parses and converts (scenes in data/ run in CTest;
 // the DEM ones run once the virtual lab exists, the surrogate one runs here).
 TEST(CalibrationSchema, ShippedScenesParse) {
   const auto s = schema();

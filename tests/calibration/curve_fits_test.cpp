@@ -236,7 +236,7 @@ TEST(K0Fit, RecoversLoadingK0AndTheUnloadingExponent) {
 }
 
 TEST(K0Fit, ElasticUnloadingSlopeIsNuOverOneMinusNu) {
-  // Linear-elastic 1D compression: K0 = nu/(1-nu) on loading and unloading (REFERENCES.md sec. 8).
+  // Linear-elastic 1D compression: K0 = nu/(1-nu) on loading and unloading (docs/models.md).
   const double nu = 0.3, k = nu / (1 - nu);
   OedometerCurve c;
   for (int i = 0; i <= 20; ++i) c.sigma_v.push_back(300e3 * i / 20), c.sigma_h.push_back(k * c.sigma_v.back());

@@ -28,7 +28,7 @@ namespace silo::calibration {
 namespace {
 
 // Table 3 particles (d = 0.1 m, CoV 0.2, rho = 1607, e = 0.3, k_n = 1e7 N/m per m, the kN
-// reading of exercises.md), specimens of a few hundred discs.
+// reading of docs/benchmark.md), specimens of a few hundred discs.
 DemLabOptions small_lab() {
   DemLabOptions o;
   o.specimen_particles = 300;
@@ -96,7 +96,7 @@ TEST(DemVirtualLab, BiaxialSeriesReproducesTheStressRatioOfItsOwnFittedPhi) {
   with_c.fit_cohesion = true;
   EXPECT_GT(std::abs(fit_mohr_coulomb(offset, with_c).cohesion.value), 3.0 * c_sd);
   // Discs with sliding friction 0.5 and no rolling resistance: peak phi 22-30 deg for dense,
-  // lower for a loose specimen, critical state 18-25 deg (REFERENCES.md 5 [M]); our specimens
+  // lower for a loose specimen, critical state 18-25 deg (docs/models.md [M]); our specimens
   // are consolidated with their own friction (medium loose).
   EXPECT_GT(mc.phi_deg.value, 16.0);
   EXPECT_LT(mc.phi_deg.value, 30.0);
@@ -131,13 +131,13 @@ TEST(DemVirtualLab, K0OfAFrictionlessDiscPackingIsNearJakyOfItsResidualFriction)
   const auto curve = lab.oedometer(micro(0.0, 0.0), 200e3, 5);
   const auto k0 = fit_k0(curve);
   // Frictionless packings keep a small macroscopic friction, phi of 5-7 deg (Peyneau & Roux
-  // 2008, Phys. Rev. E 78:011307, 3D spheres ~5.8 deg; REFERENCES.md 5): Jaky's
+  // 2008, Phys. Rev. E 78:011307, 3D spheres ~5.8 deg; docs/models.md): Jaky's
   // K0 = 1 - sin phi (Jaky 1944) gives 0.88-0.91. Band: +-0.06 for the specimen scatter of a
   // specimen of 600 discs (3 sd), and K0 < 1 since the packing resists shear at all.
   EXPECT_GT(k0.k0_loading.value, 0.84);
   EXPECT_LT(k0.k0_loading.value, 0.97);
   EXPECT_LT(curve.inertial_number, 1e-3);
-  // With friction the packing carries more shear: K0 falls (REFERENCES.md 5: 0.4-0.6 for
+  // With friction the packing carries more shear: K0 falls (docs/models.md [M]: 0.4-0.6 for
   // mu 0.3-0.5; the loose specimens here sit at the high end).
   DemVirtualLab small(small_lab());
   const auto k0_f = fit_k0(small.oedometer(micro(0.5), 200e3, 5));
@@ -384,7 +384,7 @@ TEST(DemVirtualLab, BiaxialRefusesAConfinementItsServoCannotHold) {
 // The heap reading of the calibration (flank fits over 0.2-0.8 of the apex height) is
 // repeatable for a seed: a test of 2 heaps per seed returns exactly the mean of the readings of
 // its two heaps (seeds 3 and 3 * 1000 + 1) poured again on their own. And a heap of smooth
-// discs (no rolling resistance) stays where discs pile: about 15-22 deg (REFERENCES.md 5 [M]),
+// discs (no rolling resistance) stays where discs pile: about 15-22 deg (docs/models.md [M]),
 // band widened by 3 deg for a small heap as below (200 discs read 16-19 deg where 300 read
 // 17-19, bench/extremes_report.md); both flanks stand.
 TEST(DemVirtualLab, HeapFlankReadingIsRepeatableForASeed) {
@@ -457,7 +457,7 @@ TEST(DemVirtualLab, BiaxialServoWithIntegralPartHoldsTheConfiningStress) {
 TEST(DemVirtualLabValidation, HeapOfSmoothDiscsHasALowAngleOfRepose) {
   DemVirtualLab lab(small_lab());
   const double a = lab.repose_angle_deg(micro(0.5), 1);
-  // Smooth discs without rolling resistance: about 15-22 deg (REFERENCES.md 5 [M]); the band
+  // Smooth discs without rolling resistance: about 15-22 deg (docs/models.md [M]); the band
   // is widened by 3 deg for a heap of 300 discs.
   EXPECT_GT(a, 12.0);
   EXPECT_LT(a, 25.0);

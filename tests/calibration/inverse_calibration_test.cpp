@@ -1,4 +1,4 @@
-// Inverse calibration on synthetic forward models (STYLE.md 11): the identity problem through
+// Inverse calibration on synthetic forward models (known answers): the identity problem through
 // NLopt and Ceres, the same objective through both, an unreachable target, a noisy surrogate
 // reaching Table 1-like targets within the budget, repeatability and the cache.
 #include "silo/calibration/inverse_calibration.hpp"
@@ -132,7 +132,7 @@ InverseCalibrationOptions disc_options(double mu_r_upper) {
   InverseCalibrationOptions o;
   o.parameters = {par("friction", 0.05, 1.0), par("wall_friction", 0.05, 1.0),
                   par("rolling_resistance", 0.0, mu_r_upper), par("stiffness", 1e6, 1e6)};
-  // exercises.md Table 1 angles; K0 = 0.45 (what the surrogate gives at phi ~ 35 deg).
+  // The benchmark's Table 1 angles; K0 = 0.45 (what the surrogate gives at phi ~ 35 deg).
   o.targets = {{"phi_i", 35.0, 1.0, 1.0}, {"phi_w", 18.0, 1.0, 1.0}, {"k0", 0.45, 0.02, 0.02}};
   return o;
 }

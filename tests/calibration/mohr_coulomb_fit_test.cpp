@@ -36,7 +36,7 @@ TEST(MohrCoulombFit, RecoversFrictionAndCohesionFromExactCircles) {
 }
 
 TEST(MohrCoulombFit, CohesionlessFitReproducesTheStressRatio) {
-  // DESIGN.md: sigma1/sigma3 = (1 + sin phi)/(1 - sin phi) at failure of a cohesionless MC solid.
+  // sigma1/sigma3 = (1 + sin phi)/(1 - sin phi) at failure of a cohesionless MC solid.
   const double phi = 35.0;
   const double ratio = mohr_coulomb_stress_ratio(phi);
   EXPECT_NEAR(ratio, (1 + std::sin(35 * kDeg)) / (1 - std::sin(35 * kDeg)), 1e-15);

@@ -10,7 +10,7 @@ namespace silo {
 namespace {
 
 // Exercise-like numbers: cobbles d = 0.1 m, bulk density ~ 0.82 * 1607 kg/m^3; the study
-// widths B/d = 8, 12, 16, 24, 32 recommended in REFERENCES.md 4.
+// widths B/d = 8, 12, 16, 24, 32 (five widths or more, docs/models.md "Beverloo's law in 2D").
 const BeverlooFitOptions kOpt{0.82 * 1607.0, 0.1, 9.81};
 const std::vector<double> kWidths = {0.8, 1.2, 1.6, 2.4, 3.2};
 

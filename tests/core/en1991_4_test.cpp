@@ -1,4 +1,4 @@
-// EN 1991-4 vertical-wall pressures: the Dlubal worked example (REFERENCES.md 2.6), classes,
+// EN 1991-4 vertical-wall pressures: the Dlubal worked example (knowledge base 001450), classes,
 // load-case combinations, discharge factors and patch loads.
 #include "silo/core/en1991_4.hpp"
 
@@ -16,7 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Dlubal 001450: cement silo, d_c = 5 m circular, K = 0.450, mu = 0.458, phi_r = 36 deg,
 // gamma = 16 kN/m^3, A/U = 19.63/15.71 (= d_c/4), z = 8 m. Printed: z_o = 6.07 m
-// (REFERENCES.md re-derives 6.06 from the rounded A/U), h_o = 0.61 m, p_vf = 69.27 kPa.
+// (6.06 from the rounded A/U), h_o = 0.61 m, p_vf = 69.27 kPa.
 struct Dlubal {
   EnSolid s;
   EnGeometry g;
@@ -107,7 +107,7 @@ TEST(En1991_4, LateralRatioFromFrictionAngleWhenNotGiven) {
     EXPECT_DOUBLE_EQ(s.mean_k(), 1.1 * (1 - std::sin(phi * kPi / 180)));
   }
   s.phi_im_deg = 36.0;
-  EXPECT_NEAR(s.mean_k(), 0.453, 0.0005);  // REFERENCES.md 2.3 table; Table E.1 sand: 0.45
+  EXPECT_NEAR(s.mean_k(), 0.453, 0.0005);  // 1.1 (1 - sin 36 deg); Table E.1 sand: 0.45
   s.k_m = 0.45;
   EXPECT_DOUBLE_EQ(s.mean_k(), 0.45);
 }

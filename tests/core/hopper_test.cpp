@@ -110,7 +110,7 @@ double mohr_passive_ratio(double beta, double mu, double phi_i) {
 }
 
 TEST(Hopper, DischargeFMatchesThePassiveMohrCircle) {
-  // Settles REFERENCES.md 2.9: cos(2 beta + eps), not cos(beta + eps).
+  // cos(2 beta + eps), not cos(beta + eps) (docs/models.md "Hoppers").
   int cases = 0;
   for (double beta_deg : {10.0, 14.04, 20.0, 25.0}) {
     for (double mu : {0.2, 0.325, 0.5}) {

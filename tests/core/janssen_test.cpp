@@ -1,4 +1,4 @@
-// Janssen closed form: limits and invariants (REFERENCES.md 2.1, 3).
+// Janssen closed form: limits and invariants (docs/models.md "Janssen").
 #include "silo/core/janssen.hpp"
 
 #include <gtest/gtest.h>

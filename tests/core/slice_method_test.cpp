@@ -129,7 +129,7 @@ TEST(SliceMethod, ShallowWedgeUsesTheMobilisedFriction) {
 }
 
 TEST(SliceMethod, Exercise3VerticalSectionOverHopper) {
-  // W = 5, H = 25, wedge hopper h_t = 8 m from W down to B = 1 (exercises.md).
+  // W = 5, H = 25, wedge hopper h_t = 8 m from W down to B = 1 (docs/benchmark.md).
   SliceOptions o;
   o.wall = {{0.0, 0.5}, {8.0, 2.5}, {25.0, 2.5}};
   o.surface_height = 25.0;

@@ -16,7 +16,7 @@ TEST(Units, SiUnitIsAcceptedWithFactorOne) {
 }
 
 TEST(Units, KiloNewtonStiffnessOfTable3) {
-  // exercises.md: Table 3 read in kN gives K_n = 1.0e4 kN/m/m = 1.0e7 N/m/m.
+  // docs/benchmark.md: Table 3 read in kN gives K_n = 1.0e4 kN/m/m = 1.0e7 N/m/m.
   double f = 0.0;
   ASSERT_TRUE(unit_factor(Dimension::kStiffness, "kN/m/m", &f));
   EXPECT_DOUBLE_EQ(1.0e4 * f, 1.0e7);

@@ -11,7 +11,7 @@ target_compile_definitions(silo_dem_tests PRIVATE
 gtest_discover_tests(silo_dem_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive)
 
-# Every DEM scene in data/ runs through `silo run` at a reduced size (STYLE.md 12).
+# Every DEM scene in data/ runs through `silo run` at a reduced size (docs/architecture.md).
 set(silo_dem_out ${CMAKE_CURRENT_BINARY_DIR}/scenes)
 foreach(s ex1a_dem ex1b_dem ex2_fill_dem ex3_fill_dem)
   add_test(NAME dem_scene_${s}_reduced
@@ -49,7 +49,7 @@ foreach(s ex2_discharge_dem ex3_discharge_dem)
   set_tests_properties(dem_scene_${s}_reduced PROPERTIES LABELS default ENVIRONMENT OMP_WAIT_POLICY=passive
                        TIMEOUT 300 PASS_REGULAR_EXPRESSION "steady flow rate" FIXTURES_SETUP ${s}_result)
 endforeach()
-# The results of those runs hold every quantity of exercises.md's "What every run must report"
+# The results of those runs hold every quantity of docs/benchmark.md's "What every run reports"
 # list for a discharge (filled state and the instants 0.2 and 1 s; the hopper's walls for ex3).
 foreach(pair "ex2_discharge_dem;flat" "ex3_discharge_dem;hopper")
   list(GET pair 0 s)

@@ -1,5 +1,5 @@
-"""Checks that a DEM discharge result holds every quantity of exercises.md's "What every run must
-report" list (issue 4), for the filled state and at each reported instant.
+"""Checks that a DEM discharge result holds every quantity of the "What every run reports"
+list of docs/benchmark.md, for the filled state and at each reported instant.
 
 usage: check_discharge_result.py RESULT.h5 flat|hopper INSTANT [INSTANT ...]
 Exit 0 if everything is there and finite where it must be, 1 with the list of what is missing.

@@ -62,7 +62,7 @@ TEST(BinaryCollision, LinearLawRecoversRestitutionAndDuration) {
     const Collision col = collide(c, 1.0);
     // Closed form of the damped oscillator delta(t) = v0/wd exp(-zeta w0 t) sin(wd t); the
     // contact ends where the force k delta + c delta' vanishes (the cut at zero force), found
-    // by bisection, and e is the rebound speed there (REFERENCES.md 9).
+    // by bisection, and e is the rebound speed there (docs/models.md "Damping and restitution").
     const double zeta = damping_ratio_from_restitution(e), wd = w0 * std::sqrt(1 - zeta * zeta);
     auto delta = [&](double t) { return std::exp(-zeta * w0 * t) * std::sin(wd * t) / wd; };
     auto ddelta = [&](double t) {

@@ -14,7 +14,7 @@ namespace silo::dem {
 namespace {
 
 TEST(PairProperties, RestitutionDampingRoundTrip) {
-  // Tabulated damping ratios of REFERENCES.md 9 [D] (3 significant digits there).
+  // Damping ratios tabulated to 3 significant digits (zeta = -ln e / sqrt(pi^2 + ln^2 e)).
   EXPECT_NEAR(damping_ratio_from_restitution(0.3), 0.358, 5e-4);
   EXPECT_NEAR(damping_ratio_from_restitution(0.5), 0.215, 5e-4);
   EXPECT_NEAR(damping_ratio_from_restitution(0.9), 0.034, 5e-4);
@@ -25,7 +25,7 @@ TEST(PairProperties, RestitutionDampingRoundTrip) {
 }
 
 TEST(PairProperties, Table2DampingImpliesLowerRestitution) {
-  // exercises.md: C_n = 150 with m_eff = m/2 (d = 0.01 m, rho = 1190) gives e ~ 0.31.
+  // Table 2: C_n = 150 with m_eff = m/2 (d = 0.01 m, rho = 1190) gives e ~ 0.31.
   const double m = 1190.0 * std::numbers::pi * 0.01 * 0.01 / 4.0;
   EXPECT_NEAR(restitution_from_damping(150.0, m / 2.0, 1e6), 0.31, 0.01);
 }

@@ -1,4 +1,4 @@
-// Determinism apart from physics (STYLE.md 10): a state hash after N steps, repeated, for one and
+// Determinism apart from physics: a state hash after N steps, repeated, for one and
 // two threads: the same seed and thread count give the same state. (Across thread counts the
 // order of a few force sums at chunk boundaries differs, so the states may differ in the last
 // bits; that is not promised.)

@@ -30,7 +30,7 @@ TEST(FemScene, EveryShippedSceneParsesAndMeshes) {
     const FillOptions o = fill_options(scene);
     const Mesh m = make_silo_mesh(o.mesh);
     EXPECT_GT(m.elements.size(), 0u) << name;
-    // Executable documentation (STYLE.md 12): the scene runs at a reduced size. Below about
+    // Executable documentation: the scene runs at a reduced size. Below about
     // 6 x 18 the element-row staircase of a layer is too tall for the scenes' 1 kPa cohesion
     // to hold (see the scenes' comment) and layered filling does not converge.
     FillOptions small = o;

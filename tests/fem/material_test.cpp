@@ -1,4 +1,4 @@
-// Material-point verification (STYLE.md 8): finite-difference check of every consistent tangent
+// Material-point verification (docs/models.md): finite-difference check of every consistent tangent
 // and the Mohr-Coulomb plane-strain biaxial limit sigma_1/sigma_3 = (1 + sin phi)/(1 - sin phi).
 #include <cmath>
 #include <numbers>

@@ -81,7 +81,7 @@ TEST(SiloFill, SlippingWallFollowsJanssenWithItsOwnK) {
   // A slender elastic fill (H/W = 15) on a smooth base with walls of friction tan(18 deg): the
   // wall slips over the middle 80%% of the height, where the model's own lateral pressure ratio
   // k = p_wall / mean sigma_v (averaged there) put into plane Janssen,
-  // p = gamma W/(2 mu) (1 - exp(-2 mu k (H - z)/W)) (REFERENCES.md 3), must give p within 2%%.
+  // p = gamma W/(2 mu) (1 - exp(-2 mu k (H - z)/W)) (docs/models.md), must give p within 2%%.
   FillOptions o = small_silo();
   o.mesh.width = 2.0;
   o.mesh.mean_fill_height = 30.0;
