@@ -1,6 +1,6 @@
 // Description: cost and convergence of the calibration layer on the synthetic virtual lab (the
 // stand-in until the DEM virtual tests exist): time of each curve-fit reduction, evaluations and
-// wall time of the inverse calibration to exercises.md Table 1 targets for K = 1, 2, 3, 5 seeds
+// wall time of the inverse calibration to the benchmark's Table 1 targets for K = 1, 2, 3, 5 seeds
 // per point, the unreachable case (discs without rolling resistance) and the forward
 // measurement of a Table 3-like parameter set with its scatter over seeds.
 // Sample runs:
@@ -54,7 +54,7 @@ InverseCalibrationOptions table1(double mu_r_upper, int k) {
   InverseCalibrationOptions o;
   o.parameters = {par("friction", 0.05, 1.0), par("wall_friction", 0.05, 1.0),
                   par("rolling_resistance", 0.0, mu_r_upper), par("stiffness", 2e5, 5e6, true)};
-  // exercises.md Table 1: phi_i = 35 deg, phi_w = 18 deg, Janbu N = 960; issue 5 tolerances
+  // The benchmark's Table 1: phi_i = 35 deg, phi_w = 18 deg, Janbu N = 960; tolerances
   // 1 deg; 5% for the modulus number.
   o.targets = {{"phi_i", 35.0, 1.0, 1.0}, {"phi_w", 18.0, 1.0, 1.0}, {"janbu_number", 960.0, 48.0, 48.0}};
   o.seeds_per_point = k;
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
   }
 
   // 4. Forward: a Table 3-like micro set (mu = 1.0, mu_w = 0.5, no rolling resistance,
-  // k_n = 1e7 N/m/m in the kN reading of exercises.md), 8 seeds.
+  // k_n = 1e7 N/m/m in the kN reading of docs/benchmark.md), 8 seeds.
   {
     SyntheticVirtualLab l(0.003);
     VirtualLabModel model(l, VirtualLabPlan{});

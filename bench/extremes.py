@@ -470,7 +470,7 @@ def lab_checks(test, j, args):
         ok &= m <= mu_w * (1 + 1e-9) and j["points"] > 10
     elif test == "heap":
         phi_r = j["repose_deg"]
-        # Discs without rolling resistance pile at 15-22 deg (REFERENCES.md sec. 5 [M]); the lab's
+        # Discs without rolling resistance pile at 15-22 deg (docs/models.md [M]); the lab's
         # own validation test widens the band by 3 deg for 300 discs (12-25 deg).
         d.append(f"phi_r {phi_r:.1f} deg (smooth discs: 12-25 deg)")
         ok &= 12.0 < phi_r < 25.0
