@@ -357,8 +357,9 @@ void DemVirtualLab::set_stats(const DemLabStats& s) {
 }
 
 std::string DemVirtualLab::identity() const {
-  // dem-lab/6: the wall shear's box carried with its velocity (the lid no longer a second
-  // rough plate); the biaxial, oedometer and heap are those of dem-lab/5.
+  // The version in the identity (dem-lab/6) changes whenever a test's procedure changes, so that
+  // cached readings of another procedure are never reused (6: the wall shear's box carried with
+  // its velocity; bench/calibration_dem_results.md "Wall shear scatter of the cobbles").
   return fmt::format("dem-lab/6 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
                      "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={},box_v={},box_mu={} comp={} tol={} unload={} "
                      "peak_stop={},{} servo_i={} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{}",

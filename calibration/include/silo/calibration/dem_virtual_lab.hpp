@@ -41,7 +41,7 @@ struct DemLabOptions {
   double heap_fit_low = 0.2, heap_fit_high = 0.8;
   double heap_pour_time = 5.0;       ///< heap: s over which the discs are poured (slow: grows from the apex)
   /// Heap: speed of the discs entering the slot (m/s): with the slot width it limits the pour
-  /// rate (at 0.5 m/s, the lab before bench/calibration_heap_results.md, the slot passes a
+  /// rate (bench/calibration_heap_results.md: at 0.5 m/s the slot passes a
   /// quarter of the 5-s rate of 300 discs and the pour takes about 25 s; at 2 m/s about 7 s).
   double heap_inlet_speed = 2.0;
   double heap_slot_clearance = 6.0;  ///< heap: slot height above sqrt(heap area), mean diameters
@@ -62,12 +62,12 @@ struct DemLabOptions {
   double shear_displacement = 6.0;   ///< wall shear: end of the test, mean diameters
   /// Wall shear: the engine is told the velocity of the box carried along the strip (lateral
   /// walls and lid, dem::Engine::set_wall_velocity), so the lid moves with the specimen as the
-  /// cover of a Jenike cell does (ASTM D6128). false: the lab of dem-lab/5, whose engine saw the
-  /// lid at rest, a second rough plate dragging the specimen's top at up to mu_w sigma_n (for A/B
+  /// cover of a Jenike cell does (ASTM D6128). false: the engine sees the lid at rest, a
+  /// second rough plate dragging the specimen's top at up to mu_w sigma_n (for A/B
   /// benches only; bench/calibration_dem_results.md "Wall shear scatter of the cobbles").
   bool shear_box_velocity = true;
-  /// Wall shear: friction of the box's lateral walls and lid (< 0: mu_w, the box of dem-lab/5
-  /// and 6, of the strip's material).
+  /// Wall shear: friction of the box's lateral walls and lid (< 0: mu_w, a box of the strip's
+  /// material).
   double shear_box_friction = -1.0;
   /// Particle friction while the specimen is consolidated (then the test's own): a low value
   /// gives a dense specimen with a peak and dilatancy. Typical 0.1.
@@ -80,12 +80,12 @@ struct DemLabOptions {
   /// peak (phi_i) is then meaningful; the "critical state" of a stopped curve is its last 20 %.
   double peak_stop_strain = 0.0;
   double peak_stop_min_strain = 0.03;  ///< see peak_stop_strain
-  /// Biaxial: gain of the confining servo's integral part (0: proportional only, the servo of
-  /// dem-lab/4). The proportional servo lags a specimen whose walls must move by the error
+  /// Biaxial: gain of the confining servo's integral part (0: proportional only). The
+  /// proportional servo lags a specimen whose walls must move by the error
   /// v dt kw N_c / (0.2 L), v growing with the specimen's width: sigma_xx rose to 1.5 sigma3
   /// at 400 discs and 2.1 sigma3 at 1600 (bench/calibration_table1_results.md "Specimen
   /// size"). The integral part learns the wall's speed, so the error falls to zero (within 1-3 %
-  /// at 0.05, the default since dem-lab/5).
+  /// at 0.05).
   double servo_integral = 0.05;
   double roll_k_factor = 2.25;       ///< EPSD k_r = factor k_n mu_r^2 R^2 (dem/rolling_resistance.hpp)
   double roll_damping = 0.0;         ///< EPSD rolling damping ratio eta_r

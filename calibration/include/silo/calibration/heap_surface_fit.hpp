@@ -1,10 +1,11 @@
 #pragma once
-/// The angle of repose read from the free surface of a settled heap (issue 5, heap test).
+/// The angle of repose read from the free surface of a settled heap (the heap test of the
+/// virtual lab, docs/calibration.md).
 ///
 /// The surface is the highest point of the heap in bins along x (one mean diameter wide,
 /// typical 0.1 m). Two readings of its slope:
 ///  - kCombined: the bins between lo and hi of the apex height, both flanks fitted together
-///    against |x - x_apex| (the lab's reading up to dem-lab/3; it depends on where the apex
+///    against |x - x_apex| (it depends on where the apex
 ///    bin falls, and a flank that is longer than the other weighs more);
 ///  - kFlanks: each flank fitted on its own, z against x, over the bins between lo and hi of
 ///    the apex height (the apex cap and the toe excluded), and the two angles averaged. It does

@@ -62,7 +62,7 @@ struct InverseCalibrationOptions {
   std::vector<MacroTarget> targets;
   int seeds_per_point = 3;       ///< K runs averaged per point (typical 3-5 for DEM)
   std::uint64_t base_seed = 1;   ///< the K seeds are base_seed, base_seed + 1, ...
-  int max_forward_runs = 60;     ///< budget of new (uncached) forward runs (issue 5: 60)
+  int max_forward_runs = 60;     ///< budget of new (uncached) forward runs; typical 60
   /// Latin-hypercube start set; < 0: 2 d + 1 points (d free parameters); 0: none (start at the
   /// parameters' `initial` values, or the midpoint).
   int global_points = -1;

@@ -1,6 +1,6 @@
 #pragma once
-/// Whether a seed-averaged prediction reaches its target, with its confidence (issue 5: a
-/// verdict on a noisy mean must not be luck).
+/// Whether a seed-averaged prediction reaches its target, with its confidence (a verdict on a
+/// noisy mean must not be luck; docs/calibration.md "Verdicts").
 ///
 /// Rule: reached when |mean - target| + k se <= tolerance, se the standard error of the mean over
 /// the seeds, k = z = MacroTarget::se_multiple (typical 2: the whole z-se interval of the mean

@@ -51,7 +51,7 @@ struct DischargeOptions {
   /// unloading from one Newton iterate to the next (a cycle of about 9 iterates whose residual
   /// is proportional to the step, so no cut-back reaches the tolerance): the non-associated rate
   /// problem has no unique solution there; the pseudo-transient fallback does not pass it either
-  /// (measured on 20 x 60: no convergence at 4e-6 m). Such an increment is now recognised by its
+  /// (measured on 20 x 60: no convergence at 4e-6 m). Such an increment is recognised by its
   /// residual halving with the increment and the discharge stops early (cycle_detected: 8 s
   /// instead of 45 s on 20 x 60 at load 2). psi = 5 deg converges on every mesh to 24 x 72
   /// (bench/fem_discharge_results.md); the ex3 scene uses it.
