@@ -1,13 +1,13 @@
 #pragma once
-/// The DEM virtual lab: four virtual tests on small 2D disc specimens with the engine of dem/
+/// The DEM virtual lab: the virtual tests on small 2D disc specimens with the engine of dem/
 /// (docs/calibration.md "Virtual tests"). Walls are moved between short runs of the
 /// engine (a servo on the stress they measure, or a prescribed velocity); gravity is off except
-/// in the heap. Micro parameters, in order: friction (particle-particle mu), wall_friction
-/// (particle-wall mu_w, used by the wall-shear strip only: the biaxial and oedometer platens are
-/// frictionless and the heap floor is a rough base of the particle material, friction mu),
+/// in heap and fill. Micro parameters, in order: friction (particle-particle mu), wall_friction
+/// (particle-wall mu_w, used by the wall-shear strip and the fill test only: the biaxial and
+/// oedometer platens are frictionless, the heap floor a rough base of the particle material),
 /// rolling_resistance (mu_r, EPSD) and stiffness (k_n, N/m per m; k_s = ks_over_kn k_n; walls
-/// wall_stiffness_ratio k_n). So only the wall shear depends on mu_w (parameters_used), which
-/// the decoupled search uses.
+/// wall_stiffness_ratio k_n). So only the wall shear and the fill test depend on mu_w
+/// (parameters_used), which the decoupled search uses.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -145,7 +145,7 @@ class DemVirtualLab : public VirtualLab {
   HeapSurface heap_surface(const std::vector<double>& micro, std::uint64_t seed);
   /// Each call builds its own engine: tests may run concurrently.
   bool concurrent() const override { return true; }
-  /// Only the wall shear uses wall_friction.
+  /// Only the wall shear and the fill test use wall_friction.
   std::vector<bool> parameters_used(LabTest test) const override;
   /// The work of the test that finished last (of any thread).
   DemLabStats last_stats() const;
