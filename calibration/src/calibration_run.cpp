@@ -1,4 +1,4 @@
-// The calibration runner behind `silo calibrate` (DESIGN.md "The chain", step 2).
+// The calibration runner behind `silo calibrate` (docs/calibration.md).
 #include "silo/calibration/calibration_run.hpp"
 
 #include <fmt/format.h>
