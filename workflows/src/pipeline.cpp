@@ -388,6 +388,9 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   fs::path out = opt.output_dir;
   if (out.empty()) out = pipe.string("pipeline.output_dir");
   if (out.empty()) out = fs::path("results") / pipe.string("scene.name");
+  // Absolute: the stages' scenes live in out/scenes, and a path handed to them relative to the
+  // working folder would be read relative to theirs.
+  out = fs::absolute(out).lexically_normal();
   for (const char* sub : {"scenes", "cache", "logs"}) fs::create_directories(out / sub);
 
   std::vector<ParsedStage> parsed = parse_stages(pipe, profile, file, embedded_default);
