@@ -14,6 +14,7 @@ add_library(silo_fem
   src/silo_fill.cpp
   src/silo_discharge.cpp
   src/wall_windows.cpp
+  src/layer_ripple.cpp
   src/fem_scene.cpp)
 add_library(silo::fem ALIAS silo_fem)
 target_include_directories(silo_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -16,6 +16,7 @@
 #include "silo/core/provenance.hpp"
 #include "silo/core/result_store.hpp"
 #include "silo/core/wall_profile.hpp"
+#include "silo/fem/layer_ripple.hpp"
 #include "silo/fem/fem_scene.hpp"
 #include "silo/fem/silo_fill.hpp"
 
@@ -273,7 +274,24 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
 
   // Profiles: right wall (vertical + hopper), left wall for a full model.
   const auto right = fem::wall_profile(r, 1);
-  profile_of(right, r, "FEM right wall").write(out, "/profiles/filled/fem_right");
+  const WallPressureProfile right_profile = profile_of(right, r, "FEM right wall");
+  right_profile.write(out, "/profiles/filled/fem_right");
+  if (o.method == fem::FillMethod::kLayers) {
+    // The ripple a layer thicker than an element row leaves (fem/layer_ripple.hpp), on the
+    // vertical wall.
+    std::vector<double> zv, pv;
+    for (std::size_t k = 0; k < right_profile.size(); ++k)
+      if (right_profile.z[k] >= (o.mesh.hopper ? o.mesh.hopper_height : 0.0)) {
+        zv.push_back(right_profile.z[k]);
+        pv.push_back(right_profile.normal[k]);
+      }
+    const double layer_height = o.mesh.mean_fill_height / o.layers;
+    const double ripple = fem::layer_ripple_rms(zv, pv, layer_height);
+    out.write_scalar("wall_pressure_layer_ripple", {ripple, "Pa", "rms of the vertical wall's pressure about its running "
+                                                   "mean over one layer height (fem/layer_ripple.hpp)"});
+    log << fmt::format("fem: layer ripple of the wall pressure {:.3g} kPa rms (layers of {:.3g} m; one element row "
+                       "per layer removes it)\n", ripple / 1e3, layer_height);
+  }
   if (!r.half) profile_of(fem::wall_profile(r, -1), r, "FEM left wall").write(out, "/profiles/filled/fem_left");
   // Steps: residual histories.
   for (std::size_t k = 0; k < r.stages.size(); ++k) {
