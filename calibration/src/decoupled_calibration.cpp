@@ -235,15 +235,16 @@ CalibrationReport calibrate_decoupled(const std::vector<SearchBlock>& blocks, Ev
     if (x[i] - p.lower < 1e-3 * span) rep.parameters_at_bounds.push_back(p.name + " at its lower bound");
     if (p.upper - x[i] < 1e-3 * span) rep.parameters_at_bounds.push_back(p.name + " at its upper bound");
   }
+  // Each target is judged over the seeds its own block's mean was taken over (they differ per
+  // block after a sequential confirmation), by the report's one verdict (CalibrationReport::verdict),
+  // which the log text and the result file state too.
+  bool all_reached = true;
   for (std::size_t i = 0; i < tnames.size(); ++i) {
-    const auto& t = o.targets[i];
-    const auto v = judge_target(t, out[i], out_se[i], final_seeds);
-    if (v.reached) continue;
-    rep.unreached.push_back(fmt::format(
-        "target {} = {:.6g} not reached: the closest point gives {:.6g} +- {:.2g} (off by {:+.4g}, tolerance {:.3g}, "
-        "{:.3g} se added: margin {:+.3g}; confidence {:.2f})",
-        t.output, t.value, out[i], out_se[i], v.miss, t.tolerance, t.se_multiple, v.margin, v.confidence));
+    if (rep.verdict(i).reached) continue;
+    all_reached = false;
+    rep.unreached.push_back(rep.unreached_line(i));
   }
+  rep.reached = final_ok && all_reached;
   if (!rep.unreached.empty())
     for (const auto& lines : block_unreached)
       if (!lines.empty()) rep.unreached.push_back(lines.back());  // each block's verdict

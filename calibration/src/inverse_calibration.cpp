@@ -208,15 +208,8 @@ class Driver {
       if (best_u_[k] < kBoundEps) report_.parameters_at_bounds.push_back(p.name + " at its lower bound");
       if (best_u_[k] > 1.0 - kBoundEps) report_.parameters_at_bounds.push_back(p.name + " at its upper bound");
     }
-    for (std::size_t i = 0; i < o_.targets.size(); ++i) {
-      const auto& t = o_.targets[i];
-      const auto v = judge_target(t, best_.mean[i], best_.se[i], report_.best_seeds);
-      if (v.reached) continue;
-      report_.unreached.push_back(fmt::format(
-          "target {} = {:.6g} not reached: the closest point gives {:.6g} +- {:.2g} (off by {:+.4g}, "
-          "tolerance {:.3g}, {:.3g} se added: margin {:+.3g}; confidence {:.2f})", t.output, t.value, best_.mean[i],
-          best_.se[i], v.miss, t.tolerance, v.multiplier, v.margin, v.confidence));
-    }
+    for (std::size_t i = 0; i < o_.targets.size(); ++i)
+      if (!report_.verdict(i).reached) report_.unreached.push_back(report_.unreached_line(i));
     if (!report_.unreached.empty()) {
       std::string verdict;
       if (inline_confirmation_ && report_.confirmation.rfind("decided", 0) == 0) {
@@ -779,6 +772,24 @@ CalibrationReport calibrate_ceres(ForwardModel& model, EvaluationCache& cache,
   return d.finish(method);
 }
 
+int CalibrationReport::output_seeds(std::size_t i) const {
+  return i < best_output_seeds.size() && best_output_seeds[i] > 0 ? best_output_seeds[i] : std::max(best_seeds, 1);
+}
+
+TargetVerdict CalibrationReport::verdict(std::size_t i) const {
+  const double se = i < best_outputs_se.size() ? best_outputs_se[i] : 0.0;
+  return judge_target(targets.at(i), best_outputs.at(i), se, output_seeds(i));
+}
+
+std::string CalibrationReport::unreached_line(std::size_t i) const {
+  const auto& t = targets.at(i);
+  const auto v = verdict(i);
+  return fmt::format("target {} = {:.6g} not reached: the closest point gives {:.6g} +- {:.2g} over {} seeds (off by "
+                     "{:+.4g}, tolerance {:.3g}, {:.3g} se added: margin {:+.3g}; confidence {:.2f})",
+                     t.output, t.value, best_outputs.at(i), i < best_outputs_se.size() ? best_outputs_se[i] : 0.0,
+                     output_seeds(i), v.miss, t.tolerance, v.multiplier, v.margin, v.confidence);
+}
+
 std::string CalibrationReport::text() const {
   std::ostringstream os;
   os << "inverse calibration: " << method << "\nmodel: " << model << "\n";
@@ -793,7 +804,7 @@ std::string CalibrationReport::text() const {
     os << " " << parameter_names[i] << " = " << fmt::format("{:.6g}", best_parameters[i]);
   os << "\n";
   for (std::size_t i = 0; i < targets.size() && i < best_outputs.size(); ++i)
-    os << "  " << judge_target(targets[i], best_outputs[i], best_outputs_se[i], i < best_output_seeds.size() && best_output_seeds[i] > 0 ? best_output_seeds[i] : std::max(best_seeds, 1)).text << "\n";
+    os << "  " << verdict(i).text << "\n";
   if (!confirmation.empty()) os << "confirmation: " << confirmation << "\n";
   os << fmt::format("objective {:.4g} +- {:.2g}\n", best_objective, best_objective_se);
   os << (reached ? "all targets reached\n" : "targets NOT reached\n");
@@ -841,8 +852,8 @@ void write_calibration_report(ResultWriter& w, const CalibrationReport& r, const
   for (std::size_t i = 0; i < m && i < r.best_outputs.size(); ++i) {
     const auto& t = r.targets[i];
     const double se = i < r.best_outputs_se.size() ? r.best_outputs_se[i] : 0.0;
-    const int seeds = i < r.best_output_seeds.size() && r.best_output_seeds[i] > 0 ? r.best_output_seeds[i] : std::max(r.best_seeds, 1);
-    const auto v = judge_target(t, r.best_outputs[i], se, seeds);
+    const int seeds = r.output_seeds(i);
+    const auto v = r.verdict(i);
     const std::string k = "target_" + t.output;
     w.write_scalar(k + "_reached", {v.reached ? 1.0 : 0.0, "", "1 if |mean - target| + k se <= tolerance"});
     w.write_scalar(k + "_mean", {r.best_outputs[i], "", "the mean the verdict judges (over the seeds of the confirmation, when there is one)"});

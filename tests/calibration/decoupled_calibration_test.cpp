@@ -5,12 +5,14 @@
 // a target is out of reach.
 #include "silo/calibration/decoupled_calibration.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "silo/calibration/synthetic_models.hpp"
+#include "silo/calibration/target_verdict.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
@@ -134,17 +136,20 @@ TEST(DecoupledCalibration, BadBlocksAreRefused) {
                InputError);
 }
 
-// The material block with seed noise (sd 2 deg per run on phi_i and phi_r, tolerance 1 deg):
-// a 2-se verdict needs about 20+ seeds there, more than the budget leaves.
+// The material block with seed noise (by default sd 2 deg per run on phi_i and phi_r, tolerance
+// 1 deg: a 2-se verdict needs about 20+ seeds there, more than the budget leaves).
 class NoisyTriangular : public Triangular {
  public:
-  NoisyTriangular() : Triangular(false) {}
-  std::string identity() const override { return "tri-material-noisy/1"; }
+  explicit NoisyTriangular(double sd = 2.0) : Triangular(false), sd_(sd) {}
+  std::string identity() const override { return fmt::format("tri-material-noisy-{}/1", sd_); }
   std::vector<double> evaluate(const std::vector<double>& x, std::uint64_t seed) override {
     auto y = Triangular::evaluate(x, seed);
-    for (std::size_t i = 0; i < y.size(); ++i) y[i] += 2.0 * synthetic_normal(x, seed, 7 + i);
+    for (std::size_t i = 0; i < y.size(); ++i) y[i] += sd_ * synthetic_normal(x, seed, 7 + i);
     return y;
   }
+
+ private:
+  double sd_;
 };
 
 // Response surface with sequential confirmation in the decoupled search: the noisy block 0
@@ -188,6 +193,51 @@ TEST(DecoupledCalibration, ASelfConfirmingBlockLeavesTheNextBlockItsRuns) {
   EXPECT_EQ(r.best_output_seeds[0], seeds_of("block 0:")) << r.confirmation;
   EXPECT_EQ(r.best_output_seeds[1], seeds_of("block 0:")) << r.confirmation;
   EXPECT_EQ(r.best_output_seeds[2], seeds_of("block 1:")) << r.confirmation;
+}
+
+// Both blocks confirm themselves and need different seed counts: the noisy material block (sd
+// 0.5 deg, tolerance 1 deg: a 2-se Student t interval fits the band from about 5 to 9 seeds) and
+// the noiseless wall block (decided at its first look of K = 3). Each target then has one verdict,
+// the one of judge_target over the seeds its own mean was taken over: the same in the unreached
+// lines, in `reached`, in the log text and in the file's target_<name>_reached.
+TEST(DecoupledCalibration, EachTargetIsJudgedOverTheSeedsOfItsOwnBlock) {
+  NoisyTriangular m(0.5);
+  Triangular w(true);
+  const std::vector<double> truth = {0.5, 0.35, 0.15, 1e7};
+  auto o = options(m, w, truth, 1.0);
+  for (auto& t : o.targets) t.student_t = true;
+  o.seeds_per_point = 3;
+  o.max_forward_runs = 150;
+  o.global_points = 0;
+  o.local_method = LocalMethod::kResponseSurface;
+  o.confirm_seeds = 30;
+  o.confirm_step = 2;
+  EvaluationCache cache;
+  const auto r = calibrate_decoupled({{{"friction", "rolling_resistance", "stiffness"}, {"phi_i", "phi_r"}, &m},
+                                      {{"wall_friction"}, {"phi_w"}, &w}},
+                                     cache, o);
+  const std::string log = r.text();
+  ASSERT_EQ(r.best_output_seeds.size(), 3u);
+  // The premise: the blocks' means rest on different seed counts.
+  EXPECT_GT(r.best_output_seeds[0], r.best_output_seeds[2]) << log;
+  bool all = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& t = o.targets[i];
+    const bool reached = judge_target(t, r.best_outputs[i], r.best_outputs_se[i], r.best_output_seeds[i]).reached;
+    all = all && reached;
+    bool named = false;
+    for (const auto& u : r.unreached) named = named || u.rfind("target " + t.output + " =", 0) == 0;
+    EXPECT_EQ(named, !reached) << t.output << "\n" << log;
+    // The log's line for the target: "  phi_i 35.1 +- 0.23 (target 35 +- 1, ...): reached, ..."
+    const auto at = log.find("\n  " + t.output + " ");
+    ASSERT_NE(at, std::string::npos) << log;
+    const std::string line = log.substr(at + 1, log.find('\n', at + 1) - at - 1);
+    EXPECT_EQ(line.find("): reached") != std::string::npos, reached) << line;
+  }
+  EXPECT_EQ(r.reached, all) << log;
+  // Here every target is reached by its block's confirmation and at the final point.
+  EXPECT_TRUE(r.reached) << log;
+  EXPECT_TRUE(r.unreached.empty()) << log;
 }
 
 }  // namespace

@@ -45,6 +45,7 @@
 
 #include "silo/calibration/evaluation_cache.hpp"
 #include "silo/calibration/forward_model.hpp"
+#include "silo/calibration/target_verdict.hpp"
 #include "silo/core/result_store.hpp"
 
 namespace silo::calibration {
@@ -127,6 +128,13 @@ struct CalibrationReport {
   std::vector<HistoryEntry> history;
 
   std::string text() const;  ///< human-readable report
+  /// Seeds behind best_outputs[i]: best_output_seeds[i] where set, best_seeds (at least 1) otherwise.
+  int output_seeds(std::size_t i) const;
+  /// Target i's verdict at the best point over output_seeds(i): the one verdict that text(), the
+  /// result file (write_calibration_report) and the `unreached` lines state.
+  TargetVerdict verdict(std::size_t i) const;
+  /// The `unreached` line of target i (its verdict, the closest value and the margin).
+  std::string unreached_line(std::size_t i) const;
 };
 
 /// Throws InputError for inconsistent options (names differing from the model's, bounds
