@@ -3,6 +3,7 @@ add_library(silo_core
   src/schema.cpp
   src/core_schema.cpp
   src/scene.cpp
+  src/scene_record.cpp
   src/result_store.cpp
   src/provenance.cpp
   src/wall_profile.cpp

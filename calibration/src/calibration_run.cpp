@@ -14,6 +14,7 @@
 #include "silo/calibration/material_io.hpp"
 #include "silo/calibration/synthetic_models.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/scene_record.hpp"
 #include "silo/dem/disc_material.hpp"
 
 namespace silo::calibration {
@@ -290,7 +291,7 @@ CalibrationRunResult run_calibration(const Scene& sc, const CalibrationRunSettin
                     sc.string("scene.name"), res.discs_file.filename().string()));
   }
   ResultWriter w(st.output);
-  w.write_text("/scene", sc.source_text());
+  write_scene_group(w, sc);
   w.set_attribute("/", "kind", std::string("calibration"));
   write_macro_material(w, res.material);
   w.set_attribute("/material", "not_measured", not_measured);  // comma list; empty: all measured

@@ -128,6 +128,11 @@ TEST(CalibrationRun, SurrogateSceneWritesResultMaterialAndCache) {
   ResultReader rd(st.output);
   EXPECT_NEAR(read_macro_material(rd).phi_deg, mat.phi_deg, 1e-12);
   EXPECT_TRUE(rd.exists("/calibration/history/objective"));
+  // /scene as README.md documents it for every result: the input and the effective configuration.
+  EXPECT_EQ(rd.read_text("/scene/input"), sc.source_text());
+  EXPECT_EQ(rd.read_text("/scene/effective"), sc.effective_toml());
+  EXPECT_EQ(rd.attributes_as_text("/scene").at("kind"), "calibration");
+  EXPECT_EQ(rd.attributes_as_text("/scene").at("name"), sc.string("scene.name"));
   const auto again = run_calibration(sc, st);
   EXPECT_EQ(again.report->forward_runs, 0);
   EXPECT_EQ(again.report->best_parameters, r.report->best_parameters);

@@ -223,6 +223,10 @@ TEST(Cli, FemReadsACalibratedMaterialUnchanged) {
   const Outcome cal = run_silo("calibrate " + (source_dir() / "data/calibration/disc_surrogate_demo.toml").string() +
                                " -o " + (dir / "cal.h5").string());
   ASSERT_EQ(cal.exit_code, 0) << cal.output;
+  // `silo show` names a calibration result's scene as it does every other kind's.
+  const auto jc = nlohmann::json::parse(run_silo("show --json " + (dir / "cal.h5").string()).output);
+  EXPECT_EQ(jc["scene"]["kind"], "calibration") << jc.dump();
+  EXPECT_NE(jc["scene"]["origin"].get<std::string>().find("disc_surrogate_demo.toml"), std::string::npos) << jc.dump();
   const fs::path material = dir / "material.toml";
   ASSERT_TRUE(fs::exists(material)) << cal.output;
   const std::string fem = (source_dir() / "data/exercises/ex2_fill_fem.toml").string() +

@@ -30,8 +30,6 @@ class Result:
             if text(f.attrs.get("format", "")) != "silo-result":
                 raise SystemExit(f"{path}: not a silo result file")
             self.scene = {k: text(v) for k, v in f["scene"].attrs.items()} if "scene" in f else {}
-            if "kind" not in self.scene and "calibration" in f:
-                self.scene["kind"] = "calibration"  # a calibration result keeps its scene as one text
             self.prov = {k: (text(v) if isinstance(v, (bytes, str)) else float(v))
                          for k, v in f["provenance"].attrs.items()} if "provenance" in f else {}
             self.scalars, self.units = {}, {}
@@ -313,12 +311,8 @@ def calibration_rows(results):
         not_measured = set()
         if "material" in f and "not_measured" in f["material"].attrs:
             not_measured = {k for k in text(f["material"].attrs["not_measured"]).split(",") if k}
-        sc = f["scene"]
-        effective = ""
-        if isinstance(sc, h5py.Dataset):
-            effective = text(sc[()])
-        elif "effective" in sc:
-            effective = text(sc["effective"][()])
+        # /scene/effective: the scene resolved with its defaults (README.md, "Result files").
+        effective = text(f["scene/effective"][()]) if "scene/effective" in f else ""
     try:
         cfg = tomllib.loads(effective) if effective else {}
     except tomllib.TOMLDecodeError:

@@ -6,14 +6,6 @@
 
 namespace silo::cli {
 
-void write_scene_group(ResultWriter& out, const Scene& scene) {
-  out.write_text("/scene/input", scene.source_text());
-  out.write_text("/scene/effective", scene.effective_toml());
-  out.set_attribute("/scene", "origin", scene.origin());
-  out.set_attribute("/scene", "kind", scene.kind());
-  out.set_attribute("/scene", "name", scene.string("scene.name"));
-}
-
 // The explicit registry of every module's keys (none registers itself): built once, on first use.
 const Schema& full_schema() {
   static const Schema schema = [] {

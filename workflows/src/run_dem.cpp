@@ -126,11 +126,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   }
 
   ResultWriter out(ctx.output);
-  out.write_text("/scene/input", scene.source_text());
-  out.write_text("/scene/effective", scene.effective_toml());
-  out.set_attribute("/scene", "origin", scene.origin());
-  out.set_attribute("/scene", "kind", scene.kind());
-  out.set_attribute("/scene", "name", scene.string("scene.name"));
+  write_scene_group(out, scene);
 
   dem::Engine eng(o.engine, dem::build_silo_walls(o.silo));
   WallClock clock;

@@ -11,6 +11,7 @@
 
 #include "silo/core/result_store.hpp"
 #include "silo/core/scene.hpp"
+#include "silo/core/scene_record.hpp"  // write_scene_group: every runner's /scene
 
 namespace silo::cli {
 
@@ -35,10 +36,6 @@ int run_analytic_scene(const Scene& scene, const RunContext& ctx);
 int run_dem_scene(const Scene& scene, const RunContext& ctx);
 int run_fem_scene(const Scene& scene, const RunContext& ctx);
 int run_calibration_scene(const Scene& scene, const RunContext& ctx);
-
-/// Writes /scene (the input text, the effective configuration, origin, kind, name): every
-/// runner's first step, so that a result always says what produced it.
-void write_scene_group(ResultWriter& out, const Scene& scene);
 
 /// Plots through Debian's python3 + matplotlib (script embedded at build time).
 /// Returns false (and logs why) if python3 or matplotlib is missing: the result stays valid.
