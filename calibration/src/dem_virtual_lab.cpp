@@ -352,14 +352,13 @@ void DemVirtualLab::set_stats(const DemLabStats& s) {
 }
 
 std::string DemVirtualLab::identity() const {
-  // The version in the identity (dem-lab/6) changes whenever a test's procedure changes, so that
-  // cached readings of another procedure are never reused (6: the wall shear's box carried with
-  // its velocity; bench/calibration_dem_results.md "Wall shear scatter of the cobbles").
-  return fmt::format("dem-lab/6 linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
+  // The version in the identity (kDemLabVersion) changes whenever a test's procedure changes, so
+  // that cached readings of another procedure are never reused.
+  return fmt::format("{} linear d={} cov={} trunc={} rho={} e={} ks/kn={} cs/cn={} kw/kn={} "
                      "dtf={} prep_mu={} n={},{},{} I={} eps={} shear={},box_v={},box_mu={} comp={} tol={} unload={} "
                      "peak_stop={},{} servo_i={} roll={},{} heap_floor=mu heap={},{},{},{},{},{},{},{},{},{} "
                      "fill={},{},{}",
-                     o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
+                     kDemLabVersion, o_.sizes.mean_diameter, o_.sizes.cov, o_.sizes.truncation, o_.density,
                      o_.restitution, o_.ks_over_kn, o_.cs_over_cn, o_.wall_stiffness_ratio, o_.dt_fraction, o_.preparation_friction,
                      o_.specimen_particles, o_.shear_particles, o_.heap_particles, o_.inertial_number,
                      o_.max_axial_strain, o_.shear_displacement, o_.shear_box_velocity ? 1 : 0, o_.shear_box_friction, o_.compaction_speed, o_.servo_tolerance,

@@ -161,6 +161,42 @@ TEST(Cli, PipelineWritesAReportWithNumbersAndRerunsFromCache) {
   EXPECT_EQ(second.output.find("done in"), std::string::npos) << "nothing changed, nothing reruns:\n" << second.output;
 }
 
+// A stage's cache key holds what determines its numbers (workflows/src/stage_cache.hpp): the same
+// scene read from another folder, with a comment added (its values' lines shift), is the same
+// stage; the log and the report say it was reused and which silo computed it. A changed value
+// is another stage.
+TEST(Cli, PipelineReusesAStageWhoseNumbersCannotHaveChanged) {
+  const fs::path dir = scratch("pipeline_reuse");
+  fs::remove_all(dir);
+  const auto write_pipeline = [&](const fs::path& folder, const std::string& scene_head) {
+    fs::create_directories(folder);
+    std::ifstream in(source_dir() / "data/exercises/ex2_analytic.toml");
+    std::ofstream(folder / "analytic.toml") << scene_head << in.rdbuf();
+    std::ofstream(folder / "p.toml") << "[scene]\nkind = \"pipeline\"\nname = \"reuse\"\n"
+                                        "[pipeline.quick]\nanalytic = \"analytic.toml\"\n";
+    return (folder / "p.toml").string();
+  };
+  const Outcome first = run_silo("pipeline " + write_pipeline(dir / "a", "") + " -o " + (dir / "out").string());
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("analytic       done"), std::string::npos) << first.output;
+  const Outcome second = run_silo("pipeline " + write_pipeline(dir / "b", "# another folder, another line\n\n") +
+                                  " -o " + (dir / "out").string());
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_EQ(second.output.find("done in"), std::string::npos) << "the same stage ran again:\n" << second.output;
+  EXPECT_NE(second.output.find("cached (analytic-"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("computed by silo "), std::string::npos) << second.output;
+  std::ifstream in(dir / "out" / "summary.md");
+  const std::string summary((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(summary.find("| analytic | analytic |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("reused from the cache | silo "), std::string::npos) << summary;
+  // A value that changes the numbers makes another stage.
+  const std::string changed_pipeline = write_pipeline(dir / "c", "");
+  std::ofstream(changed_pipeline, std::ios::app) << "analytic_set = [\"solid.phi_w=20\"]\n";
+  const Outcome changed = run_silo("pipeline " + changed_pipeline + " -o " + (dir / "out").string());
+  ASSERT_EQ(changed.exit_code, 0) << changed.output;
+  EXPECT_NE(changed.output.find("analytic       done"), std::string::npos) << changed.output;
+}
+
 TEST(Cli, DischargeResumingAnEnsembleMembersFillEqualsFillingAgain) {
   const fs::path dir = scratch("resume_fill");
   fs::remove_all(dir);

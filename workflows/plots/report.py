@@ -390,6 +390,9 @@ def main():
     ap.add_argument("--total-seconds", type=float, default=float("nan"))
     ap.add_argument("--consistency", default="", help="consistency.h5 written by silo pipeline")
     ap.add_argument("--validation", default="same_material", choices=["same_material", "reproduction"])
+    ap.add_argument("--silo", default="", help="the silo that ran the pipeline, e.g. 'silo 0.1.0, commit 1a2b3c4'")
+    ap.add_argument("--reused", action="append", default=[],
+                    help="a stage whose result the pipeline took from its cache (repeatable)")
     ap.add_argument("stages", nargs="+")
     a = ap.parse_args()
     results = [Result(*s.split("=", 1)) for s in a.stages]
@@ -431,14 +434,21 @@ def main():
 
     rows, md = [], []
     for r in results:
+        # A stage taken from the cache was computed by an earlier silo, possibly another commit
+        # (the cache key holds the model versions, workflows/src/stage_cache.hpp): say which.
+        origin = "reused from the cache" if r.stage in a.reused else "computed in this run"
+        by = f"silo {r.prov.get('version', '?')}, commit {r.prov.get('git_commit', '?')}"
         rows.append(f"<tr><td>{r.stage}</td><td>{html.escape(r.scene.get('kind', ''))}</td>"
                     f"<td>{html.escape(r.scene.get('name', ''))}</td><td>{fmt(r.wall_time, 's')}</td>"
-                    f"<td>{fmt(r.prov.get('threads'))}</td><td>{html.escape(str(r.prov.get('seeds', r.prov.get('seed', ''))))}</td></tr>")
-        md.append(f"| {r.stage} | {r.scene.get('kind', '')} | {fmt(r.wall_time, 's')} |")
+                    f"<td>{fmt(r.prov.get('threads'))}</td><td>{html.escape(str(r.prov.get('seeds', r.prov.get('seed', ''))))}</td>"
+                    f"<td>{origin}</td><td>{html.escape(by)}</td></tr>")
+        md.append(f"| {r.stage} | {r.scene.get('kind', '')} | {fmt(r.wall_time, 's')} | {origin} | {by} |")
     sections.append(("Cost of each stage",
-                     "<table><tr><th>stage</th><th>kind</th><th>scene</th><th>wall time</th><th>threads</th><th>seed(s)</th></tr>"
+                     "<table><tr><th>stage</th><th>kind</th><th>scene</th><th>wall time</th><th>threads</th><th>seed(s)</th>"
+                     "<th>this run</th><th>computed by</th></tr>"
                      + "".join(rows) + f"</table><p>Total pipeline time: {fmt(a.total_seconds, 's')}.</p>",
-                     ["| stage | kind | wall time |", "|---|---|---|"] + md + ["", f"Total: {fmt(a.total_seconds, 's')}"]))
+                     ["| stage | kind | wall time | this run | computed by |", "|---|---|---|---|---|"] + md
+                     + ["", f"Total: {fmt(a.total_seconds, 's')}"]))
 
     images = {}
     for state, title in (("filled", "Wall pressures after filling"), ("discharge", "Wall pressures during discharge")):
@@ -550,8 +560,9 @@ def main():
     sections.append(("All scalar results", "<table><tr><th>stage</th><th>name</th><th>value</th></tr>" + "".join(sc_rows) + "</table>", []))
 
     prov = results[0].prov
-    head = (f"silo {html.escape(str(prov.get('version', '?')))}, commit {html.escape(str(prov.get('git_commit', '?')))}, "
-            f"profile {html.escape(a.profile)}")
+    run_by = a.silo or f"silo {prov.get('version', '?')}, commit {prov.get('git_commit', '?')}"
+    reused = f"; reused from the cache: {', '.join(a.reused)}" if a.reused else ""
+    head = f"{html.escape(run_by)}, profile {html.escape(a.profile)}{html.escape(reused)}"
     body = "".join(f"<h2>{html.escape(t)}</h2>{b}" for t, b, _ in sections)
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>silo validation report</title>"
             "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto}table{border-collapse:collapse}"

@@ -3,6 +3,7 @@
 #include "child_run.hpp"
 #include "ensemble.hpp"
 #include "pipeline_links.hpp"
+#include "stage_cache.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -412,8 +413,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     st.name = spec.name;
     st.overrides = ps.overrides;
     st.seeds = static_cast<int>(pipe.integer(fmt::format("pipeline.{}.{}_seeds", profile, spec.name)));
-    std::string key_text = scene.effective_toml() + fmt::format("\nseeds={}\nversion={}\ncommit={}\n", st.seeds,
-                                                                silo_version(), silo_git_commit());
+    // What determines the result (stage_cache.hpp): not the silo version or commit.
+    std::string key_text = scene_key_text(scene) + fmt::format("seeds={}\n", st.seeds) + model_versions_key(scene.kind());
     // A DEM run's numbers depend on its engine threads (the order of the force sums), so they
     // belong to its key; an ensemble gives each member threads / members of them (ensemble.cpp).
     const int total_threads = std::max(1, opt.threads);
@@ -488,6 +489,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   auto timings = read_timings(timings_file);
   WallClock total;
   const Stage* dem_fill_stage = nullptr;
+  std::vector<std::string> reused;
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Stage& st = stages[i];
     if (st.key.empty()) finalise_key(st, keys, calibrated_discs, out);
@@ -499,7 +501,9 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
                              (dem_fill_stage->seeds == 1 ? fill + ".checkpoint" : fill + ".seed-{seed}.checkpoint"));
     }
     if (fs::exists(st.cached)) {
-      log << fmt::format("[{}/{}] {:<14} cached ({})\n", i + 1, stages.size(), st.name, st.cached.filename().string());
+      log << fmt::format("[{}/{}] {:<14} cached ({}, computed by {})\n", i + 1, stages.size(), st.name,
+                         st.cached.filename().string(), computed_by(st.cached));
+      reused.push_back(st.name);
     } else {
       if (same_material && dem_fill_stage && (st.name == "analytic" || st.name.rfind("fem_", 0) == 0))
         link_dem_solid(st, dem_fill_stage->cached, calibrated_material, out / "cache", dem_fill_stage->key, log);
@@ -539,6 +543,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
                                   script.string(), out.string(), profile, total.seconds());
     if (!verdict.empty()) cmd += fmt::format(" --consistency '{}'", consistency_file.string());
     cmd += fmt::format(" --validation {}", same_material ? "same_material" : "reproduction");
+    cmd += fmt::format(" --silo 'silo {}, commit {}'", silo_version(), silo_git_commit());
+    for (const auto& name : reused) cmd += " --reused " + name;
     for (const auto& st : stages) cmd += fmt::format(" '{}={}'", st.name, st.result.string());
     const fs::path report_log = out / "logs" / "report.log";
     cmd += " > '" + report_log.string() + "' 2>&1";

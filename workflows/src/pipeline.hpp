@@ -1,7 +1,7 @@
 #pragma once
 /// `silo pipeline`: the chain virtual lab -> calibration -> FEM -> DEM ensemble -> report, as
 /// stages. Each stage is a scene run by a child `silo run`, cached under the hash of everything
-/// that determines its result (effective scene, seeds, silo version and commit), so a rerun
+/// that determines its result (effective scene, seeds, threads, model versions: stage_cache.hpp), so a rerun
 /// does only what changed and a killed pipeline resumes where it stopped.
 #include <filesystem>
 #include <string>

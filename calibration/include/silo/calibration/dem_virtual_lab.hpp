@@ -131,6 +131,13 @@ struct DemLabStats {
   std::vector<double> slip_profile;
 };
 
+/// The version of the DEM lab's tests, the head of DemVirtualLab::identity() (so of every
+/// evaluation-cache key); bumped when a test's numbers change (silo/core/model_version.hpp).
+/// dem-lab/6: the wall shear's box carried with its velocity (the lid no longer a second rough
+/// plate; bench/calibration_dem_results.md "Wall shear scatter of the cobbles"); the biaxial,
+/// oedometer and heap are those of dem-lab/5.
+inline constexpr const char* kDemLabVersion = "dem-lab/6";
+
 class DemVirtualLab : public VirtualLab {
  public:
   explicit DemVirtualLab(DemLabOptions options);

@@ -1,0 +1,56 @@
+// The pieces of a pipeline stage's cache key (workflows/src/stage_cache.hpp): the model versions
+// of the code a kind runs through, and the scene's values without where they were read from.
+#include "stage_cache.hpp"
+
+#include <gtest/gtest.h>
+
+#include "runners.hpp"
+#include "silo/calibration/dem_virtual_lab.hpp"
+#include "silo/calibration/model_version.hpp"
+#include "silo/core/error.hpp"
+#include "silo/core/model_version.hpp"
+#include "silo/core/provenance.hpp"
+#include "silo/dem/model_version.hpp"
+#include "silo/fem/model_version.hpp"
+
+namespace silo::cli {
+namespace {
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(StageCache, AKindIsKeyedOnTheModelVersionsOfItsCodeNotOnTheCommit) {
+  for (const char* kind : {"analytic", "fem", "dem", "calibration"}) {
+    const std::string k = model_versions_key(kind);
+    EXPECT_TRUE(has(k, kCoreModelVersion)) << k;
+    EXPECT_TRUE(has(k, kRunnersModelVersion)) << k;
+    EXPECT_FALSE(has(k, silo_git_commit())) << k;
+    EXPECT_FALSE(has(k, silo_version())) << k;
+  }
+  EXPECT_TRUE(has(model_versions_key("dem"), dem::kModelVersion));
+  EXPECT_TRUE(has(model_versions_key("fem"), fem::kModelVersion));
+  // A change of the DEM engine reruns the DEM stages and the calibration (its lab runs the DEM),
+  // not the FEM or analytic stages.
+  EXPECT_FALSE(has(model_versions_key("fem"), dem::kModelVersion));
+  EXPECT_FALSE(has(model_versions_key("analytic"), dem::kModelVersion));
+  const std::string cal = model_versions_key("calibration");
+  EXPECT_TRUE(has(cal, calibration::kModelVersion) && has(cal, calibration::kDemLabVersion) && has(cal, dem::kModelVersion))
+      << cal;
+  EXPECT_THROW(model_versions_key("pipeline"), InputError);
+}
+
+TEST(StageCache, TheSceneKeyHoldsValuesNotWhereTheyWereRead) {
+  const std::string text = "[scene]\nkind = \"analytic\"\nname = \"x\"\n[solid]\nphi_w = 18.0\n";
+  const auto a = Scene::from_text(text, "/one/folder/a.toml", full_schema());
+  const auto b = Scene::from_text("# a comment moves every line\n\n" + text, "/another/b.toml", full_schema());
+  EXPECT_NE(a.effective_toml(), b.effective_toml());  // it names the origin and each value's line
+  EXPECT_EQ(scene_key_text(a), scene_key_text(b));
+  // A default written out is the same value as the default left out.
+  const auto c = Scene::from_text(text, "c.toml", full_schema(), {"analytic.points=" + std::to_string(a.integer("analytic.points"))});
+  EXPECT_EQ(scene_key_text(a), scene_key_text(c));
+  const auto d = Scene::from_text(text, "d.toml", full_schema(), {"solid.phi_w=18.5"});
+  EXPECT_NE(scene_key_text(a), scene_key_text(d));
+  EXPECT_TRUE(has(scene_key_text(d), "solid.phi_w = 18.5\n")) << scene_key_text(d);
+}
+
+}  // namespace
+}  // namespace silo::cli
