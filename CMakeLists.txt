@@ -14,10 +14,17 @@ option(SILO_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF
 option(SILO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SILO_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
+# ccache with this checkout as its base directory: ccache then rewrites the absolute paths under it
+# (the source file, -I of the sources and of build/generated) to paths relative to the compiler's
+# working directory before hashing, so that a clone in another folder hits the cache of the first
+# (ccache manual, "Compiling in different directories"). A Release build has no -g, so the
+# working directory is not hashed (hash_dir applies to debug info only); a -g build in another
+# folder still misses unless it adds -fdebug-prefix-map or CCACHE_NOHASHDIR=1.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
-  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(silo_ccache ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${silo_ccache})
+  set(CMAKE_C_COMPILER_LAUNCHER ${silo_ccache})
 endif()
 
 # Warnings for our own targets only (third-party headers are SYSTEM includes).
