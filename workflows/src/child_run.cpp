@@ -1,36 +1,55 @@
 #include "child_run.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "silo/core/error.hpp"
 
-extern char** environ;
-
 namespace silo::cli {
 
-pid_t spawn_silo(const std::vector<std::string>& args, const std::filesystem::path& log_file, const std::string& what) {
+pid_t spawn_silo(const std::vector<std::string>& args, const std::filesystem::path& log_file, const std::string& what,
+                 bool own_process_group) {
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   std::vector<std::string> all = {self};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, self.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw RunError(fmt::format("cannot start {}: {}", what, std::strerror(rc)));
+  const int log = open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0) throw RunError(fmt::format("cannot start {}: cannot write its log {}: {}", what, log_file.string(),
+                                          std::strerror(errno)));
+  const pid_t parent = getpid();
+  // fork + exec rather than posix_spawn, which cannot ask for the parent-death signal. Between
+  // the two only async-signal-safe calls (POSIX.1-2017, 2.4.3): the parent may have threads.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (own_process_group) setpgid(0, 0);
+    // SIGTERM when the parent dies, however it dies (prctl(2)); kept across execve. A parent
+    // that died before the call is not noticed by it: compare with the pid before the fork.
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (dup2(log, STDOUT_FILENO) < 0 || dup2(log, STDERR_FILENO) < 0) _exit(127);
+    execv(self.c_str(), argv.data());
+    _exit(127);
+  }
+  const int fork_errno = errno;
+  close(log);
+  if (pid < 0) throw RunError(fmt::format("cannot start {}: {}", what, std::strerror(fork_errno)));
+  if (own_process_group) setpgid(pid, pid);  // in both, so that the group exists when either returns
   return pid;
 }
 
@@ -40,6 +59,66 @@ std::string log_tail(const std::filesystem::path& log_file, std::size_t max_char
   ss << in.rdbuf();
   const std::string s = ss.str();
   return s.size() > max_chars ? "..." + s.substr(s.size() - max_chars) : s;
+}
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void record_stop_signal(int sig) { g_stop_signal = sig; }
+
+constexpr int kStopSignals[] = {SIGTERM, SIGINT, SIGHUP};
+
+}  // namespace
+
+struct StopSignals::Saved {
+  struct sigaction old[std::size(kStopSignals)];
+};
+
+StopSignals::StopSignals() : saved_(new Saved) {
+  g_stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = record_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a blocking wait returns with EINTR and the caller looks
+  for (std::size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &sa, &saved_->old[i]);
+}
+
+StopSignals::~StopSignals() {
+  for (std::size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &saved_->old[i], nullptr);
+  delete saved_;
+}
+
+int stop_signal() { return g_stop_signal; }
+
+Interrupted::Interrupted(int signal, const std::string& what)
+    : std::runtime_error(fmt::format("{}: stopped by signal {} ({})", what, signal, strsignal(signal))),
+      signal_(signal) {}
+
+void stop_children(const std::vector<pid_t>& children, int signal, bool groups, double grace_seconds) {
+  for (const pid_t c : children) kill(groups ? -c : c, signal);
+  std::vector<bool> reaped(children.size(), false);
+  // Done: the child reaped and, for a group, no process left in it (kill(2) with signal 0).
+  const auto done = [&](std::size_t i) {
+    if (!reaped[i]) {
+      const pid_t w = waitpid(children[i], nullptr, WNOHANG);
+      reaped[i] = w == children[i] || (w < 0 && errno == ECHILD);
+    }
+    return reaped[i] && (!groups || kill(-children[i], 0) != 0);
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_seconds);
+  for (;;) {
+    bool all = true;
+    for (std::size_t i = 0; i < children.size(); ++i) all = done(i) && all;
+    if (all) return;
+    if (std::chrono::steady_clock::now() > deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (std::size_t i = 0; i < children.size(); ++i) {
+    if (done(i)) continue;
+    kill(groups ? -children[i] : children[i], SIGKILL);
+    if (!reaped[i]) waitpid(children[i], nullptr, 0);
+  }
 }
 
 }  // namespace silo::cli

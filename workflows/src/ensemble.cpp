@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -17,6 +19,7 @@
 #include <numeric>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -213,6 +216,67 @@ struct Child {
   WallClock clock;
 };
 
+// Runs the members, `jobs` at a time, into `member_files`; returns the first failure ("" if
+// none). A stop signal stops the running members and throws Interrupted.
+std::string run_members(const fs::path& scene_path, const RunContext& ctx, const fs::path& work,
+                        std::uint64_t base_seed, std::vector<fs::path>& member_files, const WallClock& clock) {
+  std::ostream& log = *ctx.log;
+  const int n = ctx.seeds;
+  const int jobs = ensemble_jobs(n, ctx.threads);
+  const int threads_each = ensemble_threads_per_member(n, ctx.threads);
+  std::vector<Child> running;
+  int next = 0, done = 0;
+  std::string failure;
+  {
+    const StopSignals stop;  // a stopped ensemble stops its members first (child_run.hpp)
+    while ((next < n || !running.empty()) && failure.empty() && !stop_signal()) {
+      while (next < n && static_cast<int>(running.size()) < jobs) {
+        Child c;
+        c.index = static_cast<std::size_t>(next);
+        c.seed = base_seed + static_cast<std::uint64_t>(next);
+        member_files[c.index] = work / fmt::format("member_{:04d}.h5", next);
+        c.log = work / fmt::format("member_{:04d}.log", next);
+        std::vector<std::string> args = {"run", scene_path.string(), "-o", member_files[c.index].string(), "--seed",
+                                         std::to_string(c.seed), "--threads", std::to_string(threads_each), "--no-plot"};
+        for (const auto& o : ctx.overrides) args.insert(args.end(), {"--set", o});
+        c.pid = spawn_silo(args, c.log, fmt::format("ensemble member {}", next));
+        running.push_back(std::move(c));
+        ++next;
+      }
+      int status = 0;
+      // Polled, not blocking: a stop signal between the loop's test and a blocking wait would go
+      // unseen until a member ended.
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid == 0 || (pid < 0 && errno == EINTR)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        continue;
+      }
+      if (pid < 0) break;
+      const auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
+      if (it == running.end()) continue;
+      if (stop_signal()) {  // ended by the stop (the signal reaches a pipeline stage's whole group): no failure
+        running.erase(it);
+        break;
+      }
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      ++done;
+      log << fmt::format("ensemble: member {}/{} (seed {}) {} in {:.1f} s; elapsed {:.1f} s\n", it->index + 1, n,
+                         it->seed, ok ? "done" : "FAILED", it->clock.seconds(), clock.seconds());
+      if (!ok) {
+        failure = fmt::format("member {} (seed {}) exited with status {}:\n{}", it->index, it->seed,
+                              WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), log_tail(it->log));
+      }
+      running.erase(it);
+    }
+    std::vector<pid_t> members;
+    for (const auto& c : running) members.push_back(c.pid);
+    const int sig = stop_signal();
+    stop_children(members, sig ? sig : SIGTERM, false);
+    if (sig) throw Interrupted(sig, fmt::format("ensemble ({} of {} members done)", done, n));
+  }
+  return failure;
+}
+
 }  // namespace
 
 int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContext& ctx) {
@@ -238,40 +302,7 @@ int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContex
   log << fmt::format("ensemble: {} members (seeds {}..{}), {} at a time with {} thread(s) each\n", n, base_seed,
                      base_seed + static_cast<std::uint64_t>(n) - 1, jobs, threads_each);
   std::vector<fs::path> member_files(static_cast<std::size_t>(n));
-  std::vector<Child> running;
-  int next = 0, done = 0;
-  std::string failure;
-  while ((next < n || !running.empty()) && failure.empty()) {
-    while (next < n && static_cast<int>(running.size()) < jobs) {
-      Child c;
-      c.index = static_cast<std::size_t>(next);
-      c.seed = base_seed + static_cast<std::uint64_t>(next);
-      member_files[c.index] = work / fmt::format("member_{:04d}.h5", next);
-      c.log = work / fmt::format("member_{:04d}.log", next);
-      std::vector<std::string> args = {"run", scene_path.string(), "-o", member_files[c.index].string(), "--seed",
-                                       std::to_string(c.seed), "--threads", std::to_string(threads_each), "--no-plot"};
-      for (const auto& o : ctx.overrides) args.insert(args.end(), {"--set", o});
-      c.pid = spawn_silo(args, c.log, fmt::format("ensemble member {}", next));
-      running.push_back(std::move(c));
-      ++next;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) break;
-    const auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
-    if (it == running.end()) continue;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    ++done;
-    log << fmt::format("ensemble: member {}/{} (seed {}) {} in {:.1f} s; elapsed {:.1f} s\n", it->index + 1, n,
-                       it->seed, ok ? "done" : "FAILED", it->clock.seconds(), clock.seconds());
-    if (!ok) {
-      failure = fmt::format("member {} (seed {}) exited with status {}:\n{}", it->index, it->seed,
-                            WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), log_tail(it->log));
-    }
-    running.erase(it);
-  }
-  for (const auto& c : running) kill(c.pid, SIGTERM);
-  for (const auto& c : running) waitpid(c.pid, nullptr, 0);
+  const std::string failure = run_members(scene_path, ctx, work, base_seed, member_files, clock);
   if (!failure.empty()) throw RunError("ensemble: " + failure);
 
   ResultWriter out(ctx.output);

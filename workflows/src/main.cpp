@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -11,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "child_run.hpp"
 #include "ensemble.hpp"
 #include "pipeline.hpp"
 #include "runners.hpp"
@@ -238,6 +240,13 @@ int main(int argc, char** argv) {
       if (*run && ctx.seeds > 1) return run_ensemble(scene_path, scene, ctx);
       return dispatch(scene, ctx);
     }
+  } catch (const Interrupted& e) {
+    // Its children stopped and the stack unwound (temporary files removed): end by the signal
+    // itself, so that whoever sent it sees it (the shell's 128 + n, a parent's WIFSIGNALED).
+    std::cerr << "silo: " << e.what() << "\n" << std::flush;
+    std::signal(e.signal(), SIG_DFL);
+    std::raise(e.signal());
+    return 128 + e.signal();
   } catch (const InputError& e) {
     std::cerr << "silo: error: " << e.what() << "\n";
     return kExitBadInput;

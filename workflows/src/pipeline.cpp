@@ -212,13 +212,20 @@ void run_stage(const Stage& st, std::size_t index, std::size_t count, int thread
                                    std::to_string(st.threads > 0 ? st.threads : threads), "--seeds",
                                    std::to_string(st.seeds), "--no-plot"};
   for (const auto& o : st.overrides) args.insert(args.end(), {"--set", o});
-  const pid_t pid = spawn_silo(args, log_file, "pipeline stage " + st.name);
+  // The stage leads a process group of its own (an ensemble's members join it), so that a
+  // stopped pipeline stops all of it (child_run.hpp).
+  const pid_t pid = spawn_silo(args, log_file, "pipeline stage " + st.name, true);
   const bool tty = isatty(STDERR_FILENO) && &log == &std::cerr;
   WallClock clock;
   int status = 0;
   for (;;) {
     const pid_t w = waitpid(pid, &status, WNOHANG);
     if (w == pid) break;
+    if (const int sig = stop_signal()) {
+      log << fmt::format("\n[{}/{}] {:<14} stopping (signal {}): the stage and its runs\n", index + 1, count, st.name, sig);
+      stop_children({pid}, sig, true);
+      throw Interrupted(sig, "pipeline stage " + st.name);
+    }
     if (tty) {
       const double t = clock.seconds();
       const std::string eta = previous_s > 0 ? fmt::format("~{:.0f} s left", std::max(0.0, previous_s - t)) : "no estimate yet";
@@ -490,8 +497,10 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   WallClock total;
   const Stage* dem_fill_stage = nullptr;
   std::vector<std::string> reused;
+  const StopSignals stop;  // forwarded to a running stage (run_stage)
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Stage& st = stages[i];
+    if (const int sig = stop_signal()) throw Interrupted(sig, "pipeline");
     if (st.key.empty()) finalise_key(st, keys, calibrated_discs, out);
     keys[st.name] = st.key;
     if (st.resumes_fill && dem_fill_stage) {
@@ -500,6 +509,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
       st.overrides.push_back("dem.fill.checkpoint_file=" +
                              (dem_fill_stage->seeds == 1 ? fill + ".checkpoint" : fill + ".seed-{seed}.checkpoint"));
     }
+    // One writer per stage: a second pipeline on the same folder waits for the first's result.
+    const StageLock lock(out / "cache" / (st.cached.stem().string() + ".lock"), st.name, log);
     if (fs::exists(st.cached)) {
       log << fmt::format("[{}/{}] {:<14} cached ({}, computed by {})\n", i + 1, stages.size(), st.name,
                          st.cached.filename().string(), computed_by(st.cached));
@@ -533,6 +544,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     log << fmt::format("pipeline verdict ({}): FEM against the DEM silo after filling: {}\n",
                        same_material ? "one material" : "reproduction, not a consistency check", verdict);
 
+  if (const int sig = stop_signal()) throw Interrupted(sig, "pipeline");
   if (pipe.boolean("pipeline.report")) {
     const fs::path script = out / "cache" / "report.py";
     {

@@ -1,6 +1,16 @@
 #include "stage_cache.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ostream>
+
 #include <fmt/format.h>
+
+#include "child_run.hpp"
 
 #include "silo/calibration/dem_virtual_lab.hpp"
 #include "silo/calibration/model_version.hpp"
@@ -41,6 +51,50 @@ std::string computed_by(const std::filesystem::path& result) {
   } catch (const InputError&) {
     return "unknown";
   }
+}
+
+namespace {
+
+// The pid the holder wrote into the lock file ("" if none yet).
+std::string holder_of(int fd) {
+  char buf[32] = {};
+  const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+  std::string s = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+StageLock::StageLock(const std::filesystem::path& file, const std::string& stage, std::ostream& log) {
+  fd_ = open(file.c_str(), O_RDWR | O_CREAT, 0644);  // no O_CLOEXEC: the stage's processes hold it too
+  if (fd_ < 0) throw RunError(fmt::format("stage {}: cannot open its lock {}: {}", stage, file.string(), std::strerror(errno)));
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    if (errno != EWOULDBLOCK) {
+      const int e = errno;
+      close(fd_);
+      throw RunError(fmt::format("stage {}: cannot lock {}: {}", stage, file.string(), std::strerror(e)));
+    }
+    const std::string pid = holder_of(fd_);
+    log << fmt::format("stage {} is being computed by another silo (pid {}, lock {}): waiting for it\n", stage,
+                       pid.empty() ? "unknown" : pid, file.string())
+        << std::flush;
+    while (flock(fd_, LOCK_EX) != 0) {  // a stop signal interrupts the wait (EINTR)
+      const int e = errno, sig = stop_signal();
+      if (e == EINTR && !sig) continue;
+      close(fd_);
+      if (sig) throw Interrupted(sig, "pipeline, waiting for stage " + stage);
+      throw RunError(fmt::format("stage {}: cannot lock {}: {}", stage, file.string(), std::strerror(e)));
+    }
+  }
+  const std::string me = fmt::format("{}\n", getpid());
+  if (ftruncate(fd_, 0) != 0 || pwrite(fd_, me.data(), me.size(), 0) < 0) {
+    // The pid is only for the message of a waiting pipeline; the lock holds without it.
+  }
+}
+
+StageLock::~StageLock() {
+  if (fd_ >= 0) close(fd_);  // releases the lock once the stage's processes have ended too
 }
 
 }  // namespace silo::cli

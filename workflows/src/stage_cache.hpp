@@ -8,6 +8,7 @@
 /// (silo/core/model_version.hpp), not the silo version or the git commit: an upgrade that does
 /// not touch a stage's numbers reuses its cached result.
 #include <filesystem>
+#include <iosfwd>
 #include <string>
 
 #include "silo/core/scene.hpp"
@@ -30,5 +31,22 @@ std::string scene_key_text(const Scene& scene);
 
 /// "silo 0.1.0, commit 1a2b3c4" from a result file's /provenance; "unknown" when it has none.
 std::string computed_by(const std::filesystem::path& result);
+
+/// The one writer of a stage: an exclusive flock(2) on `file` (cache/<stage>-<key>.lock), held
+/// from before the cache is looked at until the stage's result is published. The descriptor is
+/// inherited by the stage's processes (not close-on-exec), so the lock is held while any of them
+/// lives, also after a pipeline killed outright; the kernel drops it when the last one ends.
+/// A pipeline that finds it held says by whom (the pid in the file) and waits, then finds the
+/// other's result in the cache. Throws Interrupted on a stop signal while waiting (StopSignals).
+class StageLock {
+ public:
+  StageLock(const std::filesystem::path& file, const std::string& stage, std::ostream& log);
+  ~StageLock();
+  StageLock(const StageLock&) = delete;
+  StageLock& operator=(const StageLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 }  // namespace silo::cli
