@@ -3,6 +3,7 @@
 #include "child_run.hpp"
 #include "ensemble.hpp"
 #include "pipeline_links.hpp"
+#include "stage_cache.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -211,13 +212,20 @@ void run_stage(const Stage& st, std::size_t index, std::size_t count, int thread
                                    std::to_string(st.threads > 0 ? st.threads : threads), "--seeds",
                                    std::to_string(st.seeds), "--no-plot"};
   for (const auto& o : st.overrides) args.insert(args.end(), {"--set", o});
-  const pid_t pid = spawn_silo(args, log_file, "pipeline stage " + st.name);
+  // The stage leads a process group of its own (an ensemble's members join it), so that a
+  // stopped pipeline stops all of it (child_run.hpp).
+  const pid_t pid = spawn_silo(args, log_file, "pipeline stage " + st.name, true);
   const bool tty = isatty(STDERR_FILENO) && &log == &std::cerr;
   WallClock clock;
   int status = 0;
   for (;;) {
     const pid_t w = waitpid(pid, &status, WNOHANG);
     if (w == pid) break;
+    if (const int sig = stop_signal()) {
+      log << fmt::format("\n[{}/{}] {:<14} stopping (signal {}): the stage and its runs\n", index + 1, count, st.name, sig);
+      stop_children({pid}, sig, true);
+      throw Interrupted(sig, "pipeline stage " + st.name);
+    }
     if (tty) {
       const double t = clock.seconds();
       const std::string eta = previous_s > 0 ? fmt::format("~{:.0f} s left", std::max(0.0, previous_s - t)) : "no estimate yet";
@@ -412,8 +420,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     st.name = spec.name;
     st.overrides = ps.overrides;
     st.seeds = static_cast<int>(pipe.integer(fmt::format("pipeline.{}.{}_seeds", profile, spec.name)));
-    std::string key_text = scene.effective_toml() + fmt::format("\nseeds={}\nversion={}\ncommit={}\n", st.seeds,
-                                                                silo_version(), silo_git_commit());
+    // What determines the result (stage_cache.hpp): not the silo version or commit.
+    std::string key_text = scene_key_text(scene) + fmt::format("seeds={}\n", st.seeds) + model_versions_key(scene.kind());
     // A DEM run's numbers depend on its engine threads (the order of the force sums), so they
     // belong to its key; an ensemble gives each member threads / members of them (ensemble.cpp).
     const int total_threads = std::max(1, opt.threads);
@@ -488,8 +496,11 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   auto timings = read_timings(timings_file);
   WallClock total;
   const Stage* dem_fill_stage = nullptr;
+  std::vector<std::string> reused;
+  const StopSignals stop;  // forwarded to a running stage (run_stage)
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Stage& st = stages[i];
+    if (const int sig = stop_signal()) throw Interrupted(sig, "pipeline");
     if (st.key.empty()) finalise_key(st, keys, calibrated_discs, out);
     keys[st.name] = st.key;
     if (st.resumes_fill && dem_fill_stage) {
@@ -498,8 +509,12 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
       st.overrides.push_back("dem.fill.checkpoint_file=" +
                              (dem_fill_stage->seeds == 1 ? fill + ".checkpoint" : fill + ".seed-{seed}.checkpoint"));
     }
+    // One writer per stage: a second pipeline on the same folder waits for the first's result.
+    const StageLock lock(out / "cache" / (st.cached.stem().string() + ".lock"), st.name, log);
     if (fs::exists(st.cached)) {
-      log << fmt::format("[{}/{}] {:<14} cached ({})\n", i + 1, stages.size(), st.name, st.cached.filename().string());
+      log << fmt::format("[{}/{}] {:<14} cached ({}, computed by {})\n", i + 1, stages.size(), st.name,
+                         st.cached.filename().string(), computed_by(st.cached));
+      reused.push_back(st.name);
     } else {
       if (same_material && dem_fill_stage && (st.name == "analytic" || st.name.rfind("fem_", 0) == 0))
         link_dem_solid(st, dem_fill_stage->cached, calibrated_material, out / "cache", dem_fill_stage->key, log);
@@ -529,6 +544,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     log << fmt::format("pipeline verdict ({}): FEM against the DEM silo after filling: {}\n",
                        same_material ? "one material" : "reproduction, not a consistency check", verdict);
 
+  if (const int sig = stop_signal()) throw Interrupted(sig, "pipeline");
   if (pipe.boolean("pipeline.report")) {
     const fs::path script = out / "cache" / "report.py";
     {
@@ -539,6 +555,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
                                   script.string(), out.string(), profile, total.seconds());
     if (!verdict.empty()) cmd += fmt::format(" --consistency '{}'", consistency_file.string());
     cmd += fmt::format(" --validation {}", same_material ? "same_material" : "reproduction");
+    cmd += fmt::format(" --silo 'silo {}, commit {}'", silo_version(), silo_git_commit());
+    for (const auto& name : reused) cmd += " --reused " + name;
     for (const auto& st : stages) cmd += fmt::format(" '{}={}'", st.name, st.result.string());
     const fs::path report_log = out / "logs" / "report.log";
     cmd += " > '" + report_log.string() + "' 2>&1";
