@@ -10,9 +10,8 @@
 #include "silo/core/student_t.hpp"
 
 namespace silo {
-namespace {
 
-ProfileSamples sorted(const ProfileSamples& c, const std::string& what) {
+ProfileSamples sorted_by_height(const ProfileSamples& c, const std::string& what) {
   if (c.z.size() != c.value.size())
     throw InputError(fmt::format("consistency: {} has {} heights and {} values", what, c.z.size(), c.value.size()));
   if (c.z.size() < 2) throw InputError(fmt::format("consistency: {} has fewer than 2 points", what));
@@ -26,6 +25,8 @@ ProfileSamples sorted(const ProfileSamples& c, const std::string& what) {
   }
   return s;
 }
+
+namespace {
 
 double mean_of(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
@@ -72,9 +73,9 @@ ConsistencyFigures compare_with_ensemble(const ProfileSamples& model_in, const s
   if (members_in.empty()) throw InputError("consistency: no ensemble members");
   if (!(surface > z_base))
     throw InputError(fmt::format("consistency: fill surface {} m is not above the wall's foot {} m", surface, z_base));
-  const ProfileSamples model = sorted(model_in, "the model profile");
+  const ProfileSamples model = sorted_by_height(model_in, "the model profile");
   std::vector<ProfileSamples> members;
-  for (std::size_t i = 0; i < members_in.size(); ++i) members.push_back(sorted(members_in[i], fmt::format("member {}", i)));
+  for (std::size_t i = 0; i < members_in.size(); ++i) members.push_back(sorted_by_height(members_in[i], fmt::format("member {}", i)));
 
   ConsistencyFigures f;
   f.members = static_cast<int>(members.size());

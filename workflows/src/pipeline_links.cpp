@@ -97,15 +97,8 @@ std::optional<ProfileSamples> curve(const ResultReader& r, const std::string& gr
 }
 
 // value(a) / value(b) at a's heights (b interpolated; 0 where b is 0).
-ProfileSamples ratio(const ProfileSamples& a, ProfileSamples b) {
-  std::vector<std::size_t> order(b.z.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return b.z[i] < b.z[j]; });
-  ProfileSamples bs;
-  for (std::size_t i : order) {
-    bs.z.push_back(b.z[i]);
-    bs.value.push_back(b.value[i]);
-  }
+ProfileSamples ratio(const ProfileSamples& a, const ProfileSamples& b) {
+  const ProfileSamples bs = sorted_by_height(b, "the filled profile");
   ProfileSamples out;
   for (std::size_t k = 0; k < a.z.size(); ++k) {
     const double d = interpolate(bs, a.z[k]);

@@ -57,7 +57,11 @@ struct ProfileSamples {
 ConsistencyFigures compare_with_ensemble(const ProfileSamples& model, const std::vector<ProfileSamples>& members,
                                          double z_base, double surface, const ConsistencyOptions& options = {});
 
-/// Linear interpolation of the curve at z (clamped at its ends).
+/// The curve with its points in ascending z. Throws InputError (naming `what`) for z and value
+/// of different lengths or fewer than 2 points.
+ProfileSamples sorted_by_height(const ProfileSamples& curve, const std::string& what = "a profile");
+
+/// Linear interpolation of the curve at z (clamped at its ends; the curve sorted by height).
 double interpolate(const ProfileSamples& curve, double z);
 
 /// The q-quantile of the values (linear interpolation between order statistics, type 7).
