@@ -1,7 +1,8 @@
 """How well the virtual lab's fill test predicts the full-scale DEM silo's lateral pressure ratio.
 
-For each disc material and each drop height: the fill test (a 600-disc silo of 1.5 m filled at
-the silo's impact speed and feed flux, calibration_probe_bench fill) over several seeds, and the
+For each disc material and each drop height: the fill test (its defaults: a silo of 50 mean
+diameters with 2000 discs, filled at the silo's impact speed and feed flux,
+calibration_probe_bench fill) over several seeds, and the
 full-scale DEM silo of exercise 2's geometry filled with the same discs (silo run with a
 dem.discs_file) over a few seeds: its slice lateral ratio (the same estimator as the fill test,
 dem/filled_state.hpp) and its Janssen fit. Writes a Markdown table.
@@ -98,7 +99,8 @@ def main():
     lines = ["# The fill test against the full-scale DEM silo", "",
              f"`python3 bench/fill_test_bench.py --build {a.build} --out {a.out} --lab-seeds {a.lab_seeds} "
              f"--silo-seeds {a.silo_seeds} --count {a.count}`", "",
-             "Fill test: 600 discs in a 1.5 m silo filled at the silo's impact speed (the drop at mid-filling) and "
+             "Fill test: 2000 discs in a silo of 50 mean diameters (5 m) filled at the silo's impact speed (the drop "
+             "at mid-filling) through a slot of 0.3 of its width at the silo's feed flux, "
              "feed flux, settled, read by the slice equilibrium between 20% and 80% of its height. Silo: exercise 2 "
              f"(W = 5 m), {a.count} discs of the same material filled through the 1.5 m slot at the slot height "
              "given, 5 m/s, 4000 kg/s/m. Mean +- standard error over the seeds.", "",
