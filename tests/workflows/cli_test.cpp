@@ -197,6 +197,27 @@ TEST(Cli, PipelineReusesAStageWhoseNumbersCannotHaveChanged) {
   EXPECT_NE(changed.output.find("analytic       done"), std::string::npos) << changed.output;
 }
 
+// A stage whose run fails keeps no result in the cache (an FEM that does not converge writes
+// what it reached, converged = 0): a rerun runs it again instead of taking the failure for it.
+TEST(Cli, PipelineKeepsNoFailedStageInItsCache) {
+  const fs::path dir = scratch("failing_pipeline");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path file = dir / "failing.toml";
+  std::ofstream(file) << "[scene]\nkind = \"pipeline\"\nname = \"failing\"\n[pipeline]\nreport = false\n"
+                      << "[pipeline.quick]\nfem_fill = \"" << (source_dir() / "data/exercises/ex2_fill_fem.toml").string()
+                      << "\"\nfem_fill_set = [\"fem.mesh.nx=4\", \"fem.mesh.ny=8\", \"fem.loading.gravity_steps=1\", "
+                         "\"fem.solver.max_iterations=1\"]\n";
+  const Outcome first = run_silo("pipeline " + file.string() + " -o " + (dir / "out").string());
+  EXPECT_EQ(first.exit_code, 1) << first.output;
+  EXPECT_NE(first.output.find("not kept in the cache"), std::string::npos) << first.output;
+  for (const auto& e : fs::directory_iterator(dir / "out" / "cache"))
+    for (const char* ext : {".h5", ".xmf"}) EXPECT_NE(e.path().extension(), ext) << "left in the cache: " << e.path();
+  const Outcome second = run_silo("pipeline " + file.string() + " -o " + (dir / "out").string());
+  EXPECT_EQ(second.exit_code, 1) << second.output;
+  EXPECT_EQ(second.output.find("cached"), std::string::npos) << second.output;
+}
+
 TEST(Cli, DischargeResumingAnEnsembleMembersFillEqualsFillingAgain) {
   const fs::path dir = scratch("resume_fill");
   fs::remove_all(dir);

@@ -242,6 +242,14 @@ void run_stage(const Stage& st, std::size_t index, std::size_t count, int thread
   if (!ok) {
     const std::string text = log_tail(log_file);
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+    // A run that fails may still write its result (an FEM that did not converge keeps what it
+    // reached, converged = 0): out of the cache, or a rerun would take it for the stage's result.
+    std::error_code ec;
+    fs::path xmf = st.cached;
+    fs::remove(xmf.replace_extension(".xmf"), ec);
+    if (fs::remove(st.cached, ec))
+      log << fmt::format("{}: the failed run's result is not kept in the cache (its log: {})\n", st.name,
+                         log_file.string());
     const std::string msg = fmt::format("stage '{}' failed (scene {}):\n{}", st.name, st.scene_file.string(), text);
     if (code == 2) throw InputError(msg);
     throw RunError(msg);
