@@ -11,6 +11,7 @@
 #include <random>
 
 #include "silo/core/error.hpp"
+#include "silo/core/units.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/filled_state.hpp"
 #include "silo/dem/filling.hpp"
@@ -42,7 +43,7 @@ Micro micro_of(const std::vector<double>& v) {
 EngineConfig make_config(const DemLabOptions& o, const Micro& m, double wall_mu, double wall_roll,
                          bool gravity, double d_min) {
   EngineConfig c;
-  c.gravity = gravity ? 9.81 : 0.0;
+  c.gravity = gravity ? kGravity : 0.0;
   c.threads = o.threads;
   c.law = dem::ContactLaw::kLinear;
   // The contacts of the disc material the calibration hands to the DEM silo (disc_material.hpp),
@@ -757,7 +758,7 @@ dem::DiscMaterial lab_disc_material(const DemLabOptions& o, const std::vector<do
 
 FillReading DemVirtualLab::fill(const std::vector<double>& micro, const FillConditions& fc, std::uint64_t seed) {
   const Micro m = micro_of(micro);
-  const double d = o_.sizes.mean_diameter, g = 9.81;
+  const double d = o_.sizes.mean_diameter, g = kGravity;
   // The silo's walls and base: particle-wall contacts of wall friction mu_w (disc_material.hpp).
   auto c = make_config(o_, m, m.mu_w, 0.0, true, o_.sizes.min_diameter());
   dem::SiloGeometry geo;

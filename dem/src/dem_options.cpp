@@ -78,6 +78,32 @@ void apply_disc_material(const Scene& s, const std::string& file, DemOptions& o)
   o.pw_cn_mean = damping_from_restitution(o.discs.restitution, m_mean, e.pw.kn);
 }
 
+// The contacts a scene states itself: the law, each pair type's stiffness, friction and damping,
+// the rolling resistance, and Hertz-Mindlin's moduli.
+void read_scene_contacts(const Scene& s, DemOptions& o) {
+  EngineConfig& e = o.engine;
+  const std::string law = s.string("dem.contact.law");
+  e.law = law == "hertz_mindlin" ? ContactLaw::kHertzMindlin : ContactLaw::kLinear;
+  const std::string dm = s.string("dem.contact.damping_mass");
+  const double m_mean = disc_mass(o.density, o.sizes.mean_diameter);
+  read_pair(s, "pp", e.law, dm, 0.5 * m_mean, &e.pp, &o.pp_restitution, &o.pp_cn_mean);
+  read_pair(s, "pw", e.law, dm, m_mean, &e.pw, &o.pw_restitution, &o.pw_cn_mean);
+  for (PairProperties* p : {&e.pp, &e.pw}) {
+    p->roll_k_factor = s.number("dem.contact.rolling_stiffness_factor");
+    p->roll_eta = s.number("dem.contact.rolling_damping");
+  }
+  if (e.law == ContactLaw::kHertzMindlin) {
+    if (!s.has("dem.contact.youngs_modulus"))
+      throw s.error("dem.contact.law", "hertz_mindlin needs dem.contact.youngs_modulus");
+    const double E = s.number("dem.contact.youngs_modulus"), nu = s.number("dem.contact.poisson_ratio");
+    // Equal particles, rigid walls (hertz_mindlin.hpp).
+    e.pp.e_star = E / (2.0 * (1.0 - nu * nu));
+    e.pw.e_star = E / (1.0 - nu * nu);
+    e.pp.g_star = E / (4.0 * (2.0 - nu) * (1.0 + nu));
+    e.pw.g_star = E / (2.0 * (2.0 - nu) * (1.0 + nu));
+  }
+}
+
 }  // namespace
 
 DemOptions dem_options(const Scene& s) {
@@ -105,27 +131,9 @@ DemOptions dem_options(const Scene& s) {
 
   EngineConfig& e = o.engine;
   e.gravity = s.number("dem.gravity");
-  const std::string law = s.string("dem.contact.law");
-  e.law = law == "hertz_mindlin" ? ContactLaw::kHertzMindlin : ContactLaw::kLinear;
-  const std::string dm = s.string("dem.contact.damping_mass");
-  const double m_mean = disc_mass(o.density, o.sizes.mean_diameter);
-  read_pair(s, "pp", e.law, dm, 0.5 * m_mean, &e.pp, &o.pp_restitution, &o.pp_cn_mean);
-  read_pair(s, "pw", e.law, dm, m_mean, &e.pw, &o.pw_restitution, &o.pw_cn_mean);
-  for (PairProperties* p : {&e.pp, &e.pw}) {
-    p->roll_k_factor = s.number("dem.contact.rolling_stiffness_factor");
-    p->roll_eta = s.number("dem.contact.rolling_damping");
-  }
-  if (e.law == ContactLaw::kHertzMindlin) {
-    if (!s.has("dem.contact.youngs_modulus"))
-      throw s.error("dem.contact.law", "hertz_mindlin needs dem.contact.youngs_modulus");
-    const double E = s.number("dem.contact.youngs_modulus"), nu = s.number("dem.contact.poisson_ratio");
-    // Equal particles, rigid walls (hertz_mindlin.hpp).
-    e.pp.e_star = E / (2.0 * (1.0 - nu * nu));
-    e.pw.e_star = E / (1.0 - nu * nu);
-    e.pp.g_star = E / (4.0 * (2.0 - nu) * (1.0 + nu));
-    e.pw.g_star = E / (2.0 * (2.0 - nu) * (1.0 + nu));
-  }
+  // A discs file replaces the scene's contact keys, so they are not read (nor required) then.
   if (const std::string& file = s.string("dem.discs_file"); !file.empty()) apply_disc_material(s, file, o);
+  else read_scene_contacts(s, o);
   o.pp_contact_duration = linear_contact_duration(0.5 * disc_mass(o.density, o.sizes.mean_diameter), e.pp.kn,
                                                   o.pp_cn_mean);
 

@@ -1,5 +1,7 @@
 #include "silo/fem/fem_scene.hpp"
 
+#include "silo/core/units.hpp"
+
 #include "silo/core/macro_material_io.hpp"
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 namespace silo::fem {
 
 namespace {
-constexpr double kGravity = 9.81;  // m/s^2, as core's analytic runner
 std::string num(double v) {
   char b[64];
   std::snprintf(b, sizeof b, "%g", v);

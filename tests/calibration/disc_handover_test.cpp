@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "silo/calibration/calibration_run.hpp"
 #include "silo/calibration/dem_virtual_lab.hpp"
@@ -100,11 +101,27 @@ TEST(DiscHandover, TheSiloRunsTheLabsDiscs) {
   EXPECT_NEAR(o.pp_restitution, 0.45, 1e-15);
   // Per-pair damping of restitution e: zeta = -ln e / sqrt(pi^2 + ln^2 e).
   const double le = std::log(0.45);
-  EXPECT_NEAR(o.engine.pp.zeta, -le / std::sqrt(M_PI * M_PI + le * le), 1e-15);
+  EXPECT_NEAR(o.engine.pp.zeta, -le / std::sqrt(std::numbers::pi * std::numbers::pi + le * le), 1e-15);
   // The time step follows the lab's rule on the lab's smallest disc.
   const double d_min = 0.12 * (1.0 - 2.0 * 0.15);
   EXPECT_NEAR(o.dt_critical, dem::critical_time_step(o.engine, dem::disc_mass(2650.0, d_min), 0.5 * d_min), 1e-18);
   EXPECT_NEAR(o.engine.dt, 0.12 * o.dt_critical, 1e-18);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DiscHandover, ASceneWithADiscsFileNeedsNoContactKeysOfItsOwn) {
+  // The discs file replaces every contact key, so a scene that gives no damping (which a scene
+  // of its own must) is complete with it.
+  const auto dir = temp_dir("bare");
+  dem::write_disc_material_toml(dir / "d.discs.toml", lab_disc_material(DemLabOptions{}, {0.5, 0.3, 0.1, 1e7}));
+  std::ofstream(dir / "silo.toml") << "[scene]\nkind = \"dem\"\nname = \"x\"\n[geometry]\nwidth = 2.0\n"
+                                      "height = 6.0\nbottom = \"flat\"\noutlet_width = 0.5\n"
+                                      "[dem]\ndiscs_file = \"d.discs.toml\"\n";
+  const Scene sc = Scene::from_file(dir / "silo.toml", dem_schema());
+  const dem::DemOptions o = dem::dem_options(sc);
+  EXPECT_EQ(o.engine.pp.mu, 0.5);
+  EXPECT_EQ(o.engine.pw.mu, 0.3);
+  EXPECT_GT(o.engine.pp.zeta, 0.0);
   std::filesystem::remove_all(dir);
 }
 

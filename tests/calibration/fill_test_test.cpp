@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "silo/calibration/dem_virtual_lab.hpp"
+#include "silo/calibration/synthetic_lab.hpp"
 #include "silo/calibration/virtual_lab.hpp"
 #include "silo/core/error.hpp"
 
@@ -77,6 +78,9 @@ TEST(FillTest, IsAPlanOutputAndNeedsALabThatHasIt) {
   without.fill = false;
   EXPECT_EQ(without.description().find("fill["), std::string::npos);
   EXPECT_NE(full.description().find("fill["), std::string::npos);
+  // A lab without the test says so instead of reading zeros.
+  SyntheticVirtualLab synthetic;
+  EXPECT_THROW(synthetic.fill({0.5, 0.3, 0.1, 1e7}, FillConditions{}, 1), RunError);
 }
 
 }  // namespace

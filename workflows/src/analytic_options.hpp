@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "silo/core/units.hpp"
 #include "silo/core/scene.hpp"
 
 namespace silo::cli {
@@ -40,6 +41,5 @@ struct AnalyticOptions {
 AnalyticOptions analytic_options(const Scene& scene);
 
 /// Gravitational acceleration used to turn densities into unit weights, m/s^2.
-inline constexpr double kGravity = 9.81;
 
 }  // namespace silo::cli

@@ -23,6 +23,7 @@
 
 #include <fmt/format.h>
 
+#include "silo/core/consistency.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/provenance.hpp"
 
@@ -30,13 +31,7 @@ namespace fs = std::filesystem;
 
 namespace silo::cli {
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double h = (static_cast<double>(v.size()) - 1.0) * q;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+double quantile(std::vector<double> v, double q) { return quantile_type7(std::move(v), q); }
 
 namespace {
 

@@ -26,8 +26,9 @@ std::vector<std::string> fill_test_overrides(const Scene& d) {
   const double w = d.number("geometry.width"), mean_d = d.number("dem.particles.diameter");
   const double cov = d.number("dem.particles.cov");
   const double count = static_cast<double>(d.integer("dem.particles.count"));
-  // Fill area at the solid fraction of a poured 2D packing of these discs (0.82: the DEM silo's
-  // porosity of about 0.18, bench/dem_results.md); a hopper's triangles are below the wall's foot.
+  // Fill area at the solid fraction of a poured 2D packing of these discs: 0.82 (the DEM silos of
+  // bench/pipeline_results.md, stop 15: bulk unit weights 12 830-13 130 N/m^3 of 1607 kg/m^3
+  // discs, 0.81-0.83); a hopper's triangles are below the wall's foot.
   const double area = count * std::numbers::pi * mean_d * mean_d / 4.0 * (1.0 + cov * cov) / 0.82;
   double h = area / w;
   if (d.string("geometry.bottom") == "hopper") {
