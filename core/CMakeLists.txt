@@ -15,6 +15,7 @@ add_library(silo_core
   src/beverloo_fit.cpp
   src/macro_material_io.cpp
   src/student_t.cpp
+  src/number_table.cpp
   src/consistency.cpp)
 add_library(silo::core ALIAS silo_core)
 add_dependencies(silo_core silo_git_commit)

@@ -20,7 +20,7 @@ add_library(silo_dem
   src/filled_state.cpp)
 add_library(silo::dem ALIAS silo_dem)
 target_include_directories(silo_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings tomlplusplus::tomlplusplus fmt::fmt)
+target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings fmt::fmt)
 # sqrt without the errno fallback branch: results are unchanged (no negative arguments occur).
 target_compile_options(silo_dem PRIVATE -fno-math-errno)
 # A build without the rolling-resistance kernels, only to show that a scene without rolling

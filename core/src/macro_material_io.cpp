@@ -2,25 +2,21 @@
 // calibration/ also use, so reader, writers and range checks cannot drift apart.
 #include "silo/core/macro_material_io.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include "silo/core/error.hpp"
+#include "silo/core/number_table.hpp"
 
 namespace silo {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string known_keys() {
-  std::string s = "name";
-  for (const auto& k : macro_material_keys()) s += std::string(", ") + k.key;
-  return s;
-}
 
 }  // namespace
 
@@ -53,34 +49,18 @@ std::string MacroMaterialKey::range_text() const {
 }
 
 MacroMaterial parse_macro_material_toml(const std::string& text, const std::string& origin) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", origin, e.source().begin.line,
-                                 std::string(e.description())));
-  }
-  const toml::table* t = root["material"].as_table();
-  if (!t) throw InputError(origin + ": no [material] table (allowed: a table [material] with keys " + known_keys() + ")");
+  std::vector<std::string> names;
+  for (const auto& k : macro_material_keys()) names.push_back(k.key);
+  const NumberTable t = parse_number_table(text, origin, "material", names);
   MacroMaterial m;
-  for (const auto& [key_node, node] : *t) {
-    const std::string key(key_node.str());
-    const int line = static_cast<int>(node.source().begin.line);
-    if (key == "name") {
-      if (!node.is_string()) throw InputError(fmt::format("{}:{}: material.name must be a string", origin, line));
-      m.name = *node.value<std::string>();
-      continue;
-    }
-    const MacroMaterialKey* spec = nullptr;
-    for (const auto& k : macro_material_keys())
-      if (key == k.key) spec = &k;
-    if (!spec)
-      throw InputError(fmt::format("{}:{}: unknown key material.{} (allowed: {})", origin, line, key, known_keys()));
-    if (!node.is_number()) throw InputError(fmt::format("{}:{}: material.{} must be a number", origin, line, key));
-    const double v = *node.value<double>();
+  if (t.name) m.name = *t.name;
+  for (const auto& e : t.numbers) {
+    const auto& keys = macro_material_keys();
+    const auto spec = std::find_if(keys.begin(), keys.end(), [&](const MacroMaterialKey& k) { return e.key == k.key; });
+    const double v = e.value;
     const bool ok = v >= spec->min && (spec->max_inclusive ? v <= spec->max : v < spec->max);
     if (!ok)
-      throw InputError(fmt::format("{}:{}: material.{} = {} is out of range (allowed: {})", origin, line, key, v,
+      throw InputError(fmt::format("{}:{}: material.{} = {} is out of range (allowed: {})", origin, e.line, e.key, v,
                                    spec->range_text()));
     m.*(spec->field) = v;
   }

@@ -4,14 +4,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include "silo/core/error.hpp"
+#include "silo/core/number_table.hpp"
 
 namespace silo::dem {
 namespace {
@@ -24,11 +25,6 @@ std::string range_text(const DiscMaterialKey& k) {
   return fmt::format("{} <= {}{}", lo, k.max, k.unit[0] ? std::string(" ") + k.unit : "");
 }
 
-std::string known_keys() {
-  std::string s = "name";
-  for (const auto& k : disc_material_keys()) s += std::string(", ") + k.key;
-  return s;
-}
 
 }  // namespace
 
@@ -56,33 +52,18 @@ const std::vector<DiscMaterialKey>& disc_material_keys() {
 }
 
 DiscMaterial parse_disc_material_toml(const std::string& text, const std::string& origin) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: TOML syntax error: {}", origin, e.source().begin.line,
-                                 std::string(e.description())));
-  }
-  const toml::table* t = root["discs"].as_table();
-  if (!t) throw InputError(origin + ": no [discs] table (allowed: a table [discs] with keys " + known_keys() + ")");
+  std::vector<std::string> names;
+  for (const auto& k : disc_material_keys()) names.push_back(k.key);
+  const NumberTable t = parse_number_table(text, origin, "discs", names);
   DiscMaterial m;
-  for (const auto& [key_node, node] : *t) {
-    const std::string key(key_node.str());
-    const int line = static_cast<int>(node.source().begin.line);
-    if (key == "name") {
-      if (!node.is_string()) throw InputError(fmt::format("{}:{}: discs.name must be a string", origin, line));
-      m.name = *node.value<std::string>();
-      continue;
-    }
-    const DiscMaterialKey* spec = nullptr;
-    for (const auto& k : disc_material_keys())
-      if (key == k.key) spec = &k;
-    if (!spec) throw InputError(fmt::format("{}:{}: unknown key discs.{} (allowed: {})", origin, line, key, known_keys()));
-    if (!node.is_number()) throw InputError(fmt::format("{}:{}: discs.{} must be a number", origin, line, key));
-    const double v = *node.value<double>();
+  if (t.name) m.name = *t.name;
+  for (const auto& e : t.numbers) {
+    const auto& keys = disc_material_keys();
+    const auto spec = std::find_if(keys.begin(), keys.end(), [&](const DiscMaterialKey& k) { return e.key == k.key; });
+    const double v = e.value;
     const bool ok = (spec->min_exclusive ? v > spec->min : v >= spec->min) && v <= spec->max;
     if (!ok)
-      throw InputError(fmt::format("{}:{}: discs.{} = {} is out of range (allowed: {})", origin, line, key, v,
+      throw InputError(fmt::format("{}:{}: discs.{} = {} is out of range (allowed: {})", origin, e.line, e.key, v,
                                    range_text(*spec)));
     m.*(spec->field) = v;
   }
