@@ -746,7 +746,7 @@ dem::DiscMaterial lab_disc_material(const DemLabOptions& o, const std::vector<do
   d.friction = m.mu;
   d.wall_friction = m.mu_w;
   d.rolling_friction = m.mu_r;
-  d.wall_rolling_friction = 0.0;  // the wall-shear strip's (the only wall of wall_friction)
+  d.wall_rolling_friction = 0.0;  // the lab's walls of wall_friction (shear strip, fill test) have none
   d.wall_stiffness_ratio = o.wall_stiffness_ratio;
   d.restitution = o.restitution;
   d.cs_ratio = o.cs_over_cn;
