@@ -41,16 +41,20 @@ class Result:
             if "profiles" in f:
                 for state, g in f["profiles"].items():
                     for src, p in g.items():
-                        if not isinstance(p, h5py.Group) or "z" not in p or "normal" not in p:
+                        if not isinstance(p, h5py.Group) or "z" not in p or ("normal" not in p and "normal_change" not in p):
                             continue
                         entry = {k: p[k][()] for k in p.keys() if isinstance(p[k], h5py.Dataset)}
                         entry["label"] = text(p.attrs.get("label", src))
                         self.profiles[(state, src)] = entry
-            self.series = {}
+            self.series, self.series_units, self.series_attrs = {}, {}, {}
             if "series" in f:
                 def visit(name, obj):
                     if isinstance(obj, h5py.Group) and "t" in obj:
-                        self.series[name] = {k: obj[k][()] for k in obj.keys() if isinstance(obj[k], h5py.Dataset)}
+                        sets = {k: obj[k] for k in obj.keys() if isinstance(obj[k], h5py.Dataset)}
+                        self.series[name] = {k: d[()] for k, d in sets.items()}
+                        self.series_attrs[name] = dict(obj.attrs)
+                        for k, d in sets.items():
+                            self.series_units[(name, k)] = text(d.attrs.get("unit", ""))
                 f["series"].visititems(visit)
 
     @property
@@ -77,7 +81,7 @@ def profile_figure(results, state, title):
         if state == "filled" and r.stage.endswith("_discharge") and r.stage.replace("_discharge", "_fill") in stages:
             continue
         for (st, src), p in sorted(r.profiles.items()):
-            if st != state:
+            if st != state or "normal" not in p:
                 continue
             if ("_left" in src or "_right" in src) and any("mean" in s for (t, s) in r.profiles if t == state):
                 continue  # the figure shows the mean of both walls; the table lists each wall
@@ -107,23 +111,118 @@ def profile_figure(results, state, title):
     return png(fig)
 
 
+def abscissa_label(group_attrs, unit):
+    """The series' abscissa: a time in s, or, for a quasi-static analysis, the pseudo-time its
+    group names in its "abscissa" attribute (the FEM gate displacement, workflows/src/run_fem.cpp)."""
+    if unit == "s":
+        return "t (s)"
+    note = text(group_attrs.get("abscissa", ""))
+    if unit == "m" and "displacement" in note:
+        return "gate displacement (m)"
+    return f"abscissa ({unit})" if unit else "abscissa (-)"
+
+
+def series_quantities(s):
+    """The curves of one series group: every dataset of the abscissa's length but the abscissa,
+    its copies and its band edges."""
+    t = s["t"]
+    return [k for k in sorted(s) if k not in ("t", "u") and not k.endswith(("_p05", "_p95", "_std"))
+            and len(s[k]) == len(t)]
+
+
 def series_figure(results):
-    items = [(r, name, s) for r in results for name, s in sorted(r.series.items())]
-    if not items:
+    """One panel per quantity (never two quantities on one axis), with its unit on the axis and
+    the ensemble band where the result carries one."""
+    panels = [(r, name, s, k) for r in results for name, s in sorted(r.series.items()) for k in series_quantities(s)]
+    if not panels:
         return None
-    fig, axes = plt.subplots(len(items), 1, figsize=(10, 3 * len(items)), squeeze=False)
-    for ax, (r, name, s) in zip(axes[:, 0], items):
+    cols = 2
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(12, 2.6 * rows), squeeze=False)
+    for ax, (r, name, s, k) in zip(axes.flat, panels):
         t = s["t"]
-        for k, v in sorted(s.items()):
-            if k == "t" or k.endswith(("_p05", "_p95", "_std")) or len(v) != len(t):
-                continue
-            line, = ax.plot(t, v, label=k)
-            if k + "_p05" in s and k + "_p95" in s:
-                ax.fill_between(t, s[k + "_p05"], s[k + "_p95"], color=line.get_color(), alpha=0.2)
-        ax.set_title(f"{r.stage}: {name}")
-        ax.set_xlabel("t (s)")
+        line, = ax.plot(t, s[k], lw=1.2)
+        if k + "_p05" in s and k + "_p95" in s:
+            ax.fill_between(t, s[k + "_p05"], s[k + "_p95"], color=line.get_color(), alpha=0.25, label="5-95% band")
+            ax.legend(fontsize=7, loc="best")
+        unit = r.series_units.get((name, k), "")
+        ax.set_ylabel(f"{k} ({unit})" if unit else f"{k} (-)", fontsize=8)
+        ax.set_xlabel(abscissa_label(r.series_attrs.get(name, {}), r.series_units.get((name, "t"), "")), fontsize=8)
+        ax.set_title(f"{r.stage}: {name}", fontsize=9)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return png(fig)
+
+
+def instant_states(results):
+    """The discharge instants the DEM results hold as profile states t_<time>, sorted by time."""
+    times = set()
+    for r in results:
+        for (st, _src) in r.profiles:
+            if st.startswith("t_"):
+                try:
+                    times.add((float(st[2:]), st))
+                except ValueError:
+                    pass
+    return sorted(times)
+
+
+def band(ax, z, p, key, scale, colour, label):
+    """Draws the mean of `key` and its 5-95% band when the profile carries one."""
+    line, = ax.plot(p[key] * scale, z, color=colour, lw=2.0, label=label)
+    if key + "_p05" in p and key + "_p95" in p:
+        ax.fill_betweenx(z, p[key + "_p05"] * scale, p[key + "_p95"] * scale, color=colour, alpha=0.25,
+                         label=label + ": 5-95% band")
+    return line
+
+
+def mean_profile(r, state):
+    """The profile of both walls' mean (DEM), else the first one of the state with a normal."""
+    cands = [(src, p) for (st, src), p in sorted(r.profiles.items()) if st == state]
+    for src, p in cands:
+        if "mean" in src and "cg" in src:
+            return src, p
+    for src, p in cands:
+        if "mean" in src:
+            return src, p
+    return cands[0] if cands else (None, None)
+
+
+def instants_figure(results):
+    """Wall normal pressure at each DEM discharge instant (top row) and its change from the
+    filled state (bottom row), with the FEM's flow-initiation state drawn on every panel: the
+    quasi-static FEM has no time, so it is the same curve at each instant."""
+    instants = instant_states(results)
+    if not instants:
+        return None
+    fem = next((r for r in results if ("discharge", "fem_right") in r.profiles), None)
+    fig, axes = plt.subplots(2, len(instants), figsize=(3.6 * len(instants), 10), sharey=True, squeeze=False)
+    for j, (t, state) in enumerate(instants):
+        for r in results:
+            src, p = mean_profile(r, state)
+            if p is None:
+                continue
+            band(axes[0][j], p["z"], p, "normal", 1e-3, "tab:orange", f"{r.stage} (DEM)")
+            if "normal_change" in p:
+                band(axes[1][j], p["z"], p, "normal_change", 1e-3, "tab:orange", f"{r.stage} (DEM)")
+        if fem is not None:
+            p = fem.profiles[("discharge", "fem_right")]
+            axes[0][j].plot(p["normal"] * 1e-3, p["z"], color="tab:blue", lw=1.5, label=f"{fem.stage}: flow initiation")
+            ch = fem.profiles.get(("discharge", "fem_right_change"))
+            if ch is not None:
+                axes[1][j].plot(ch["normal_change"] * 1e-3, ch["z"], color="tab:blue", lw=1.5,
+                                label=f"{fem.stage}: flow initiation")
+        axes[0][j].set_title(f"t = {t:g} s", fontsize=10)
+        axes[0][j].set_xlabel("wall normal pressure (kPa)")
+        axes[1][j].set_xlabel("change from filling (kPa)")
+        axes[1][j].axvline(0.0, color="k", lw=0.6)
+        for ax in (axes[0][j], axes[1][j]):
+            ax.grid(True, alpha=0.3)
+    for row in axes:
+        row[0].set_ylabel("z (m)")
+    axes[0][0].legend(fontsize=7, loc="upper right")
     fig.tight_layout()
     return png(fig)
 
@@ -179,75 +278,107 @@ def consistency_rows(c):
     return rows
 
 
-def instant_name(names, t_want=1.0):
-    """The group name t_<t> closest to t_want among names like t_0.2, t_1."""
-    best = None
+def sorted_instants(names):
+    """(t, name) of the group names like t_0.2, t_1, sorted by time."""
+    out = []
     for n in names:
         try:
-            t = float(n[2:])
+            out.append((float(n[2:]), n))
         except ValueError:
             continue
-        if best is None or abs(t - t_want) < abs(best[0] - t_want):
-            best = (t, n)
-    return best
+    return sorted(out)
+
+
+def dem_flow_panels(r, f):
+    """One panel of the DEM speed field and flow channel at every stored instant (the ensemble's
+    first member, or the single run)."""
+    root = f["fields"] if "fields/velocity" in f else (f["members/0/fields"] if "members/0/fields/velocity" in f else None)
+    if root is None:
+        return []
+    panels = []
+    for t, n in sorted_instants(list(root["velocity"].keys())):
+        v = root["velocity"][n]
+        ch = root["flow_channel"][n] if "flow_channel" in root and n in root["flow_channel"] else None
+        panels.append(("dem", r.stage, t, {k: v[k][()] for k in ("x", "z", "speed")},
+                       {k: ch[k][()] for k in ("x_left", "x_right", "z")} if ch is not None else None,
+                       float(ch.attrs.get("transition_height_m", float("nan"))) if ch is not None else float("nan")))
+    return panels
+
+
+def fem_flow_panel(r, f):
+    """The FEM's flowing zone at flow initiation with its channel boundary, if the result has it."""
+    if "fields/flowing" not in f or "fields/mesh/nodes" not in f:
+        return []
+    nodes = f["fields/mesh/nodes"][()]
+    elems = f["fields/mesh/elements"][()].reshape(-1, 4)
+    value = f["fields/flow_ratio"][()] if "fields/flow_ratio" in f else f["fields/flowing"][()]
+    cb = f["profiles/discharge/channel_boundary"] if "profiles/discharge/channel_boundary" in f else None
+    return [("fem", r.stage, None, {"nodes": nodes, "elems": elems, "value": value},
+             {"x": cb["x"][()], "z": cb["z"][()]} if cb is not None else None,
+             r.scalars.get("effective_transition_height", float("nan")))]
+
+
+def dem_speed_limit(panels):
+    """The colour scale's top for every DEM panel: the 95th percentile of the cell speeds, so that
+    the outlet's jet (several m/s) does not paint the column above it one colour, and the same
+    at every instant so that the panels compare."""
+    speeds = [np.asarray(f["speed"], dtype=float).ravel() for kind, _, _, f, _, _ in panels if kind == "dem"]
+    speeds = np.concatenate(speeds) if speeds else np.array([])
+    speeds = speeds[np.isfinite(speeds)]
+    return float(np.percentile(speeds, 95)) if len(speeds) else 1.0
+
+
+def draw_dem_flow(fig, ax, stage, t, field, ch, vmax):
+    x, z, sp = field["x"], field["z"], np.ma.masked_invalid(field["speed"])
+    m = ax.pcolormesh(x, z, sp, shading="nearest", cmap="viridis", vmin=0.0, vmax=vmax)
+    fig.colorbar(m, ax=ax, label=f"mean disc speed (m/s, clipped at {vmax:.2g})", extend="max")
+    if ch is not None:
+        ok = np.isfinite(ch["x_left"])
+        ax.plot(ch["x_left"][ok], ch["z"][ok], "r-", lw=2, label="flow-channel boundary")
+        ax.plot(ch["x_right"][ok], ch["z"][ok], "r-", lw=2)
+    ax.set_title(f"{stage}: DEM speed at t = {t:g} s", fontsize=9)
+
+
+def draw_fem_flow(fig, ax, stage, field, ch):
+    from matplotlib.collections import PolyCollection
+    polys = field["nodes"][field["elems"]]
+    # The outlet cells move several times the mean: clip so that the channel stays visible.
+    pc = PolyCollection(polys, array=np.asarray(field["value"], dtype=float), cmap="viridis", edgecolors="face",
+                        linewidths=0.2, clim=(0.0, 2.0))
+    ax.add_collection(pc)
+    ax.autoscale_view()
+    fig.colorbar(pc, ax=ax, label="downward speed / continuity mean speed (clipped at 2)")
+    if ch is not None and len(ch["x"]):
+        ax.plot(ch["x"], ch["z"], "r-", lw=2, label="flow-channel boundary")
+    ax.set_title(f"{stage}: FEM at flow initiation (half model)", fontsize=9)
 
 
 def discharge_figure(results):
-    """Speed field of the DEM discharge near t = 1 s with its flow channel, and the flowing
-    zone of the FEM discharge with its channel boundary; effective transitions dashed."""
+    """The DEM speed field with its flow channel at every instant, and the FEM's flowing zone at
+    flow initiation with its channel boundary; effective transitions dashed."""
     panels = []
     for r in results:
         with h5py.File(r.path, "r") as f:
-            root = f["fields"] if "fields/velocity" in f else (f["members/0/fields"] if "members/0/fields/velocity" in f else None)
-            if root is not None and "velocity" in root:
-                pick = instant_name(list(root["velocity"].keys()))
-                if pick:
-                    t, n = pick
-                    v = root["velocity"][n]
-                    ch = root["flow_channel"][n] if "flow_channel" in root and n in root["flow_channel"] else None
-                    panels.append(("dem", r.stage, t, {k: v[k][()] for k in ("x", "z", "speed")},
-                                   {k: ch[k][()] for k in ("x_left", "x_right", "z")} if ch is not None else None,
-                                   float(ch.attrs.get("transition_height_m", float("nan"))) if ch is not None else float("nan"),
-                                   float(v.attrs.get("silo_width_m", float("nan")))))
-            elif "fields/flowing" in f and "fields/mesh/nodes" in f:
-                nodes = f["fields/mesh/nodes"][()]
-                elems = f["fields/mesh/elements"][()].reshape(-1, 4)
-                value = f["fields/flow_ratio"][()] if "fields/flow_ratio" in f else f["fields/flowing"][()]
-                cb = f["profiles/discharge/channel_boundary"] if "profiles/discharge/channel_boundary" in f else None
-                panels.append(("fem", r.stage, None, {"nodes": nodes, "elems": elems, "value": value},
-                               {"x": cb["x"][()], "z": cb["z"][()]} if cb is not None else None,
-                               r.scalars.get("effective_transition_height", float("nan")), float("nan")))
+            panels += dem_flow_panels(r, f) or fem_flow_panel(r, f)
     if not panels:
         return None
-    from matplotlib.collections import PolyCollection
-    fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 8), squeeze=False)
-    for ax, (kind, stage, t, field, ch, z_eff, width) in zip(axes[0], panels):
+    cols = min(len(panels), 3)
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(5.5 * cols, 8 * rows), squeeze=False)
+    vmax = dem_speed_limit(panels)
+    for ax, (kind, stage, t, field, ch, z_eff) in zip(axes.flat, panels):
         if kind == "dem":
-            x, z, sp = field["x"], field["z"], np.ma.masked_invalid(field["speed"])
-            m = ax.pcolormesh(x, z, sp, shading="nearest", cmap="viridis")
-            fig.colorbar(m, ax=ax, label="mean disc speed (m/s)")
-            if ch is not None:
-                ok = np.isfinite(ch["x_left"])
-                ax.plot(ch["x_left"][ok], ch["z"][ok], "r-", lw=2, label="flow-channel boundary")
-                ax.plot(ch["x_right"][ok], ch["z"][ok], "r-", lw=2)
-            ax.set_title(f"{stage}: DEM speed at t = {t:g} s")
+            draw_dem_flow(fig, ax, stage, t, field, ch, vmax)
         else:
-            polys = field["nodes"][field["elems"]]
-            # The outlet cells move several times the mean: clip so that the channel stays visible.
-            pc = PolyCollection(polys, array=np.asarray(field["value"], dtype=float), cmap="viridis", edgecolors="face",
-                                linewidths=0.2, clim=(0.0, 2.0))
-            ax.add_collection(pc)
-            ax.autoscale_view()
-            fig.colorbar(pc, ax=ax, label="downward speed / continuity mean speed (clipped at 2)")
-            if ch is not None and len(ch["x"]):
-                ax.plot(ch["x"], ch["z"], "r-", lw=2, label="flow-channel boundary")
-            ax.set_title(f"{stage}: FEM at flow initiation (half model)")
+            draw_fem_flow(fig, ax, stage, field, ch)
         if np.isfinite(z_eff):
             ax.axhline(z_eff, color="w", ls="--", lw=1.5, label=f"effective transition {z_eff:.2f} m")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("z (m)")
         ax.set_aspect("equal", adjustable="box")
         ax.legend(fontsize=7, loc="lower right", framealpha=0.9)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
     fig.tight_layout()
     return png(fig)
 
@@ -383,7 +514,263 @@ def fmt(v, unit=""):
     return f"{s} {unit}".strip()
 
 
-def main():
+def embed(figs_dir, name, img):
+    """Writes the figure beside the report and returns its inline <img> (the HTML stands alone)."""
+    with open(os.path.join(figs_dir, name), "wb") as f:
+        f.write(img)
+    return f'<img alt="{html.escape(name)}" src="data:image/png;base64,{base64.b64encode(img).decode()}">'
+
+
+def html_table(cols, rows):
+    return ("<table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in cols) + "</tr>"
+            + "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row) + "</tr>" for row in rows)
+            + "</table>")
+
+
+def md_table(cols, rows):
+    return (["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+            + ["| " + " | ".join(str(c) for c in row) + " |" for row in rows])
+
+
+def verdict_class(v):
+    v = v.lower()
+    if v.startswith(("yes", "consistent", "pass")):
+        return "pass"
+    if v.startswith(("no", "inconsistent", "fail")):
+        return "fail"
+    return "undecided"
+
+
+def verdict_rows(consistency, calibration, results):
+    """Every check the stages decided, with its measured value, its target and its verdict, as
+    the result files state them (consistency.h5, the calibration's targets, the FEM discharge's
+    flow initiation): the report repeats verdicts, it never makes one."""
+    rows = []
+    if consistency is not None:
+        for i in consistency["items"]:
+            ratio = i["name"].startswith("discharge_ratio")
+            k, unit = (1.0, "") if ratio else (1e-3, "kPa")
+            measured = (f"{fmt(100 * i.get('fraction_inside', float('nan')), '%')} inside; RMS "
+                        f"{fmt(i.get('rms', float('nan')) * k, unit)} = {fmt(i.get('rms_over_half_width'))} x half-width")
+            rows.append((f"FEM vs DEM: {i.get('what', i['name'])}", measured,
+                         i.get("criterion", "the band and RMS rule of core/consistency.hpp"),
+                         i.get("verdict", "")))
+    if calibration is not None:
+        for name, got, _sd, se, want, err, tol, verdict, _conf in calibration[1]:
+            if want == "not a target":
+                continue
+            rows.append((f"calibration: {name}", f"{got} (se {se})" if se else got, f"{want} +- {tol}",
+                         verdict.split(" (")[0]))
+    for r in results:
+        if "flow_initiated" in r.scalars:
+            rows.append((f"{r.stage}: the flow initiates", "yes" if r.scalars["flow_initiated"] >= 0.5 else "no",
+                         "the gate reaction reaches its residual", "yes" if r.scalars["flow_initiated"] >= 0.5 else "NO"))
+    return rows
+
+
+def verdict_section(consistency, calibration, results):
+    rows = verdict_rows(consistency, calibration, results)
+    if not rows:
+        return None
+    cols = ["check", "measured", "target or reference", "verdict"]
+    body = ("<table class='verdicts'><tr>" + "".join(f"<th>{c}</th>" for c in cols) + "</tr>"
+            + "".join(f"<tr class='{verdict_class(v)}'>" + "".join(f"<td>{html.escape(x)}</td>" for x in (c, m, t, v))
+                      + "</tr>" for c, m, t, v in rows) + "</table>")
+    counts = {k: sum(verdict_class(r[3]) == k for r in rows) for k in ("pass", "fail", "undecided")}
+    lead = f"<p>{counts['pass']} passed, {counts['fail']} failed, {counts['undecided']} undecided.</p>"
+    md = [f"{counts['pass']} passed, {counts['fail']} failed, {counts['undecided']} undecided.", ""] + md_table(cols, rows)
+    return ("Verdicts", lead + body, md)
+
+
+def consistency_section(c, validation, figs_dir):
+    if validation == "same_material":
+        lead = (f"<p class='verdict'>FEM against the full-scale DEM silo of the same material, after filling: "
+                f"<b>{html.escape(c['verdict'].upper())}</b></p>"
+                "<p>Consistent: the FEM lies inside the DEM 5-95% band over at least 80% of the wall between 10% "
+                "and 90% of the fill height, and RMS(FEM - DEM mean) is at most the band's mean half-width; "
+                "undecided: fewer than 5 DEM members (a Student t interval of the mean is shown instead of a band).</p>")
+        md = [f"**FEM against the DEM silo of the same material, after filling: {c['verdict'].upper()}**", ""]
+        title = "Verdict: FEM against the DEM silo"
+    else:
+        lead = ("<p class='verdict'><b>Reproduction, not a consistency check</b>: the FEM and DEM stages run their "
+                "scenes as written (the benchmark's own pairing may model two different materials), so these "
+                "figures compare the two; they do not validate one against the other.</p>")
+        md = ["**Reproduction, not a consistency check** (the stages may model different materials)", ""]
+        title = "FEM against DEM (reproduction)"
+    cols = ["comparison", "what", "DEM members", "band", "range", "FEM inside the band", "RMS(FEM - DEM mean)",
+            "mean band half-width", "RMS / half-width", "verdict"]
+    # The reason each item carries repeats these columns in a sentence (the log's form): not shown.
+    rows = [r[:-1] for r in consistency_rows(c)]
+    body = lead + html_table(cols, rows)
+    md += md_table(cols, rows)
+    img = consistency_figure(c)
+    if img:
+        body += embed(figs_dir, "consistency.png", img)
+        md += ["", "![consistency](report/consistency.png)"]
+    return (title, body, md)
+
+
+def cost_section(results, reused, total_seconds):
+    rows, md_rows = [], []
+    for r in results:
+        # A stage taken from the cache was computed by an earlier silo, possibly another commit
+        # (the cache key holds the model versions, workflows/src/stage_cache.hpp): say which.
+        origin = "reused from the cache" if r.stage in reused else "computed in this run"
+        by = f"silo {r.prov.get('version', '?')}, commit {r.prov.get('git_commit', '?')}"
+        rows.append((r.stage, r.scene.get("kind", ""), r.scene.get("name", ""), fmt(r.wall_time, "s"),
+                     fmt(r.prov.get("threads")), str(r.prov.get("seeds", r.prov.get("seed", ""))), origin, by))
+        md_rows.append((r.stage, r.scene.get("kind", ""), fmt(r.wall_time, "s"), origin, by))
+    cols = ["stage", "kind", "scene", "wall time", "threads", "seed(s)", "this run", "computed by"]
+    return ("Cost of each stage", html_table(cols, rows) + f"<p>Total pipeline time: {fmt(total_seconds, 's')}.</p>",
+            md_table(["stage", "kind", "wall time", "this run", "computed by"], md_rows)
+            + ["", f"Total: {fmt(total_seconds, 's')}"])
+
+
+def profile_section(results, state, title, figs_dir):
+    img = profile_figure(results, state, title)
+    if not img:
+        return None
+    cols = ["stage", "profile", "max p_n (kPa)", "at z (m)", "p_n at the lowest point (kPa)"]
+    rows = []
+    for r in results:
+        for (st, src), p in sorted(r.profiles.items()):
+            if st != state or len(p["z"]) == 0 or "normal" not in p:
+                continue
+            i = int(np.argmax(p["normal"]))
+            j = int(np.argmin(p["z"]))
+            rows.append((r.stage, p["label"], fmt(p["normal"][i] / 1e3), fmt(p["z"][i]), fmt(p["normal"][j] / 1e3)))
+    return (title, embed(figs_dir, f"profiles_{state}.png", img) + html_table(cols, rows),
+            [f"![{title}](report/profiles_{state}.png)", ""] + md_table(cols, rows))
+
+
+def instants_section(results, figs_dir):
+    img = instants_figure(results)
+    if not img:
+        return None
+    note = ("<p>Top: the wall normal pressure at each instant of the DEM discharge (both walls' mean, ensemble "
+            "mean and 5-95% band); bottom: its change from the filled state. The quasi-static FEM has no time: "
+            "its flow-initiation state is drawn on every panel.</p>")
+    cols = ["stage", "instant", "max p_n (kPa)", "at z (m)", "largest rise from filling (kPa)", "at z (m)",
+            "largest fall from filling (kPa)", "at z (m)"]
+    rows = []
+    fem = next((r for r in results if ("discharge", "fem_right_change") in r.profiles), None)
+    for t, state in instant_states(results):
+        for r in results:
+            _src, p = mean_profile(r, state)
+            if p is not None and "normal_change" in p:
+                rows.append((r.stage, f"t = {t:g} s") + extremes(p["z"], p["normal"], p["normal_change"]))
+    if fem is not None:
+        p = fem.profiles[("discharge", "fem_right")]
+        ch = fem.profiles[("discharge", "fem_right_change")]
+        rows.append((fem.stage, "flow initiation") + extremes(ch["z"], np.interp(ch["z"], p["z"], p["normal"]),
+                                                              ch["normal_change"]))
+    return ("Wall pressures at the discharge instants",
+            note + embed(figs_dir, "profiles_instants.png", img) + html_table(cols, rows),
+            ["![instants](report/profiles_instants.png)", ""] + md_table(cols, rows))
+
+
+def extremes(z, normal, change):
+    """Where the profile's pressure and its change from filling are largest (cells of a table)."""
+    i, j, k = int(np.argmax(normal)), int(np.argmax(change)), int(np.argmin(change))
+    return (fmt(normal[i] / 1e3), fmt(z[i]), fmt(change[j] / 1e3), fmt(z[j]), fmt(change[k] / 1e3), fmt(z[k]))
+
+
+def scalar_section(results, names, title, cols):
+    rows = []
+    for r in results:
+        for name in names:
+            if name in r.scalars:
+                se = r.scalars.get(name + "_se")
+                rows.append((r.stage, name, fmt(r.scalars[name]), fmt(se) if se is not None else "given (not fitted)"))
+    if not rows:
+        return None
+    return (title, html_table(cols, rows), md_table(cols, rows))
+
+
+def series_rows(results):
+    rows = []
+    for r in results:
+        for name, sr in sorted(r.series.items()):
+            for k in series_quantities(sr):
+                v = np.asarray(sr[k], dtype=float)
+                v = v[np.isfinite(v)]  # e.g. no flow channel yet: the transition is undefined
+                if len(v) == 0:
+                    continue
+                rows.append((r.stage, name, k, r.series_units.get((name, k), "") or "-", fmt(float(v[0])),
+                             fmt(float(v[-1])), fmt(float(np.min(v))), fmt(float(np.max(v))), str(len(v))))
+    return rows
+
+
+def series_section(results, figs_dir):
+    img = series_figure(results)
+    if not img:
+        return None
+    cols = ["stage", "series", "quantity", "unit", "first", "last", "min", "max", "finite points"]
+    rows = series_rows(results)
+    return ("Time series (flow rate, porosity, repose, gate reaction, ...)",
+            embed(figs_dir, "series.png", img) + html_table(cols, rows),
+            ["![time series](report/series.png)", ""] + md_table(cols, rows))
+
+
+def calibration_section(cal):
+    attrs, rows, material = cal
+    head = (f"<p>Method: {html.escape(attrs.get('method', 'forward measurement'))}; model "
+            f"{html.escape(attrs.get('model', ''))}; stopped: {html.escape(attrs.get('stop_reason', ''))}.</p>")
+    cols = ["quantity", "reached (mean)", "sd over seeds", "se of the mean", "target", "abs. error", "tolerance",
+            "verdict (yes: abs. error + k se <= tolerance; NO: abs. error - k se > tolerance; k = z, or its Student t equivalent)",
+            "confidence"]
+    mat = "<p>Macro material handed to the FEM and analytic stages:</p>" + html_table(["key", "value"], material)
+    md = md_table(cols, rows) + ["", "Material: " + ", ".join(f"{k} = {v}" for k, v in material)]
+    return ("Calibration against its targets", head + html_table(cols, rows) + mat, md)
+
+
+def discharge_section(results, figs_dir):
+    img = discharge_figure(results)
+    rows = discharge_rows(results)
+    if not (img or rows):
+        return None
+    body, md = "", []
+    if img:
+        body += embed(figs_dir, "discharge_flow.png", img)
+        md += ["![flow channels](report/discharge_flow.png)", ""]
+    cols = ["stage", "quantity", "value"]
+    return ("Discharge: flow rate, flow channel and effective transition", body + html_table(cols, rows),
+            md + md_table(cols, rows))
+
+
+def all_scalars_section(results):
+    rows = [(r.stage, k, fmt(r.scalars[k], r.units.get(k, ""))) for r in results for k in sorted(r.scalars)
+            if not k.endswith(("_p05", "_p95", "_std"))]
+    return ("All scalar results", html_table(["stage", "name", "value"], rows), [])
+
+
+STYLE = ("body{font-family:sans-serif;max-width:1200px;margin:2em auto}table{border-collapse:collapse}"
+         "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}img{max-width:100%}"
+         "tr.pass td:last-child{background:#d8f0d8}tr.fail td:last-child{background:#f6d0d0}"
+         "tr.undecided td:last-child{background:#f3ecc8}")
+
+
+def write_atomically(path, content):
+    tmp = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".partial")
+    with open(tmp, "w") as f:
+        f.write(content)
+    os.replace(tmp, path)
+
+
+def write_pages(out, head, sections):
+    body = "".join(f"<h2>{html.escape(t)}</h2>{b}" for t, b, _ in sections)
+    write_atomically(os.path.join(out, "report.html"),
+                     "<!DOCTYPE html><html><head><meta charset='utf-8'><title>silo validation report</title>"
+                     f"<style>{STYLE}</style></head><body><h1>silo validation report</h1><p>{head}</p>{body}"
+                     "</body></html>")
+    lines = ["# silo validation report", "", head, ""]
+    for t, _, m in sections:
+        if m:
+            lines += [f"## {t}", ""] + m + [""]
+    write_atomically(os.path.join(out, "summary.md"), "\n".join(lines))
+
+
+def parse_args():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
     ap.add_argument("--profile", default="")
@@ -394,193 +781,45 @@ def main():
     ap.add_argument("--reused", action="append", default=[],
                     help="a stage whose result the pipeline took from its cache (repeatable)")
     ap.add_argument("stages", nargs="+")
-    a = ap.parse_args()
+    return ap.parse_args()
+
+
+def main():
+    a = parse_args()
     results = [Result(*s.split("=", 1)) for s in a.stages]
     figs_dir = os.path.join(a.out, "report")
     os.makedirs(figs_dir, exist_ok=True)
-
-    sections = []  # (title, html body, markdown lines)
-
-    if a.consistency:
-        c = read_consistency(a.consistency)
-        if a.validation == "same_material":
-            lead = (f"<p class='verdict'>FEM against the full-scale DEM silo of the same material, after filling: "
-                    f"<b>{html.escape(c['verdict'].upper())}</b></p>"
-                    "<p>Consistent: the FEM lies inside the DEM 5-95% band over at least 80% of the wall between 10% "
-                    "and 90% of the fill height, and RMS(FEM - DEM mean) is at most the band's mean half-width; "
-                    "undecided: fewer than 5 DEM members (a Student t interval of the mean is shown instead of a band).</p>")
-            md_lead = [f"**FEM against the DEM silo of the same material, after filling: {c['verdict'].upper()}**", ""]
-        else:
-            lead = ("<p class='verdict'><b>Reproduction, not a consistency check</b>: the FEM and DEM stages run their "
-                    "scenes as written (the benchmark's own pairing may model two different materials), so these "
-                    "figures compare the two; they do not validate one against the other.</p>")
-            md_lead = ["**Reproduction, not a consistency check** (the stages may model different materials)", ""]
-        cols = ["comparison", "what", "DEM members", "band", "range", "FEM inside the band", "RMS(FEM - DEM mean)",
-                "mean band half-width", "RMS / half-width", "verdict", "why"]
-        rows = consistency_rows(c)
-        table = ("<table><tr>" + "".join(f"<th>{x}</th>" for x in cols) + "</tr>"
-                 + "".join("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in r) + "</tr>" for r in rows) + "</table>")
-        img = consistency_figure(c)
-        body = lead + table
-        md = md_lead + ["| " + " | ".join(cols[:-1]) + " |", "|" + "---|" * (len(cols) - 1)]
-        md += ["| " + " | ".join(r[:-1]) + " |" for r in rows]
-        if img:
-            with open(os.path.join(figs_dir, "consistency.png"), "wb") as f:
-                f.write(img)
-            body += f'<img src="data:image/png;base64,{base64.b64encode(img).decode()}">'
-            md += ["", "![consistency](report/consistency.png)"]
-        sections.append(("Verdict: FEM against the DEM silo" if a.validation == "same_material"
-                         else "FEM against DEM (reproduction)", body, md))
-
-    rows, md = [], []
-    for r in results:
-        # A stage taken from the cache was computed by an earlier silo, possibly another commit
-        # (the cache key holds the model versions, workflows/src/stage_cache.hpp): say which.
-        origin = "reused from the cache" if r.stage in a.reused else "computed in this run"
-        by = f"silo {r.prov.get('version', '?')}, commit {r.prov.get('git_commit', '?')}"
-        rows.append(f"<tr><td>{r.stage}</td><td>{html.escape(r.scene.get('kind', ''))}</td>"
-                    f"<td>{html.escape(r.scene.get('name', ''))}</td><td>{fmt(r.wall_time, 's')}</td>"
-                    f"<td>{fmt(r.prov.get('threads'))}</td><td>{html.escape(str(r.prov.get('seeds', r.prov.get('seed', ''))))}</td>"
-                    f"<td>{origin}</td><td>{html.escape(by)}</td></tr>")
-        md.append(f"| {r.stage} | {r.scene.get('kind', '')} | {fmt(r.wall_time, 's')} | {origin} | {by} |")
-    sections.append(("Cost of each stage",
-                     "<table><tr><th>stage</th><th>kind</th><th>scene</th><th>wall time</th><th>threads</th><th>seed(s)</th>"
-                     "<th>this run</th><th>computed by</th></tr>"
-                     + "".join(rows) + f"</table><p>Total pipeline time: {fmt(a.total_seconds, 's')}.</p>",
-                     ["| stage | kind | wall time | this run | computed by |", "|---|---|---|---|---|"] + md
-                     + ["", f"Total: {fmt(a.total_seconds, 's')}"]))
-
-    images = {}
-    for state, title in (("filled", "Wall pressures after filling"), ("discharge", "Wall pressures during discharge")):
-        img = profile_figure(results, state, title)
-        if img:
-            images[state] = img
-            with open(os.path.join(figs_dir, f"profiles_{state}.png"), "wb") as f:
-                f.write(img)
-            rows, md = [], ["| stage | profile | max p_n (kPa) | at z (m) | p_n at the lowest point (kPa) |",
-                            "|---|---|---|---|---|"]
-            for r in results:
-                for (st, src), p in sorted(r.profiles.items()):
-                    if st != state or len(p["z"]) == 0:
-                        continue
-                    i = int(np.argmax(p["normal"]))
-                    j = int(np.argmin(p["z"]))
-                    cells = [r.stage, html.escape(p["label"]), fmt(p["normal"][i] / 1e3), fmt(p["z"][i]), fmt(p["normal"][j] / 1e3)]
-                    rows.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-                    md.append("| " + " | ".join(cells) + " |")
-            table = ("<table><tr><th>stage</th><th>profile</th><th>max p_n (kPa)</th><th>at z (m)</th>"
-                     "<th>p_n at the lowest point (kPa)</th></tr>" + "".join(rows) + "</table>")
-            sections.append((title, f'<img src="data:image/png;base64,{base64.b64encode(img).decode()}">' + table,
-                             [f"![{title}](report/profiles_{state}.png)", ""] + md))
-
-    fit_rows, fit_md = [], []
-    for r in results:
-        for name in ("janssen_k", "janssen_mu", "k", "mu"):
-            if name in r.scalars:
-                se = r.scalars.get(name + "_se")
-                se_text = fmt(se) if se is not None else "given (not fitted)"
-                fit_rows.append(f"<tr><td>{r.stage}</td><td>{name}</td><td>{fmt(r.scalars[name])}</td><td>{se_text}</td></tr>")
-                fit_md.append(f"| {r.stage} | {name} | {fmt(r.scalars[name])} | {se_text} |")
-    if fit_rows:
-        sections.append(("Lateral pressure ratio and wall friction",
-                         "<table><tr><th>stage</th><th>quantity</th><th>value</th><th>std. error</th></tr>"
-                         + "".join(fit_rows) + "</table>",
-                         ["| stage | quantity | value | std. error |", "|---|---|---|---|"] + fit_md))
-
-    eq_rows, eq_md = [], []
-    for r in results:
-        if "equilibrium_error" in r.scalars:
-            eq_rows.append(f"<tr><td>{r.stage}</td><td>{fmt(r.scalars['equilibrium_error'])}</td></tr>")
-            eq_md.append(f"| {r.stage} | {fmt(r.scalars['equilibrium_error'])} |")
-    if eq_rows:
-        sections.append(("Vertical equilibrium (|weight - base - wall| / weight)",
-                         "<table><tr><th>stage</th><th>relative error</th></tr>" + "".join(eq_rows) + "</table>",
-                         ["| stage | relative error |", "|---|---|"] + eq_md))
-
-    img = series_figure(results)
-    if img:
-        with open(os.path.join(figs_dir, "series.png"), "wb") as f:
-            f.write(img)
-        rows, md = [], ["| stage | series | quantity | first | last | min | max | finite points |", "|---|---|---|---|---|---|---|---|"]
-        for r in results:
-            for name, sr in sorted(r.series.items()):
-                for k, v in sorted(sr.items()):
-                    if k == "t" or k.endswith(("_p05", "_p95", "_std")) or len(v) != len(sr["t"]) or len(v) == 0:
-                        continue
-                    v = np.asarray(v, dtype=float)
-                    v = v[np.isfinite(v)]  # e.g. no flow channel yet: the transition is undefined
-                    if len(v) == 0:
-                        continue
-                    cells = [r.stage, name, k, fmt(float(v[0])), fmt(float(v[-1])), fmt(float(np.min(v))),
-                             fmt(float(np.max(v))), str(len(v))]
-                    rows.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells) + "</tr>")
-                    md.append("| " + " | ".join(cells) + " |")
-        table = ("<table><tr><th>stage</th><th>series</th><th>quantity</th><th>first</th><th>last</th><th>min</th>"
-                 "<th>max</th><th>finite points</th></tr>" + "".join(rows) + "</table>")
-        sections.append(("Time series (flow rate, solver steps, ...)",
-                         f'<img src="data:image/png;base64,{base64.b64encode(img).decode()}">' + table,
-                         ["![time series](report/series.png)", ""] + md))
-
+    consistency = read_consistency(a.consistency) if a.consistency else None
     cal = calibration_rows(results)
-    if cal:
-        attrs, rows, material = cal
-        head = (f"<p>Method: {html.escape(attrs.get('method', 'forward measurement'))}; model "
-                f"{html.escape(attrs.get('model', ''))}; stopped: {html.escape(attrs.get('stop_reason', ''))}.</p>")
-        cols = ["quantity", "reached (mean)", "sd over seeds", "se of the mean", "target", "abs. error", "tolerance",
-                "verdict (yes: abs. error + k se <= tolerance; NO: abs. error - k se > tolerance; k = z, or its Student t equivalent)", "confidence"]
-        table = ("<table><tr>" + "".join(f"<th>{c}</th>" for c in cols) + "</tr>"
-                 + "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in rows) + "</table>")
-        mat = ("<p>Macro material handed to the FEM and analytic stages:</p><table><tr><th>key</th><th>value</th></tr>"
-               + "".join(f"<tr><td>{k}</td><td>{html.escape(v)}</td></tr>" for k, v in material) + "</table>")
-        md = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)] + ["| " + " | ".join(row) + " |" for row in rows]
-        md += ["", "Material: " + ", ".join(f"{k} = {v}" for k, v in material)]
-        sections.append(("Calibration against its targets", head + table + mat, md))
-
-    img = discharge_figure(results)
-    rows = discharge_rows(results)
-    if img or rows:
-        body, md = "", []
-        if img:
-            with open(os.path.join(figs_dir, "discharge_flow.png"), "wb") as f:
-                f.write(img)
-            body += f'<img src="data:image/png;base64,{base64.b64encode(img).decode()}">'
-            md += ["![flow channels](report/discharge_flow.png)", ""]
-        body += ("<table><tr><th>stage</th><th>quantity</th><th>value</th></tr>"
-                 + "".join(f"<tr><td>{a}</td><td>{html.escape(b)}</td><td>{html.escape(c)}</td></tr>" for a, b, c in rows)
-                 + "</table>")
-        md += ["| stage | quantity | value |", "|---|---|---|"] + [f"| {a} | {b} | {c} |" for a, b, c in rows]
-        sections.append(("Discharge: flow rate, flow channel and effective transition", body, md))
-
-    sc_rows, sc_md = [], []
-    for r in results:
-        for k in sorted(r.scalars):
-            if k.endswith(("_p05", "_p95", "_std")):
-                continue
-            sc_rows.append(f"<tr><td>{r.stage}</td><td>{k}</td><td>{fmt(r.scalars[k], r.units.get(k, ''))}</td></tr>")
-    sections.append(("All scalar results", "<table><tr><th>stage</th><th>name</th><th>value</th></tr>" + "".join(sc_rows) + "</table>", []))
-
+    sections = [
+        verdict_section(consistency if a.validation == "same_material" else None, cal, results),
+        consistency_section(consistency, a.validation, figs_dir) if consistency is not None else None,
+        cost_section(results, a.reused, a.total_seconds),
+        profile_section(results, "filled", "Wall pressures after filling", figs_dir),
+        profile_section(results, "discharge", "Wall pressures during discharge", figs_dir),
+        instants_section(results, figs_dir),
+        scalar_section(results, ("janssen_k", "janssen_mu", "k", "mu"), "Lateral pressure ratio and wall friction",
+                       ["stage", "quantity", "value", "std. error"]),
+        equilibrium_section(results),
+        series_section(results, figs_dir),
+        calibration_section(cal) if cal else None,
+        discharge_section(results, figs_dir),
+        all_scalars_section(results),
+    ]
     prov = results[0].prov
     run_by = a.silo or f"silo {prov.get('version', '?')}, commit {prov.get('git_commit', '?')}"
     reused = f"; reused from the cache: {', '.join(a.reused)}" if a.reused else ""
-    head = f"{html.escape(run_by)}, profile {html.escape(a.profile)}{html.escape(reused)}"
-    body = "".join(f"<h2>{html.escape(t)}</h2>{b}" for t, b, _ in sections)
-    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>silo validation report</title>"
-            "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto}table{border-collapse:collapse}"
-            "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}img{max-width:100%}</style></head><body>"
-            f"<h1>silo validation report</h1><p>{head}</p>{body}</body></html>")
-    tmp = os.path.join(a.out, ".report.html.partial")
-    with open(tmp, "w") as f:
-        f.write(page)
-    os.replace(tmp, os.path.join(a.out, "report.html"))
-    lines = [f"# silo validation report", "", head, ""]
-    for t, _, m in sections:
-        if m:
-            lines += [f"## {t}", ""] + m + [""]
-    tmp = os.path.join(a.out, ".summary.md.partial")
-    with open(tmp, "w") as f:
-        f.write("\n".join(lines))
-    os.replace(tmp, os.path.join(a.out, "summary.md"))
+    write_pages(a.out, f"{html.escape(run_by)}, profile {html.escape(a.profile)}{html.escape(reused)}",
+                [s for s in sections if s is not None])
     return 0
+
+
+def equilibrium_section(results):
+    rows = [(r.stage, fmt(r.scalars["equilibrium_error"])) for r in results if "equilibrium_error" in r.scalars]
+    if not rows:
+        return None
+    cols = ["stage", "relative error"]
+    return ("Vertical equilibrium (|weight - base - wall| / weight)", html_table(cols, rows), md_table(cols, rows))
 
 
 if __name__ == "__main__":

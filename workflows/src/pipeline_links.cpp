@@ -151,6 +151,12 @@ void write_figures(ResultWriter& w, const std::string& name, const std::string& 
   w.set_attribute(g, "rms_over_half_width", f.rms_over_half_width);
   w.set_attribute(g, "verdict", to_string(f.verdict));
   w.set_attribute(g, "reason", f.reason);
+  // The rule the verdict applied (compare_with_ensemble's defaults, core/consistency.hpp), for the
+  // report's verdict table: it states targets, it does not make them.
+  w.set_attribute(g, "criterion",
+                  fmt::format("at least {:.0f}% of the compared range inside the DEM band and RMS(FEM - DEM mean) at "
+                              "most the band's mean half-width; undecided below {} members",
+                              100.0 * ConsistencyOptions{}.inside_required, ConsistencyOptions{}.min_band_members));
   w.write_scalar(
       "consistency_" + name + "_fraction_inside",
       {f.fraction_inside, "", "fraction of 10-90% of the fill height where the FEM lies in the DEM band: " + what});
