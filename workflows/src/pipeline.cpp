@@ -97,6 +97,22 @@ void add_pipeline_schema(Schema& s) {
           .help(fmt::format("{} profile: ensemble members of the {} stage", profile, st.name));
     }
   }
+  for (const char* profile : {"quick", "full"})
+    s.string_list(fmt::format("pipeline.{}.fem_fill_variants", profile), std::vector<std::string>{})
+        .help(fmt::format("{} profile: variants of the FEM filling, each \"NAME: KEY=VALUE; KEY=VALUE\" (e.g. "
+                          "\"smooth_base: fem.base.condition=smooth\"): the fem_fill scene with its overrides and "
+                          "these, run as stage fem_fill_NAME and drawn beside it",
+                          profile));
+  s.string_list("pipeline.parts", std::vector<std::string>{})
+      .help(
+          "pipeline files (relative to this one) run one after the other with this profile, each into "
+          "<output>/<its scene.name>/, instead of stages of this file's own; report.html then joins their "
+          "verdicts (the benchmark: data/pipelines/benchmark.toml)");
+  s.string_list("pipeline.scale_pair", std::vector<std::string>{})
+      .help(
+          "two part names (scene.name of two pipeline.parts) whose silos are geometrically similar, e.g. "
+          "exercises 1A and 1B: the report draws their filled wall pressures in dimensionless form, p/(gamma W) "
+          "against z/W");
   s.add_kind({"pipeline", {"scene", "pipeline"}, "the end-to-end chain of stages and the report (silo pipeline)"});
 }
 
@@ -303,6 +319,7 @@ namespace {
 // that a typo in the last stage's scene does not surface after an hour of computing.
 struct ParsedStage {
   const StageSpec* spec = nullptr;
+  std::string name;  // spec->name, or fem_fill_<variant> for a variant of the FEM filling
   std::string text, origin;
   std::vector<std::string> overrides;
   std::optional<Scene> scene;
@@ -324,8 +341,51 @@ Scene parse_and_check(const ParsedStage& p) {
     run_calibration_scene(scene, check);
   else
     throw InputError(
-        fmt::format("{}: stage {} needs a scene of an engine kind, not '{}'", p.origin, p.spec->name, scene.kind()));
+        fmt::format("{}: stage {} needs a scene of an engine kind, not '{}'", p.origin, p.name, scene.kind()));
   return scene;
+}
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+}
+
+ParsedStage* find_stage(std::vector<ParsedStage>& stages, const std::string& name) {
+  for (auto& p : stages)
+    if (name == p.name) return &p;
+  return nullptr;
+}
+
+// The FEM filling's variants, each "NAME: KEY=VALUE; KEY=VALUE ...": the fem_fill scene with
+// its overrides and the variant's, run as stage fem_fill_NAME (exercise 1 asks for the rough and
+// the smooth base, and for gravity against layers, on one solid).
+std::vector<ParsedStage> fem_fill_variants(const Scene& pipe, const std::string& profile, const fs::path& file,
+                                           const ParsedStage& fill) {
+  const std::string key = fmt::format("pipeline.{}.fem_fill_variants", profile);
+  std::vector<ParsedStage> out;
+  for (const std::string& entry : pipe.string_list(key)) {
+    const auto colon = entry.find(':');
+    const std::string name = colon == std::string::npos ? "" : trim(entry.substr(0, colon));
+    const bool name_ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+    if (!name_ok)
+      throw InputError(
+          fmt::format("{}: {}: '{}': each variant is \"NAME: KEY=VALUE; KEY=VALUE\" with NAME of a-z, 0-9 and _",
+                      file.string(), key, entry));
+    ParsedStage p = fill;
+    p.name = "fem_fill_" + name;
+    if (std::any_of(out.begin(), out.end(), [&](const ParsedStage& q) { return q.name == p.name; }))
+      throw InputError(fmt::format("{}: {}: variant '{}' is named twice", file.string(), key, name));
+    std::stringstream rest(entry.substr(colon + 1));
+    for (std::string item; std::getline(rest, item, ';');)
+      if (!trim(item).empty()) p.overrides.push_back(trim(item));
+    p.origin = fill.origin + " (variant " + name + " of " + key + ")";
+    p.scene = parse_and_check(p);
+    out.push_back(std::move(p));
+  }
+  return out;
 }
 
 std::vector<ParsedStage> parse_stages(const Scene& pipe, const std::string& profile, const fs::path& file,
@@ -336,18 +396,21 @@ std::vector<ParsedStage> parse_stages(const Scene& pipe, const std::string& prof
     if (ref.empty()) continue;
     ParsedStage p;
     p.spec = &spec;
+    p.name = spec.name;
     p.text = stage_scene_text(ref, file, embedded, &p.origin);
     p.overrides = pipe.string_list(fmt::format("pipeline.{}.{}_set", profile, spec.name));
     p.scene = parse_and_check(p);
     out.push_back(std::move(p));
+    if (out.back().name == "fem_fill") {
+      const auto variants = fem_fill_variants(pipe, profile, file, out.back());
+      out.insert(out.end(), variants.begin(), variants.end());
+    }
   }
+  if (!find_stage(out, "fem_fill") && !pipe.string_list(fmt::format("pipeline.{}.fem_fill_variants", profile)).empty())
+    throw InputError(
+        fmt::format("{}: pipeline.{}.fem_fill_variants needs a fem_fill stage to vary (pipeline.{}.fem_fill)",
+                    file.string(), profile, profile));
   return out;
-}
-
-ParsedStage* find_stage(std::vector<ParsedStage>& stages, const std::string& name) {
-  for (auto& p : stages)
-    if (name == p.spec->name) return &p;
-  return nullptr;
 }
 
 // Links decided from the scenes alone: the calibration's fill test copies the DEM silo's
@@ -367,8 +430,7 @@ void link_scenes(std::vector<ParsedStage>& stages, std::ostream& log) {
 
 bool hands_discs_over(const std::vector<ParsedStage>& stages, bool same_material) {
   for (const auto& p : stages)
-    if (std::string(p.spec->name) == "calibration")
-      return same_material && p.scene->string("calibration.model") == "dem_virtual_lab";
+    if (p.name == "calibration") return same_material && p.scene->string("calibration.model") == "dem_virtual_lab";
   return false;
 }
 
@@ -443,7 +505,7 @@ class StagePlanner {
     const StageSpec& spec = *ps.spec;
     const Scene& scene = *ps.scene;
     Stage st;
-    st.name = spec.name;
+    st.name = ps.name;
     st.overrides = ps.overrides;
     st.seeds = static_cast<int>(pipe_.integer(fmt::format("pipeline.{}.{}_seeds", profile_, spec.name)));
     // What determines the result (stage_cache.hpp): not the silo version or commit.
@@ -624,6 +686,121 @@ void write_report(const std::vector<Stage>& stages, const std::vector<std::strin
 
 }  // namespace
 
+namespace {
+
+struct Part {
+  std::string name;
+  fs::path file;
+};
+
+// The parts of a pipeline of pipelines, each read and its stages checked before any runs (a typo
+// in the last part must not surface after the first has computed for an hour).
+std::vector<Part> read_parts(const Scene& pipe, const std::string& origin, const fs::path& file,
+                             const std::string& profile) {
+  if (file.empty()) throw InputError("the embedded default pipeline has no pipeline.parts");
+  std::vector<Part> parts;
+  for (const std::string& ref : pipe.string_list("pipeline.parts")) {
+    Part part{"", (file.parent_path() / ref).lexically_normal()};
+    std::string part_origin;
+    if (!fs::exists(part.file))
+      throw InputError(
+          fmt::format("{}: pipeline.parts: '{}' not found (looked for {})", origin, ref, part.file.string()));
+    const Scene sub = read_pipeline_scene(part.file, &part_origin);
+    if (!sub.string_list("pipeline.parts").empty())
+      throw InputError(fmt::format("{}: pipeline.parts: '{}' has parts of its own; a part runs stages", origin, ref));
+    part.name = sub.string("scene.name");
+    for (const auto& other : parts)
+      if (other.name == part.name)
+        throw InputError(
+            fmt::format("{}: pipeline.parts: two parts are named '{}' (scene.name); each needs a folder "
+                        "of its own",
+                        origin, part.name));
+    if (parse_stages(sub, profile, part.file, false).empty())
+      throw InputError(fmt::format("{}: part '{}' names no stage scene for profile '{}'", origin, ref, profile));
+    parts.push_back(part);
+  }
+  const auto pair = pipe.string_list("pipeline.scale_pair");
+  if (!pair.empty() && pair.size() != 2)
+    throw InputError(
+        fmt::format("{}: pipeline.scale_pair: {} names; allowed: exactly two part names", origin, pair.size()));
+  for (const auto& name : pair)
+    if (std::none_of(parts.begin(), parts.end(), [&](const Part& p) { return p.name == name; }))
+      throw InputError(fmt::format("{}: pipeline.scale_pair: '{}' is not the scene.name of a part", origin, name));
+  return parts;
+}
+
+// report.html and summary.md of a pipeline of pipelines (workflows/plots/benchmark_report.py).
+void write_parts_report(const Scene& pipe, const std::vector<Part>& parts, const std::vector<std::string>& failed,
+                        const fs::path& out, const std::string& profile, double total_seconds, std::ostream& log) {
+  const fs::path dir = out / "cache";
+  for (const auto& [name, text] : {std::pair<const char*, std::string_view>{"report.py", embedded::report_py},
+                                   {"benchmark_report.py", embedded::benchmark_report_py}}) {
+    std::ofstream f(dir / name);
+    f << text;
+  }
+  std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' --out '{}' --profile {} --total-seconds {:.1f}", SILO_PYTHON,
+                                (dir / "benchmark_report.py").string(), out.string(), profile, total_seconds);
+  cmd += fmt::format(" --silo 'silo {}, commit {}'", silo_version(), silo_git_commit());
+  for (const auto& name : pipe.string_list("pipeline.scale_pair")) cmd += " --scale-pair " + name;
+  for (const auto& name : failed) cmd += " --failed " + name;
+  for (const auto& p : parts) cmd += fmt::format(" '{}={}'", p.name, (out / p.name).string());
+  const fs::path report_log = out / "logs" / "report.log";
+  cmd += " > '" + report_log.string() + "' 2>&1";
+  if (std::system(cmd.c_str()) != 0) throw RunError("pipeline: the report failed:\n" + log_tail(report_log));
+  log << "wrote " << (out / "report.html").string() << " and " << (out / "summary.md").string() << "\n";
+}
+
+// Every part's cache is the parent's (a link), so that a stage two parts share (the same
+// calibration, say) runs once: a key is the hash of all that determines the result
+// (stage_cache.hpp), so sharing is safe.
+void share_cache(const fs::path& part_out) {
+  fs::create_directories(part_out);
+  const fs::path link = part_out / "cache";
+  std::error_code ec;
+  if (fs::is_symlink(link, ec) || fs::exists(link, ec)) return;
+  fs::create_directory_symlink(fs::path("..") / "cache", link);
+}
+
+// Runs every part; a part that fails is named, the others still run, and the report says which.
+int run_parts(const Scene& pipe, const std::string& origin, const fs::path& file, const std::string& profile,
+              const PipelineOptions& opt, const fs::path& out, std::ostream& log) {
+  const std::vector<Part> parts = read_parts(pipe, origin, file, profile);
+  log << fmt::format("pipeline {} ({} profile): {} parts into {}\n", pipe.string("scene.name"), profile, parts.size(),
+                     out.string());
+  WallClock total;
+  std::vector<std::string> failed;
+  const StopSignals stop;  // a stop between two parts ends the loop; one during a part, its stage
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (const int sig = stop_signal()) throw Interrupted(sig, "pipeline " + pipe.string("scene.name"));
+    log << fmt::format("== part {}/{}: {} ({})\n", i + 1, parts.size(), parts[i].name, parts[i].file.string());
+    PipelineOptions sub = opt;
+    sub.profile = profile;
+    sub.output_dir = out / parts[i].name;
+    share_cache(sub.output_dir);
+    try {
+      run_pipeline(parts[i].file, sub, log);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::exception& e) {
+      // A stage killed by the stop signal fails as a stage does; the signal, not the failure,
+      // decides that the remaining parts do not run.
+      if (const int sig = stop_signal()) throw Interrupted(sig, "pipeline " + pipe.string("scene.name"));
+      log << fmt::format("part {} FAILED: {}\n", parts[i].name, e.what());
+      failed.push_back(parts[i].name);
+    }
+  }
+  if (pipe.boolean("pipeline.report")) write_parts_report(pipe, parts, failed, out, profile, total.seconds(), log);
+  if (!failed.empty()) {
+    std::string names;
+    for (const auto& n : failed) names += (names.empty() ? "" : ", ") + n;
+    throw RunError(fmt::format("pipeline {}: {} of {} parts failed: {} (their logs: {}/<part>/logs)",
+                               pipe.string("scene.name"), failed.size(), parts.size(), names, out.string()));
+  }
+  return 0;
+}
+
+}  // namespace
+
 int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream& log) {
   std::string origin;
   const Scene pipe = read_pipeline_scene(file, &origin);
@@ -632,6 +809,15 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     throw InputError(fmt::format("--profile {}: allowed: quick, full", profile));
   const bool same_material = pipe.string("pipeline.validation") == "same_material";
   const fs::path out = output_folder(pipe, opt);
+  if (!pipe.string_list("pipeline.parts").empty()) {
+    for (const auto& st : stage_specs())
+      if (!pipe.string(fmt::format("pipeline.{}.{}", profile, st.name)).empty())
+        throw InputError(
+            fmt::format("{}: pipeline.parts and pipeline.{}.{} both set: a pipeline runs parts or "
+                        "stages, not both",
+                        origin, profile, st.name));
+    return run_parts(pipe, origin, file, profile, opt, out, log);
+  }
 
   std::vector<ParsedStage> parsed = parse_stages(pipe, profile, file, file.empty());
   if (parsed.empty())

@@ -1,0 +1,168 @@
+// `silo pipeline` with variants of the FEM filling and with parts (a pipeline of pipelines, as
+// data/pipelines/benchmark.toml runs the benchmark's exercises): what runs, what is refused.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Outcome run_silo(const std::string& args) {
+  const std::string cmd = std::string(SILO_EXECUTABLE) + " " + args + " 2>&1";
+  Outcome o;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) o.output += buf.data();
+  const int status = pclose(p);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("silo_parts_" + std::to_string(getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string exercise(const std::string& name) { return (fs::path(SILO_SOURCE_DIR) / "data/exercises" / name).string(); }
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A pipeline with one tiny FEM filling of `scene` and the given extra lines in [pipeline.quick].
+fs::path write_fem_pipeline(const fs::path& dir, const std::string& name, const std::string& scene,
+                            const std::string& extra, bool report = true) {
+  const fs::path file = dir / (name + ".toml");
+  std::ofstream(file) << "[scene]\nkind = \"pipeline\"\nname = \"" << name << "\"\n[pipeline]\n"
+                      << (report ? "" : "report = false\n") << "validation = \"reproduction\"\n[pipeline.quick]\n"
+                      << "fem_fill = \"" << exercise(scene) << "\"\n"
+                      << "fem_fill_set = [\"fem.mesh.nx=4\", \"fem.mesh.ny=12\", \"fem.loading.gravity_steps=2\"]\n"
+                      << extra;
+  return file;
+}
+
+}  // namespace
+
+TEST(PipelineVariants, EachVariantRunsAsAStageOfItsOwnWithItsOverrides) {
+  const fs::path dir = scratch("variants");
+  const fs::path file = write_fem_pipeline(dir, "variants", "ex1a_fem.toml",
+                                           "fem_fill_variants = [\"smooth_base: fem.base.condition=smooth\"]\n", false);
+  const Outcome o = run_silo("pipeline " + file.string() + " -o " + (dir / "out").string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("fem_fill_smooth_base done"), std::string::npos) << o.output;
+  ASSERT_TRUE(fs::exists(dir / "out" / "fem_fill.h5"));
+  ASSERT_TRUE(fs::exists(dir / "out" / "fem_fill_smooth_base.h5"));
+  // The variant is the fem_fill scene with the fem_fill overrides and its own on top (the run's
+  // command, in its provenance, lists them).
+  const Outcome rough = run_silo("show --json " + (dir / "out" / "fem_fill.h5").string());
+  const Outcome smooth = run_silo("show --json " + (dir / "out" / "fem_fill_smooth_base.h5").string());
+  EXPECT_EQ(rough.output.find("--set fem.base.condition=smooth"), std::string::npos) << rough.output;
+  EXPECT_NE(smooth.output.find("--set fem.base.condition=smooth"), std::string::npos) << smooth.output;
+  EXPECT_NE(smooth.output.find("--set fem.mesh.nx=4"), std::string::npos) << smooth.output;
+}
+
+TEST(PipelineVariants, AMalformedVariantOrAnUnknownKeyIsRefusedBeforeAnythingRuns) {
+  const fs::path dir = scratch("bad_variants");
+  const fs::path unnamed = write_fem_pipeline(dir, "unnamed", "ex1a_fem.toml",
+                                              "fem_fill_variants = [\"Smooth Base: fem.base.condition=smooth\"]\n");
+  const Outcome a = run_silo("pipeline " + unnamed.string() + " -o " + (dir / "a").string());
+  EXPECT_EQ(a.exit_code, 2) << a.output;
+  EXPECT_NE(a.output.find("pipeline.quick.fem_fill_variants"), std::string::npos) << a.output;
+  EXPECT_NE(a.output.find("a-z, 0-9 and _"), std::string::npos) << a.output;
+  const fs::path typo =
+      write_fem_pipeline(dir, "typo", "ex1a_fem.toml", "fem_fill_variants = [\"smooth: fem.base.conditon=smooth\"]\n");
+  const Outcome b = run_silo("pipeline " + typo.string() + " -o " + (dir / "b").string());
+  EXPECT_EQ(b.exit_code, 2) << b.output;
+  EXPECT_NE(b.output.find("fem.base.conditon"), std::string::npos) << b.output;
+  EXPECT_FALSE(fs::exists(dir / "b" / "fem_fill.h5")) << "a stage ran before the variant was checked";
+}
+
+TEST(PipelineParts, PartsRunIntoTheirFoldersWithOneCacheAndOneReportWithTheScaleComparison) {
+  const fs::path dir = scratch("parts");
+  write_fem_pipeline(dir, "small", "ex1a_fem.toml", "");
+  write_fem_pipeline(dir, "large", "ex1b_fem.toml", "");
+  const fs::path bench = dir / "bench.toml";
+  std::ofstream(bench) << "[scene]\nkind = \"pipeline\"\nname = \"bench\"\n[pipeline]\n"
+                       << "parts = [\"small.toml\", \"large.toml\"]\nscale_pair = [\"small\", \"large\"]\n";
+  const Outcome o = run_silo("pipeline " + bench.string() + " -o " + (dir / "out").string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  for (const char* part : {"small", "large"}) {
+    EXPECT_TRUE(fs::exists(dir / "out" / part / "fem_fill.h5")) << part;
+    EXPECT_TRUE(fs::exists(dir / "out" / part / "report.html")) << part;
+    EXPECT_TRUE(fs::is_symlink(dir / "out" / part / "cache")) << part << ": the parts share the cache";
+  }
+  ASSERT_TRUE(fs::exists(dir / "out" / "report.html"));
+  ASSERT_TRUE(fs::exists(dir / "out" / "report" / "scale_effect.png"));
+  const std::string summary = read(dir / "out" / "summary.md");
+  EXPECT_NE(summary.find("## Parts"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("## Scale effect: small against large"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| small fem_fill |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| large fem_fill |"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("n/a"), std::string::npos) << summary;
+  // A second run takes every stage from the shared cache.
+  const Outcome again = run_silo("pipeline " + bench.string() + " -o " + (dir / "out").string());
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(again.output.find(" done in "), std::string::npos) << again.output;
+}
+
+TEST(PipelineParts, AFailedPartIsNamedAndTheOthersStillRunAndReport) {
+  const fs::path dir = scratch("failed_part");
+  // A part whose FEM cannot converge in one Newton iteration fails as a stage fails.
+  const fs::path failing = dir / "failing.toml";
+  std::ofstream(failing)
+      << "[scene]\nkind = \"pipeline\"\nname = \"failing\"\n[pipeline]\nvalidation = "
+         "\"reproduction\"\n[pipeline.quick]\nfem_fill = \""
+      << exercise("ex1a_fem.toml")
+      << "\"\nfem_fill_set = [\"fem.mesh.nx=4\", \"fem.mesh.ny=8\", \"fem.loading.gravity_steps=1\", "
+         "\"fem.solver.max_iterations=1\"]\n";
+  write_fem_pipeline(dir, "fine", "ex1b_fem.toml", "");
+  const fs::path bench = dir / "bench.toml";
+  std::ofstream(bench) << "[scene]\nkind = \"pipeline\"\nname = \"bench\"\n[pipeline]\n"
+                       << "parts = [\"failing.toml\", \"fine.toml\"]\n";
+  const Outcome o = run_silo("pipeline " + bench.string() + " -o " + (dir / "out").string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("part failing FAILED"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("1 of 2 parts failed: failing"), std::string::npos) << o.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "fine" / "fem_fill.h5")) << "the part after the failed one did not run";
+  const std::string summary = read(dir / "out" / "summary.md");
+  EXPECT_NE(summary.find("| failing | FAILED |"), std::string::npos) << summary;
+}
+
+TEST(PipelineParts, WrongPartsAreRefusedNamingTheKey) {
+  const fs::path dir = scratch("bad_parts");
+  write_fem_pipeline(dir, "one", "ex1a_fem.toml", "");
+  const auto refused = [&](const std::string& name, const std::string& body, const std::string& expected) {
+    const fs::path f = dir / (name + ".toml");
+    std::ofstream(f) << "[scene]\nkind = \"pipeline\"\nname = \"" << name << "\"\n[pipeline]\n" << body;
+    const Outcome o = run_silo("pipeline " + f.string() + " -o " + (dir / name).string());
+    EXPECT_EQ(o.exit_code, 2) << name << ":\n" << o.output;
+    EXPECT_NE(o.output.find(expected), std::string::npos) << name << ":\n" << o.output;
+    EXPECT_FALSE(fs::exists(dir / name / "one" / "fem_fill.h5")) << name << ": a part ran";
+  };
+  refused("missing", "parts = [\"one.toml\", \"nowhere.toml\"]\n", "pipeline.parts: 'nowhere.toml' not found");
+  refused("pair", "parts = [\"one.toml\"]\nscale_pair = [\"one\", \"two\"]\n",
+          "pipeline.scale_pair: 'two' is not the scene.name of a part");
+  refused("twice", "parts = [\"one.toml\", \"one.toml\"]\n", "two parts are named 'one'");
+  refused("both", "parts = [\"one.toml\"]\n[pipeline.quick]\nanalytic = \"" + exercise("ex1a_analytic.toml") + "\"\n",
+          "pipeline.parts and pipeline.quick.analytic both set");
+}
