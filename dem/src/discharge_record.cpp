@@ -26,6 +26,11 @@ DischargeRecorder::DischargeRecorder(const DischargeRunOptions& d, const DemOpti
   nx_ = std::max(1, static_cast<int>(std::ceil(silo_.width / cell)));
   nz_ = std::max(1, static_cast<int>(std::ceil(1.1 * std::max(filled_surface_height, cell) / cell)));
   x0_ = -0.5 * nx_ * cell;
+  for (double fraction : {0.25, 0.5, 0.75}) {
+    series_.probe_fractions.push_back(fraction);
+    series_.probe_heights.push_back(fraction * filled_surface_height);
+  }
+  series_.centre_descent.resize(series_.probe_heights.size());
   windows_.resize(d.instants.size());
   for (std::size_t k = 0; k < d.instants.size(); ++k) windows_[k].t = d.instants[k];
 }
@@ -56,11 +61,29 @@ void DischargeRecorder::record(const Engine& engine, const DischargeSample& samp
   s.porosity.push_back(porosity_above_outlet(p, extent));
   s.repose_deg.push_back(extent.surface.repose_deg);
   s.transition_height.push_back(channel.transition_height);
+  s.transition_height_relative.push_back(
+      relative_flow_channel(field, d_.channel_fraction, -0.5 * silo_.width, 0.5 * silo_.width).transition_height);
+  record_centre_descent(field);
   s.flowing_fraction.push_back(channel.flowing_fraction);
   s.flowing_area.push_back(channel.flowing_area);
   s.stagnant_area.push_back(channel.stagnant_area);
   s.wall_normal_force.push_back(wall_normal);
   add_to_windows(engine, left, right, field, extent.surface, sample.t);
+}
+
+// The centre-line cell's downward speed at each probe height (0 where it holds no disc).
+void DischargeRecorder::record_centre_descent(const VelocityField& field) {
+  const int ic = std::min(field.nx - 1, std::max(0, static_cast<int>(std::floor(-field.x0 / field.cell))));
+  for (std::size_t j = 0; j < series_.probe_heights.size(); ++j) {
+    const int iz = static_cast<int>(std::floor((series_.probe_heights[j] - field.z0) / field.cell));
+    double v = 0.0;
+    if (iz >= 0 && iz < field.nz) {
+      const std::size_t k =
+          static_cast<std::size_t>(iz) * static_cast<std::size_t>(field.nx) + static_cast<std::size_t>(ic);
+      if (field.count[k] > 0) v = -field.vz[k];
+    }
+    series_.centre_descent[j].push_back(v);
+  }
 }
 
 void DischargeRecorder::add_to_windows(const Engine& engine, const WallForces& left, const WallForces& right,
@@ -175,6 +198,8 @@ InstantReport reduce_instant(const InstantWindow& w, const DischargeSeries& s, c
   for (std::size_t k = 0; k < r.zone.size(); ++k)
     r.zone[k] = r.velocity.count[k] <= 0 ? -1.0 : (r.velocity.speed[k] > d.flowing_speed ? 1.0 : 0.0);
   r.channel = flow_channel(r.velocity, d.flowing_speed, -0.5 * o.silo.width, 0.5 * o.silo.width);
+  r.relative_channel = relative_flow_channel(r.velocity, d.channel_fraction, -0.5 * o.silo.width, 0.5 * o.silo.width);
+  r.descent = descent_profile(r.velocity, -0.5 * o.silo.width, 0.5 * o.silo.width);
   r.surface = w.surface;
   for (std::size_t k = 0; k < s.t.size(); ++k)
     if (s.t[k] >= w.t - kTimeTolerance) {

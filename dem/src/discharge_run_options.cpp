@@ -16,6 +16,7 @@ DischargeRunOptions discharge_run_options(const Scene& scene, const SiloGeometry
   d.stall_time = scene.number("dem.discharge.stall_time");
   if (!scene.boolean("dem.discharge.stop_on_jam")) d.stall_time = std::numeric_limits<double>::infinity();
   o.flowing_speed = scene.number("dem.discharge.flowing_speed");
+  o.channel_fraction = scene.number("dem.discharge.channel_fraction");
   o.cell = scene.number("dem.discharge.cell");
   o.profile_window = scene.number("dem.discharge.profile_window");
   o.rate_window = scene.number("dem.discharge.rate_window");

@@ -33,6 +33,13 @@ void add_discharge_schema(Schema& s) {
       .unit(D::kVelocity)
       .positive()
       .help("a cell of the velocity field flows when its mean speed exceeds this, else it is stagnant, m/s");
+  s.number("dem.discharge.channel_fraction", 0.5)
+      .positive()
+      .max(1)
+      .help(
+          "the relative flow channel (dem/flow_diagnostics.hpp): a cell flows when it descends at least this "
+          "fraction of its row's centre-line speed; no absolute speed, so a slowly descending column counts as "
+          "flowing and the effective transition does not hinge on the discharge rate");
   s.number("dem.discharge.cell", 0.2)
       .unit(D::kLength)
       .positive()

@@ -45,47 +45,48 @@ VelocityField velocity_field(const Particles& p, double x0, double z0, double ce
   return f;
 }
 
-FlowChannel flow_channel(const VelocityField& f, double v, double wall_left, double wall_right) {
+namespace {
+
+int centre_column(const VelocityField& f, double wall_left, double wall_right) {
+  return std::min(f.nx - 1,
+                  std::max(0, static_cast<int>(std::floor((0.5 * (wall_left + wall_right) - f.x0) / f.cell))));
+}
+
+std::size_t cell_index(const VelocityField& f, int ix, int iz) {
+  return static_cast<std::size_t>(iz) * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(ix);
+}
+
+// A row's channel: the outermost flowing cells connected to the centre line through flowing
+// cells. `flows(ix, iz)` says whether an occupied cell flows.
+template <class Flows>
+FlowChannel channel_by(const VelocityField& f, double wall_left, double wall_right, Flows&& flows_cell) {
   FlowChannel c;
-  c.flowing_speed = v;
   c.transition_height = std::numeric_limits<double>::quiet_NaN();
   std::size_t occupied = 0, flowing = 0, stagnant = 0;
-  // Centre column: the cell holding x = midway between the walls.
-  const int ic =
-      std::min(f.nx - 1, std::max(0, static_cast<int>(std::floor((0.5 * (wall_left + wall_right) - f.x0) / f.cell))));
+  const int ic = centre_column(f, wall_left, wall_right);
+  const double xm = 0.5 * (wall_left + wall_right);
   for (int iz = 0; iz < f.nz; ++iz) {
-    const std::size_t row = static_cast<std::size_t>(iz) * static_cast<std::size_t>(f.nx);
-    bool any = false;
+    auto flows = [&](int ix) { return f.count[cell_index(f, ix, iz)] > 0.0 && flows_cell(ix, iz); };
+    // Extent of the packing in this row: in a hopper the wall is nearer than the vertical walls.
+    int occ_l = f.nx, occ_r = -1;
     for (int ix = 0; ix < f.nx; ++ix) {
-      const std::size_t k = row + static_cast<std::size_t>(ix);
-      if (f.count[k] <= 0.0) continue;
-      any = true;
+      if (f.count[cell_index(f, ix, iz)] <= 0.0) continue;
+      occ_l = std::min(occ_l, ix);
+      occ_r = std::max(occ_r, ix);
       ++occupied;
-      if (f.speed[k] > v)
+      if (flows(ix))
         ++flowing;
       else
         ++stagnant;
     }
-    if (!any) continue;
-    auto flows = [&](int ix) {
-      const std::size_t k = row + static_cast<std::size_t>(ix);
-      return f.count[k] > 0.0 && f.speed[k] > v;
-    };
+    if (occ_r < 0) continue;
     c.z.push_back(f.zc(iz));
-    const double xm = 0.5 * (wall_left + wall_right);
     if (!flows(ic)) {
       c.x_left.push_back(xm);
       c.x_right.push_back(xm);
       c.flowing.push_back(0.0);
       continue;
     }
-    // Extent of the packing in this row: in a hopper the wall is nearer than the vertical walls.
-    int occ_l = f.nx, occ_r = -1;
-    for (int ix = 0; ix < f.nx; ++ix)
-      if (f.count[row + static_cast<std::size_t>(ix)] > 0.0) {
-        occ_l = std::min(occ_l, ix);
-        occ_r = std::max(occ_r, ix);
-      }
     int il = ic, ir = ic;
     while (il > 0 && flows(il - 1)) --il;
     while (ir + 1 < f.nx && flows(ir + 1)) ++ir;
@@ -107,6 +108,62 @@ FlowChannel flow_channel(const VelocityField& f, double v, double wall_left, dou
   c.flowing_area = static_cast<double>(flowing) * f.cell * f.cell;
   c.stagnant_area = static_cast<double>(stagnant) * f.cell * f.cell;
   return c;
+}
+
+// The centre line descends in a row when its downward speed exceeds 1% of the fastest
+// centre-line descent of the field (relative_flow_channel).
+double descent_floor(const VelocityField& f, int ic) {
+  double fastest = 0.0;
+  for (int iz = 0; iz < f.nz; ++iz)
+    if (f.count[cell_index(f, ic, iz)] > 0.0) fastest = std::max(fastest, -f.vz[cell_index(f, ic, iz)]);
+  return 0.01 * fastest;
+}
+
+}  // namespace
+
+FlowChannel flow_channel(const VelocityField& f, double v, double wall_left, double wall_right) {
+  FlowChannel c =
+      channel_by(f, wall_left, wall_right, [&](int ix, int iz) { return f.speed[cell_index(f, ix, iz)] > v; });
+  c.flowing_speed = v;
+  return c;
+}
+
+FlowChannel relative_flow_channel(const VelocityField& f, double fraction, double wall_left, double wall_right) {
+  if (!(fraction > 0.0 && fraction <= 1.0))
+    throw InputError("relative_flow_channel: the fraction of the centre line's descent must be in (0, 1]");
+  const int ic = centre_column(f, wall_left, wall_right);
+  const double floor = descent_floor(f, ic);
+  FlowChannel c = channel_by(f, wall_left, wall_right, [&](int ix, int iz) {
+    const std::size_t kc = cell_index(f, ic, iz);
+    const double centre = f.count[kc] > 0.0 ? -f.vz[kc] : 0.0;
+    return centre > floor && -f.vz[cell_index(f, ix, iz)] >= fraction * centre;
+  });
+  c.flowing_speed = std::numeric_limits<double>::quiet_NaN();
+  c.fraction = fraction;
+  return c;
+}
+
+DescentProfile descent_profile(const VelocityField& f, double wall_left, double wall_right) {
+  DescentProfile d;
+  const int ic = centre_column(f, wall_left, wall_right);
+  const double floor = descent_floor(f, ic);
+  for (int iz = 0; iz < f.nz; ++iz) {
+    int occ_l = f.nx, occ_r = -1;
+    for (int ix = 0; ix < f.nx; ++ix)
+      if (f.count[cell_index(f, ix, iz)] > 0.0) {
+        occ_l = std::min(occ_l, ix);
+        occ_r = std::max(occ_r, ix);
+      }
+    const std::size_t kc = cell_index(f, ic, iz);
+    if (occ_r <= occ_l || f.count[kc] <= 0.0) continue;
+    const double centre = -f.vz[kc];
+    const double wall = -0.5 * (f.vz[cell_index(f, occ_l, iz)] + f.vz[cell_index(f, occ_r, iz)]);
+    d.z.push_back(f.zc(iz));
+    d.centre.push_back(centre);
+    d.wall.push_back(wall);
+    d.ratio.push_back(centre > floor ? wall / centre : std::numeric_limits<double>::quiet_NaN());
+  }
+  return d;
 }
 
 }  // namespace silo::dem

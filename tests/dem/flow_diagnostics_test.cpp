@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "silo/core/error.hpp"
 #include "silo/dem/flow_diagnostics.hpp"
 
 namespace silo::dem {
@@ -76,6 +77,74 @@ TEST(FlowChannel, MassFlowInAHopperHasItsTransitionAtTheOutlet) {
   const FlowChannel c = flow_channel(velocity_field(p, -1.0, 0.0, 0.2, 10, 10), 0.05, -1.0, 1.0);
   EXPECT_NEAR(c.transition_height, 0.0, 1e-12);
   EXPECT_NEAR(c.flowing_fraction, 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace silo::dem
+
+namespace silo::dem {
+namespace {
+
+// A flat-bottomed silo 2 m wide, one disc per 0.2 m cell, 3 m high, discharging through a centre
+// outlet: below z = 1.2 m the wall cells rest and only |x| < 0.4 m descends (converging flow);
+// above, the whole row descends, the walls at `wall_share` of the centre line's speed.
+Particles converging_below_parallel_above(double centre_speed, double wall_share) {
+  Particles p;
+  for (int iz = 0; iz < 15; ++iz)
+    for (int ix = 0; ix < 10; ++ix) {
+      const double x = -1.0 + 0.1 + 0.2 * ix, z = 0.1 + 0.2 * iz;
+      const double share = z > 1.2 ? 1.0 - (1.0 - wall_share) * std::abs(x) / 0.9 : (std::abs(x) < 0.4 ? 1.0 : 0.0);
+      p.add(x, z, 0.05, 1000.0, 0.0, -centre_speed * share);
+    }
+  return p;
+}
+
+TEST(RelativeFlowChannel, FindsTheTransitionAtAnyDischargeRate) {
+  // The same pattern at 0.02 m/s and at 2 m/s: the relative criterion finds the transition at
+  // z = 1.2 m in both; the absolute 0.05 m/s one sees no flow at all in the slow discharge.
+  for (double speed : {0.02, 2.0}) {
+    const VelocityField f = velocity_field(converging_below_parallel_above(speed, 0.7), -1.0, 0.0, 0.2, 10, 15);
+    const FlowChannel c = relative_flow_channel(f, 0.5, -1.0, 1.0);
+    EXPECT_NEAR(c.transition_height, 1.2, 1e-12) << speed;
+    EXPECT_NEAR(c.x_left[2], -0.4, 1e-12) << speed;
+    EXPECT_NEAR(c.x_right[2], 0.4, 1e-12) << speed;
+    EXPECT_TRUE(std::isnan(c.flowing_speed));
+    EXPECT_EQ(c.fraction, 0.5);
+  }
+  const FlowChannel slow =
+      flow_channel(velocity_field(converging_below_parallel_above(0.02, 0.7), -1.0, 0.0, 0.2, 10, 15), 0.05, -1.0, 1.0);
+  EXPECT_TRUE(std::isnan(slow.transition_height));
+}
+
+TEST(RelativeFlowChannel, WallsSlowerThanTheFractionMakeFunnelFlowToTheTop) {
+  // Above z = 1.2 m the walls descend at 0.3 of the centre line: below a fraction of 0.5 the
+  // channel never reaches them.
+  const VelocityField f = velocity_field(converging_below_parallel_above(1.0, 0.3), -1.0, 0.0, 0.2, 10, 15);
+  EXPECT_TRUE(std::isnan(relative_flow_channel(f, 0.5, -1.0, 1.0).transition_height));
+  EXPECT_NEAR(relative_flow_channel(f, 0.25, -1.0, 1.0).transition_height, 1.2, 1e-12);
+  EXPECT_THROW(relative_flow_channel(f, 0.0, -1.0, 1.0), InputError);
+  EXPECT_THROW(relative_flow_channel(f, 1.5, -1.0, 1.0), InputError);
+}
+
+TEST(DescentProfile, IsTheWallsDescentOverTheCentreLinesRowByRow) {
+  const VelocityField f = velocity_field(converging_below_parallel_above(1.0, 0.7), -1.0, 0.0, 0.2, 10, 15);
+  const DescentProfile d = descent_profile(f, -1.0, 1.0);
+  ASSERT_EQ(d.z.size(), 15u);
+  for (std::size_t k = 0; k < d.z.size(); ++k) {
+    // Centre cell (x = 0.1): share 1 - 0.3 * 0.1 / 0.9 above 1.2 m, 1 below; wall cells
+    // (|x| = 0.9): 0.7 above, 0 below.
+    const bool above = d.z[k] > 1.2;
+    const double centre = above ? 1.0 - 0.3 * 0.1 / 0.9 : 1.0;
+    EXPECT_NEAR(d.centre[k], centre, 1e-12) << d.z[k];
+    EXPECT_NEAR(d.wall[k], above ? 0.7 : 0.0, 1e-12) << d.z[k];
+    EXPECT_NEAR(d.ratio[k], (above ? 0.7 : 0.0) / centre, 1e-12) << d.z[k];
+  }
+  // A resting packing has no ratio: nothing descends.
+  Particles rest;
+  for (int ix = 0; ix < 10; ++ix) rest.add(-0.9 + 0.2 * ix, 0.1, 0.05, 1000.0);
+  const DescentProfile r = descent_profile(velocity_field(rest, -1.0, 0.0, 0.2, 10, 1), -1.0, 1.0);
+  ASSERT_EQ(r.ratio.size(), 1u);
+  EXPECT_TRUE(std::isnan(r.ratio[0]));
 }
 
 }  // namespace

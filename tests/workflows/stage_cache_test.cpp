@@ -89,7 +89,18 @@ TEST(StageCache, TheKeyTextOfAShippedDemSceneIsPinned) {
       Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/ex2_fill_dem.toml", full_schema());
   const std::string hash = content_hash(scene_key_text(scene) + model_versions_key("dem"));
   if (std::getenv("SILO_PRINT_GOLDEN")) std::printf("golden: %s\n", hash.c_str());
-  EXPECT_EQ(hash, "40d963212023cb91") << scene_key_text(scene);
+  EXPECT_EQ(hash, "350189728242c7b7") << scene_key_text(scene);
+}
+
+TEST(StageCache, ADischargeOptionKeysOnlyTheScenesThatDischarge) {
+  const std::string fill = std::string(SILO_SOURCE_DIR) + "/data/exercises/ex2_fill_dem.toml";
+  const std::string discharge = std::string(SILO_SOURCE_DIR) + "/data/exercises/ex2_discharge_dem.toml";
+  const auto key = [](const std::string& file, std::vector<std::string> set) {
+    return scene_key_text(Scene::from_file(file, full_schema(), set));
+  };
+  EXPECT_EQ(key(fill, {}), key(fill, {"dem.discharge.channel_fraction=0.3"}));
+  EXPECT_NE(key(discharge, {}), key(discharge, {"dem.discharge.channel_fraction=0.3"}));
+  EXPECT_NE(key(fill, {}), key(fill, {"dem.discharge.enabled=true"}));
 }
 
 }  // namespace

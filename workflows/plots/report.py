@@ -298,8 +298,14 @@ def dem_flow_panels(r, f):
     panels = []
     for t, n in sorted_instants(list(root["velocity"].keys())):
         v = root["velocity"][n]
+        field = {k: v[k][()] for k in ("x", "z", "speed")}
         ch = root["flow_channel"][n] if "flow_channel" in root and n in root["flow_channel"] else None
-        panels.append(("dem", r.stage, t, {k: v[k][()] for k in ("x", "z", "speed")},
+        rel = root["flow_channel_relative"][n] if "flow_channel_relative" in root and n in root["flow_channel_relative"] else None
+        if rel is not None:
+            field["relative"] = {k: rel[k][()] for k in ("x_left", "x_right", "z")}
+            field["relative_fraction"] = float(rel.attrs.get("channel_fraction", float("nan")))
+            field["relative_transition"] = float(rel.attrs.get("transition_height_m", float("nan")))
+        panels.append(("dem", r.stage, t, field,
                        {k: ch[k][()] for k in ("x_left", "x_right", "z")} if ch is not None else None,
                        float(ch.attrs.get("transition_height_m", float("nan"))) if ch is not None else float("nan")))
     return panels
@@ -334,8 +340,17 @@ def draw_dem_flow(fig, ax, stage, t, field, ch, vmax):
     fig.colorbar(m, ax=ax, label=f"mean disc speed (m/s, clipped at {vmax:.2g})", extend="max")
     if ch is not None:
         ok = np.isfinite(ch["x_left"])
-        ax.plot(ch["x_left"][ok], ch["z"][ok], "r-", lw=2, label="flow-channel boundary")
-        ax.plot(ch["x_right"][ok], ch["z"][ok], "r-", lw=2)
+        ax.plot(ch["x_left"][ok], ch["z"][ok], "r-", lw=1.2, label="channel: speed above the absolute criterion")
+        ax.plot(ch["x_right"][ok], ch["z"][ok], "r-", lw=1.2)
+    rel = field.get("relative")
+    if rel is not None:
+        ok = np.isfinite(rel["x_left"])
+        label = f"channel: descends at >= {field['relative_fraction']:g} x the centre line"
+        ax.plot(rel["x_left"][ok], rel["z"][ok], color="tab:orange", lw=2.2, label=label)
+        ax.plot(rel["x_right"][ok], rel["z"][ok], color="tab:orange", lw=2.2)
+        zr = field["relative_transition"]
+        if np.isfinite(zr):
+            ax.axhline(zr, color="tab:orange", ls="--", lw=1.5, label=f"its effective transition {zr:.2f} m")
     ax.set_title(f"{stage}: DEM speed at t = {t:g} s", fontsize=9)
 
 
@@ -383,6 +398,35 @@ def discharge_figure(results):
     return png(fig)
 
 
+def descent_figure(results):
+    """Wall against centre-line descent at every instant, one thin line per ensemble member: near
+    1 the wall layer descends with the core (mass flow), near 0 it rests (funnel flow)."""
+    panels = []
+    for r in results:
+        with h5py.File(r.path, "r") as f:
+            roots = [f["members"][m]["fields"] for m in sorted(f["members"], key=int) if "fields/descent" in f["members"][m]] \
+                if "members" in f else ([f["fields"]] if "fields/descent" in f else [])
+            if not roots:
+                continue
+            for t, n in sorted_instants(list(roots[0]["descent"].keys())):
+                curves = [(g["descent"][n]["z"][()], g["descent"][n]["ratio"][()]) for g in roots if n in g["descent"]]
+                panels.append((r.stage, t, curves))
+    if not panels:
+        return None
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * len(panels), 6.5), sharey=True, squeeze=False)
+    for ax, (stage, t, curves) in zip(axes[0], panels):
+        for z, ratio in curves:
+            ax.plot(ratio, z, lw=0.9, alpha=0.8)
+        ax.axvline(1.0, color="k", lw=0.6)
+        ax.set_xlim(-0.2, 1.6)
+        ax.set_title(f"{stage}: t = {t:g} s", fontsize=9)
+        ax.set_xlabel("wall / centre-line descent (-)")
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel("z (m)")
+    fig.tight_layout()
+    return png(fig)
+
+
 def discharge_rows(results):
     """Flow rate, effective transition and pressure change at t = 1 s (DEM: ensemble mean with
     its 5-95% band), the FEM's flow-initiation figures, and how each discharge ended."""
@@ -401,6 +445,8 @@ def discharge_rows(results):
             for label, k, unit in (("flow rate at t = 1 s", "flow_rate_mass_t1", "kg/s/m"),
                                    ("steady flow rate", "flow_rate_mass", "kg/s/m"),
                                    ("effective transition at t = 1 s", "transition_height_t1", "m"),
+                                   ("effective transition at t = 1 s, relative channel", "transition_height_relative_t1",
+                                    "m"),
                                    ("mean wall pressure change at t = 1 s", "mean_pressure_change_t1", "Pa"),
                                    ("p_discharge / p_filled at t = 1 s", "pressure_ratio_t1", ""),
                                    ("flowing fraction at t = 1 s", "flowing_fraction_t1", ""),
@@ -733,6 +779,13 @@ def discharge_section(results, figs_dir):
     if img:
         body += embed(figs_dir, "discharge_flow.png", img)
         md += ["![flow channels](report/discharge_flow.png)", ""]
+    descent = descent_figure(results)
+    if descent:
+        body += ("<p>The flow pattern without an absolute speed: the downward speed at the walls over the centre "
+                 "line's, row by row (one line per DEM member; 1: the wall layer descends with the core, mass flow; "
+                 "0: it rests, funnel flow; gaps where the centre line does not descend).</p>"
+                 + embed(figs_dir, "descent_ratio.png", descent))
+        md += ["![descent ratio](report/descent_ratio.png)", ""]
     cols = ["stage", "quantity", "value"]
     return ("Discharge: flow rate, flow channel and effective transition", body + html_table(cols, rows),
             md + md_table(cols, rows))

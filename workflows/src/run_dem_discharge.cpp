@@ -26,12 +26,22 @@ void write_discharge_series(ResultWriter& out, const dem::DischargeSeries& s, co
   out.write_vector("/series/discharge/porosity", s.porosity);
   out.write_vector("/series/discharge/repose_deg", s.repose_deg, "deg");
   out.write_vector("/series/discharge/transition_height", s.transition_height, "m");
+  out.write_vector("/series/discharge/transition_height_relative", s.transition_height_relative, "m");
+  for (std::size_t j = 0; j < s.probe_heights.size(); ++j) {
+    const std::string name = fmt::format("/series/discharge/centre_descent_{:.0f}pct", 100.0 * s.probe_fractions[j]);
+    out.write_vector(name, s.centre_descent[j], "m/s");
+    out.set_attribute(name, "height_m", s.probe_heights[j]);
+  }
   out.write_vector("/series/discharge/flowing_fraction", s.flowing_fraction);
   out.write_vector("/series/discharge/flowing_area", s.flowing_area, "m^2/m");
   out.write_vector("/series/discharge/stagnant_area", s.stagnant_area, "m^2/m");
   out.write_vector("/series/discharge/wall_normal_force", s.wall_normal_force, "N/m");
   out.set_attribute("/series/discharge", "rate_window_s", d.rate_window);
   out.set_attribute("/series/discharge", "flowing_speed_m_s", d.flowing_speed);
+  out.set_attribute("/series/discharge", "channel_fraction", d.channel_fraction);
+  out.set_attribute("/series/discharge", "centre_descent",
+                    "centre_descent_<p>pct: downward speed of the centre line's velocity cell at p% of the filled "
+                    "surface height (its height_m), the velocity waves of the discharge");
 }
 
 // The discs of the arch that holds a jammed outlet, as a field.
@@ -160,6 +170,29 @@ void write_instant_channel(ResultWriter& out, const dem::FlowChannel& ch, double
          fmt::format("area of the stagnant zone at t = {} s (occupied cells not flowing)", t));
 }
 
+// The relative flow channel and the wall-against-centre descent (dem/flow_diagnostics.hpp).
+void write_instant_flow_pattern(ResultWriter& out, const dem::InstantReport& r, double fraction,
+                                const std::string& label, const std::string& key) {
+  const std::string cg = "/fields/flow_channel_relative/" + label;
+  out.write_vector(cg + "/z", r.relative_channel.z, "m");
+  out.write_vector(cg + "/x_left", r.relative_channel.x_left, "m");
+  out.write_vector(cg + "/x_right", r.relative_channel.x_right, "m");
+  out.write_vector(cg + "/flowing", r.relative_channel.flowing);
+  out.set_attribute(cg, "channel_fraction", fraction);
+  out.set_attribute(cg, "transition_height_m", r.relative_channel.transition_height);
+  const std::string dg = "/fields/descent/" + label;
+  out.write_vector(dg + "/z", r.descent.z, "m");
+  out.write_vector(dg + "/centre", r.descent.centre, "m/s");
+  out.write_vector(dg + "/wall", r.descent.wall, "m/s");
+  out.write_vector(dg + "/ratio", r.descent.ratio);
+  scalar(out, "transition_height_relative_" + key, r.relative_channel.transition_height, "m",
+         fmt::format("effective transition at t = {} s of the relative channel (cells descending at least {} of "
+                     "their row's centre-line speed): lowest height where it spans wall to wall (NaN: none)",
+                     r.t, fraction));
+  scalar(out, "flowing_fraction_relative_" + key, r.relative_channel.flowing_fraction, "",
+         "cells of the relative channel / occupied cells");
+}
+
 // Rate, porosity and repose at the instant: the first sample at or after it.
 void write_instant_sample(ResultWriter& out, std::size_t k, const dem::DischargeSeries& s, const dem::FlowRateSeries& q,
                           double rate_window, const std::string& key) {
@@ -197,12 +230,13 @@ void write_instant(ResultWriter& out, const dem::InstantReport& r, const dem::Di
   if (r.hopper) write_instant_hopper(out, *r.hopper, groups, r.t, key);
   write_instant_velocity(out, r, o.silo, d.cell, label);
   write_instant_channel(out, r.channel, r.t, d.flowing_speed, label, key);
+  write_instant_flow_pattern(out, r, d.channel_fraction, label, key);
   if (r.sample) write_instant_sample(out, *r.sample, s, q, d.rate_window, key);
   log << fmt::format(
-      "dem: t = {} s: flow rate {:.4g} kg/s/m, effective transition {:.3g} m, mean wall pressure "
-      "change {:.4g} Pa ({:.3g} of filled), flowing fraction {:.2f}\n",
-      r.t, r.sample ? q.mass[*r.sample] : 0.0, r.channel.transition_height, r.mean_pressure_change, r.pressure_ratio,
-      r.channel.flowing_fraction);
+      "dem: t = {} s: flow rate {:.4g} kg/s/m, effective transition {:.3g} m (relative channel {:.3g} m), mean "
+      "wall pressure change {:.4g} Pa ({:.3g} of filled), flowing fraction {:.2f}\n",
+      r.t, r.sample ? q.mass[*r.sample] : 0.0, r.channel.transition_height, r.relative_channel.transition_height,
+      r.mean_pressure_change, r.pressure_ratio, r.channel.flowing_fraction);
 }
 
 }  // namespace

@@ -40,8 +40,15 @@ std::string model_versions_key(const std::string& kind) {
 }
 
 std::string scene_key_text(const Scene& scene) {
+  // A DEM scene that does not discharge is not shaped by the discharge's options: leaving them
+  // out keeps a filling's key (and its cached ensemble) when a discharge option is added.
+  const auto it = scene.entries().find("dem.discharge.enabled");
+  const bool discharges = it == scene.entries().end() || it->second.value == Value(true);
   std::string out;
-  for (const auto& [key, entry] : scene.entries()) out += key + " = " + format_value(entry.value) + "\n";
+  for (const auto& [key, entry] : scene.entries()) {
+    if (!discharges && key.rfind("dem.discharge.", 0) == 0 && key != "dem.discharge.enabled") continue;
+    out += key + " = " + format_value(entry.value) + "\n";
+  }
   return out;
 }
 

@@ -26,7 +26,8 @@ std::string model_versions_key(const std::string& kind);
 
 /// The scene's part of a stage key: "key = value" of every entry of the effective configuration,
 /// sorted by key; not the scene's origin (the folder it was read from) nor the line each value
-/// came from, which change no number.
+/// came from, which change no number; for a DEM scene with dem.discharge.enabled = false, not the
+/// discharge's other options either.
 std::string scene_key_text(const Scene& scene);
 
 /// The part of a DEM stage's key that stands for the discs it runs (dem.discs_file): a hash of the

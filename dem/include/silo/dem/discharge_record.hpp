@@ -23,13 +23,18 @@ namespace silo::dem {
 
 /// One entry per sample, t from the opening of the gate.
 struct DischargeSeries {
-  std::vector<double> t;                  ///< s
-  std::vector<double> passed_mass;        ///< kg/m that has passed the outlet plane
-  std::vector<double> passed_solid_area;  ///< m^2/m of disc area, likewise
-  std::vector<double> particles;          ///< discs still in the engine
-  std::vector<double> porosity;           ///< of the discs above the outlet (porosity_above_outlet)
-  std::vector<double> repose_deg;         ///< top surface (crater < 0)
-  std::vector<double> transition_height;  ///< effective transition, m (NaN: none)
+  std::vector<double> t;                           ///< s
+  std::vector<double> passed_mass;                 ///< kg/m that has passed the outlet plane
+  std::vector<double> passed_solid_area;           ///< m^2/m of disc area, likewise
+  std::vector<double> particles;                   ///< discs still in the engine
+  std::vector<double> porosity;                    ///< of the discs above the outlet (porosity_above_outlet)
+  std::vector<double> repose_deg;                  ///< top surface (crater < 0)
+  std::vector<double> transition_height;           ///< effective transition, m (NaN: none)
+  std::vector<double> transition_height_relative;  ///< of the relative flow channel, m (NaN: none)
+  /// Downward speed of the centre line at the probe heights (velocity waves), one series each.
+  std::vector<double> probe_fractions;                                ///< of the filled surface height
+  std::vector<double> probe_heights;                                  ///< m
+  std::vector<std::vector<double>> centre_descent;                    ///< [probe][sample], m/s
   std::vector<double> flowing_fraction, flowing_area, stagnant_area;  ///< flow channel
   std::vector<double> wall_normal_force;                              ///< mean of the two vertical walls' total, N/m
 };
@@ -54,13 +59,15 @@ struct InstantWindow {
 /// The observer of dem::discharge: records the series and fills the instants' windows.
 class DischargeRecorder {
  public:
-  /// The velocity grid covers the silo's width and 1.1 times the filled surface height.
+  /// The velocity grid covers the silo's width and 1.1 times the filled surface height; the
+  /// centre line's descent is recorded at a quarter, half and three quarters of that height.
   DischargeRecorder(const DischargeRunOptions& d, const DemOptions& o, double filled_surface_height);
   void record(const Engine& engine, const DischargeSample& sample);
   const DischargeSeries& series() const { return series_; }
   const std::vector<InstantWindow>& windows() const { return windows_; }
 
  private:
+  void record_centre_descent(const VelocityField& field);
   void add_to_windows(const Engine& engine, const WallForces& left, const WallForces& right, const VelocityField& field,
                       const SurfaceProfile& surface, double t);
   DischargeRunOptions d_;
@@ -106,7 +113,9 @@ struct InstantReport {
   VelocityField velocity;    ///< mean over the window's samples
   std::vector<double> zone;  ///< per cell: 1 flowing, 0 stagnant, -1 no discs
   FlowChannel channel;
-  SurfaceProfile surface;  ///< at the window's first sample
+  FlowChannel relative_channel;  ///< relative_flow_channel of the window's mean field
+  DescentProfile descent;        ///< wall against centre-line descent, row by row
+  SurfaceProfile surface;        ///< at the window's first sample
   /// The first sample of the series at or after t (for the rate, porosity and repose there).
   std::optional<std::size_t> sample;
 };

@@ -35,7 +35,8 @@ struct VelocityField {
 VelocityField velocity_field(const Particles& p, double x0, double z0, double cell, int nx, int nz);
 
 struct FlowChannel {
-  double flowing_speed = 0.05;          ///< criterion, m/s
+  double flowing_speed = 0.05;          ///< criterion, m/s (NaN for the relative channel)
+  double fraction = 0.0;                ///< relative criterion (relative_flow_channel; 0 for the absolute one)
   std::vector<double> z;                ///< row centres that hold discs, m
   std::vector<double> x_left, x_right;  ///< outer edges of the channel (cell edges), m; equal when no flow in the row
   std::vector<double> flowing;          ///< 1 if the row has flowing cells on the centre line
@@ -49,5 +50,26 @@ struct FlowChannel {
 /// `wall_left`, `wall_right`: x of the vertical walls (m); a channel touches a wall when its
 /// edge lies within one cell of it.
 FlowChannel flow_channel(const VelocityField& f, double flowing_speed, double wall_left, double wall_right);
+
+/// The flow channel by a criterion without an absolute speed: a cell flows when it descends at
+/// least `fraction` times as fast as its row's centre line. A whole column that descends (mass
+/// flow, or the descending block of a flat-bottomed silo) then flows from wall to wall however
+/// slowly it moves, and a channel is a channel at any discharge rate; an absolute speed calls
+/// every slowly creeping cell stagnant and every fast one flowing. A row whose centre line does
+/// not descend (a downward speed at most 1% of the field's fastest centre-line descent: the
+/// outlet jet sets the scale) has no channel. The edges, the transition and the fractions are
+/// defined as for flow_channel.
+FlowChannel relative_flow_channel(const VelocityField& f, double fraction, double wall_left, double wall_right);
+
+/// Descent at the walls against the centre line, row by row: the distinction of mass flow
+/// (the wall layer descends with the core: ratio near 1) from funnel flow (the wall layer rests:
+/// ratio near 0) that the benchmark asks for (docs/benchmark.md), read from the field itself.
+struct DescentProfile {
+  std::vector<double> z;       ///< row centres whose centre-line cell and wall cells hold discs, m
+  std::vector<double> centre;  ///< downward speed of the centre-line cell, m/s
+  std::vector<double> wall;    ///< mean downward speed of the row's outermost occupied cells, m/s
+  std::vector<double> ratio;   ///< wall / centre; NaN where the centre line does not descend (as above)
+};
+DescentProfile descent_profile(const VelocityField& f, double wall_left, double wall_right);
 
 }  // namespace silo::dem
