@@ -68,7 +68,7 @@ void DischargeRecorder::record(const Engine& engine, const DischargeSample& samp
   s.flowing_area.push_back(channel.flowing_area);
   s.stagnant_area.push_back(channel.stagnant_area);
   s.wall_normal_force.push_back(wall_normal);
-  add_to_windows(engine, left, right, field, extent.surface, sample.t);
+  add_to_windows(engine, left, right, field, extent, sample.t);
 }
 
 // The centre-line cell's downward speed at each probe height (0 where it holds no disc).
@@ -87,7 +87,7 @@ void DischargeRecorder::record_centre_descent(const VelocityField& field) {
 }
 
 void DischargeRecorder::add_to_windows(const Engine& engine, const WallForces& left, const WallForces& right,
-                                       const VelocityField& field, const SurfaceProfile& surface, double t) {
+                                       const VelocityField& field, const FillExtent& extent, double t) {
   const bool hopper = silo_.hopper_height > 0;
   for (InstantWindow& w : windows_) {
     if (w.done || t < w.t - kTimeTolerance) continue;
@@ -113,7 +113,11 @@ void DischargeRecorder::add_to_windows(const Engine& engine, const WallForces& l
         w.samples_with_discs[k] += 1.0;
       }
     w.last = field;
-    if (w.samples == 0) w.surface = surface;
+    w.discs = engine.particles();
+    if (w.samples == 0) {
+      w.surface = extent.surface;
+      w.extent = extent;
+    }
     ++w.samples;
   }
 }
@@ -192,6 +196,10 @@ InstantReport reduce_instant(const InstantWindow& w, const DischargeSeries& s, c
   r.mean_change = pressure_change(mean, filled.mean_cg);
   change_from_filled(mean, r.mean_change, filled, r);
   r.friction_ratio = pointwise_ratio(mean.shear, mean.normal);
+  r.walls.mean_cg.vertical =
+      slice_vertical_stress(w.discs, o.engine.gravity, o.silo.width, {&r.walls.left, &r.walls.right}, mean.z);
+  r.lateral_ratio = pointwise_ratio(mean.normal, mean.vertical);
+  if (o.janssen_fit) r.janssen = fit_janssen_to_fill(mean, w.extent, o.silo.width);
   if (o.silo.hopper_height > 0) r.hopper = hopper_wall_pressure(w.walls, mean, o);
   r.velocity = mean_velocity(w);
   r.zone.resize(r.velocity.vx.size());

@@ -208,5 +208,59 @@ TEST(DischargeRecord, PressureChangeFromTheFilledState) {
   EXPECT_DOUBLE_EQ(r.zone[0], -1.0);
 }
 
+TEST(DischargeRecord, AnInstantsVerticalStressIsTheSliceEquilibriumOfItsDiscs) {
+  // Walls 3 m long carrying 1500 Pa and no shear; 10 discs per row, a row every 0.1 m from
+  // z = 0.05 to 2.95 m, in a silo 2 m wide: the slice's vertical stress at z is the weight of the
+  // discs above z over the width (no wall support without shear), and K = p_h / sigma_v.
+  DemOptions o;
+  o.kernel_width = 0.1;
+  o.profile_spacing = 0.05;
+  o.silo.width = 2.0;
+  o.janssen_fit = true;
+  InstantWindow w;
+  w.t = 1.0;
+  w.samples = 1;
+  const double L = 3.0, ds = 0.025;
+  for (auto* wall : {&w.walls.left, &w.walls.right}) {
+    WallForces f;
+    f.length = L;
+    for (double z = 0.5 * ds; z < L; z += ds) {
+      f.s.push_back(z);
+      f.z.push_back(z);
+      f.normal.push_back(1500.0 * ds);
+      f.shear.push_back(0.0);
+    }
+    wall->push_back(f);
+  }
+  for (int row = 0; row < 30; ++row)
+    for (int i = 0; i < 10; ++i) w.discs.add(-0.9 + 0.2 * i, 0.05 + 0.1 * row, 0.04, 1000.0);
+  const double disc_weight = 1000.0 * std::numbers::pi * 0.02 * 0.02 * o.engine.gravity;  // add() takes the diameter
+  w.extent.bulk_unit_weight = 300.0 * disc_weight / (2.0 * 3.0);
+  w.extent.surface.mean_height = 3.0;
+  w.last.nx = w.last.nz = 1;
+  w.last.vx = w.last.vz = w.last.speed = w.last.count = w.last.solid_fraction = {0.0};
+  w.vx_sum = w.vz_sum = w.samples_with_discs = {0.0};
+  const InstantReport r = reduce_instant(w, DischargeSeries{}, FilledReference{}, DischargeRunOptions{}, o);
+  const WallPressureProfile& mean = r.walls.mean_cg;
+  ASSERT_EQ(mean.vertical.size(), mean.size());
+  ASSERT_EQ(r.lateral_ratio.size(), mean.size());
+  int checked = 0;
+  for (std::size_t k = 0; k < mean.size(); ++k) {
+    const double z = mean.z[k];
+    const double to_row = std::abs(std::fmod(z - 0.05, 0.1));
+    if (z < 0.3 || z > L - 0.3 || std::min(to_row, 0.1 - to_row) < 0.01) continue;
+    const int rows_above = 30 - static_cast<int>(std::ceil((z - 0.05) / 0.1));
+    const double sigma_v = rows_above * 10 * disc_weight / 2.0;
+    EXPECT_NEAR(mean.vertical[k], sigma_v, 1e-9 * sigma_v) << z;
+    EXPECT_NEAR(r.lateral_ratio[k], mean.normal[k] / sigma_v, 1e-9) << z;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  // The Janssen curve is refitted to the instant's profile when the scene asks for the fit.
+  ASSERT_TRUE(r.janssen.has_value());
+  o.janssen_fit = false;
+  EXPECT_FALSE(reduce_instant(w, DischargeSeries{}, FilledReference{}, DischargeRunOptions{}, o).janssen.has_value());
+}
+
 }  // namespace
 }  // namespace silo::dem

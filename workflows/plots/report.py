@@ -721,12 +721,25 @@ def extremes(z, normal, change):
     return (fmt(normal[i] / 1e3), fmt(z[i]), fmt(change[j] / 1e3), fmt(z[j]), fmt(change[k] / 1e3), fmt(z[k]))
 
 
+def janssen_names(results):
+    """The Janssen fits' k and mu: of the filled state, and of each discharge instant
+    (janssen_k_t1, ...), in the order filled, then by instant."""
+    names = ["janssen_k", "janssen_mu", "k", "mu"]
+    for r in results:
+        for k in sorted(r.scalars):
+            if k.startswith(("janssen_k_t", "janssen_mu_t")) and "_se" not in k and k not in names \
+                    and not k.endswith(("_p05", "_p95", "_std")):
+                names.append(k)
+    return names
+
+
 def scalar_section(results, names, title, cols):
     rows = []
     for r in results:
         for name in names:
             if name in r.scalars:
-                se = r.scalars.get(name + "_se")
+                base, _, instant = name.rpartition("_t") if name.startswith("janssen_") and "_t" in name else (name, "", "")
+                se = r.scalars.get(f"{base}_se_t{instant}" if instant else name + "_se")
                 rows.append((r.stage, name, fmt(r.scalars[name]), fmt(se) if se is not None else "given (not fitted)"))
     if not rows:
         return None
@@ -851,7 +864,7 @@ def main():
         profile_section(results, "filled", "Wall pressures after filling", figs_dir),
         profile_section(results, "discharge", "Wall pressures during discharge", figs_dir),
         instants_section(results, figs_dir),
-        scalar_section(results, ("janssen_k", "janssen_mu", "k", "mu"), "Lateral pressure ratio and wall friction",
+        scalar_section(results, janssen_names(results), "Lateral pressure ratio and wall friction (Janssen fits)",
                        ["stage", "quantity", "value", "std. error"]),
         equilibrium_section(results),
         series_section(results, figs_dir),

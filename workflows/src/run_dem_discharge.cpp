@@ -105,6 +105,11 @@ void write_instant_profiles(ResultWriter& out, const dem::InstantReport& r, cons
   if (w.mean_cg.size()) {
     out.write_vector(group + "/dem_mean_cg/normal_change", r.mean_change, "Pa");
     out.write_vector(group + "/dem_mean_cg/friction_ratio", r.friction_ratio);
+    out.write_vector(group + "/dem_mean_cg/lateral_ratio", r.lateral_ratio);
+    out.set_attribute(group + "/dem_mean_cg", "vertical",
+                      "the slice equilibrium's mean vertical stress (dem/probes.hpp), quasi-static: without the "
+                      "column's inertia");
+    if (r.janssen && r.janssen->failure.empty()) write_profile(out, r.janssen->curve, group + "/dem_janssen_fit");
     out.set_attribute(group + "/dem_mean_cg", "time_s", r.t);
     out.set_attribute(group + "/dem_mean_cg", "window_s", window);
   }
@@ -203,6 +208,21 @@ void write_instant_sample(ResultWriter& out, std::size_t k, const dem::Discharge
   scalar(out, "repose_angle_deg_" + key, s.repose_deg[k], "deg", "angle of the top surface at t (crater < 0)");
 }
 
+// The Janssen curve refitted at the instant (the benchmark asks for k and mu at every instant).
+void write_instant_janssen(ResultWriter& out, const dem::FilledJanssenFit& j, double t, const std::string& key,
+                           std::ostream& log) {
+  if (!j.failure.empty()) {
+    log << fmt::format("dem: t = {} s: no Janssen fit: {}\n", t, j.failure);
+    return;
+  }
+  const JanssenFitResult& f = j.fit;
+  scalar(out, "janssen_k_" + key, f.k, "", fmt::format("Janssen k refitted to the mean profile at t = {} s", t));
+  scalar(out, "janssen_mu_" + key, f.mu, "", fmt::format("Janssen mu refitted to the mean profile at t = {} s", t));
+  scalar(out, "janssen_k_se_" + key, f.k_se, "", "standard error of janssen_k at the instant");
+  scalar(out, "janssen_mu_se_" + key, f.mu_se, "", "standard error of janssen_mu at the instant");
+  scalar(out, "janssen_rms_" + key, f.rms_pa, "Pa", "rms residual of the instant's Janssen fit");
+}
+
 void write_instant_walls(ResultWriter& out, const dem::VerticalWallPressure& w, double t, const std::string& key) {
   scalar(out, "wall_contacts_left_" + key, w.contacts_left, "",
          fmt::format("contacts on the left wall at t = {} s (mean over the window's samples)", t));
@@ -228,6 +248,7 @@ void write_instant(ResultWriter& out, const dem::InstantReport& r, const dem::Di
   scalar(out, "pressure_ratio_" + key, r.pressure_ratio, "",
          fmt::format("mean wall pressure at t = {} s / filled", r.t));
   if (r.hopper) write_instant_hopper(out, *r.hopper, groups, r.t, key);
+  if (r.janssen) write_instant_janssen(out, *r.janssen, r.t, key, log);
   write_instant_velocity(out, r, o.silo, d.cell, label);
   write_instant_channel(out, r.channel, r.t, d.flowing_speed, label, key);
   write_instant_flow_pattern(out, r, d.channel_fraction, label, key);

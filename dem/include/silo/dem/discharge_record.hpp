@@ -15,6 +15,7 @@
 #include "silo/dem/discharge_run_options.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/filled_state.hpp"
+#include "silo/dem/filled_walls.hpp"
 #include "silo/dem/flow_diagnostics.hpp"
 #include "silo/dem/probes.hpp"
 #include "silo/dem/wall_profiles.hpp"
@@ -45,7 +46,8 @@ struct DischargeSeries {
 double porosity_above_outlet(const Particles& p, const FillExtent& extent);
 
 /// The samples of one instant's window [t, t + profile_window): wall forces, the velocity
-/// field summed cell by cell over the samples that hold discs, the surface at its first sample.
+/// field summed cell by cell over the samples that hold discs, the fill's extent (surface, unit
+/// weight) at its first sample and the discs at its last (the slices' weight).
 struct InstantWindow {
   double t = 0.0;  ///< s after the gate opened
   int samples = 0;
@@ -54,6 +56,8 @@ struct InstantWindow {
   std::vector<double> vx_sum, vz_sum, samples_with_discs;  ///< per cell
   VelocityField last;                                      ///< the grid (and the last sample's field)
   SurfaceProfile surface;
+  FillExtent extent;
+  Particles discs;
 };
 
 /// The observer of dem::discharge: records the series and fills the instants' windows.
@@ -69,7 +73,7 @@ class DischargeRecorder {
  private:
   void record_centre_descent(const VelocityField& field);
   void add_to_windows(const Engine& engine, const WallForces& left, const WallForces& right, const VelocityField& field,
-                      const SurfaceProfile& surface, double t);
+                      const FillExtent& extent, double t);
   DischargeRunOptions d_;
   SiloGeometry silo_;
   double surface_bin_ = 0.2;  ///< m
@@ -106,6 +110,11 @@ struct InstantReport {
   VerticalWallPressure walls;
   std::vector<double> left_change, right_change, mean_change;  ///< p(t) - p(filled), Pa
   std::vector<double> friction_ratio;                          ///< shear / normal along walls.mean_cg
+  /// p_h / sigma_v along walls.mean_cg, whose vertical is the slice equilibrium's
+  /// (slice_vertical_stress): quasi-static, it leaves out the column's inertia, which is small
+  /// where the descent is steady (away from the outlet and the opening's first waves).
+  std::vector<double> lateral_ratio;
+  std::optional<FilledJanssenFit> janssen;  ///< the Janssen curve refitted to the instant's profile
   /// Mean over the heights inside the filled profile and below the filled surface of the
   /// change, and the ratio of the sums of p(t) and p(filled) there (0 without such heights).
   double mean_pressure_change = 0.0, pressure_ratio = 0.0;
