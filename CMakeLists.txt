@@ -50,6 +50,16 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
+# MPI for the task farm of ensembles and studies (workflows/src/mpi_farm.hpp): on where an MPI
+# (Debian: libopenmpi-dev) is installed. Without it silo builds and runs as one process, and
+# refuses to farm under mpirun.
+find_package(MPI COMPONENTS C QUIET)
+option(SILO_WITH_MPI "Share ensemble members and study points over the ranks of mpirun / srun" ${MPI_C_FOUND})
+if(SILO_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
+message(STATUS "silo: MPI task farm ${SILO_WITH_MPI}")
+
 # Git commit for provenance; re-read at every build so results name the code that made them.
 set(SILO_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 add_custom_target(silo_git_commit

@@ -21,6 +21,15 @@ add_custom_command(
           ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake)
 add_custom_target(silo_embedded DEPENDS ${SILO_EMBED_HEADER})
 
+# The one translation unit compiled against mpi.h (its header names no MPI type).
+add_library(silo_mpi_farm STATIC src/mpi_farm.cpp)
+target_link_libraries(silo_mpi_farm PRIVATE silo::core silo_warnings fmt::fmt)
+if(SILO_WITH_MPI)
+  target_link_libraries(silo_mpi_farm PRIVATE MPI::MPI_C)
+  # The C API only: the C++ bindings, removed in MPI-3.0, would need libmpi_cxx at link time.
+  target_compile_definitions(silo_mpi_farm PRIVATE SILO_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
+
 add_library(silo_workflows
   src/child_run.cpp
   src/ensemble.cpp
@@ -34,13 +43,14 @@ add_library(silo_workflows
   src/run_dem.cpp
   src/run_dem_discharge.cpp
   src/run_fem.cpp
+  src/run_scene.cpp
   src/plot.cpp
   src/show.cpp
   src/study.cpp)
 add_dependencies(silo_workflows silo_embedded)
 target_include_directories(silo_workflows PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${SILO_GENERATED_DIR})
 target_link_libraries(silo_workflows PUBLIC silo::core silo::dem silo::fem silo::calibration
-                      PRIVATE silo_warnings fmt::fmt nlohmann_json::nlohmann_json)
+                      PRIVATE silo_mpi_farm silo_warnings fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(silo_workflows PRIVATE SILO_PYTHON="${Python3_EXECUTABLE}")
 
 add_executable(silo src/main.cpp)

@@ -15,7 +15,10 @@
 
 #include <fmt/format.h>
 
+#include "mpi_farm.hpp"
 #include "silo/core/error.hpp"
+
+extern char** environ;
 
 namespace silo::cli {
 
@@ -30,6 +33,13 @@ pid_t spawn_silo(const std::vector<std::string>& args, const std::filesystem::pa
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // The environment without the MPI launcher's rank variables: a child of a rank (a pipeline's
+  // stage on rank 0 of mpirun) is a process of its own, not another rank, and must not join
+  // the world of its parent (mpi_farm.hpp).
+  std::vector<char*> envp;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (!farm::is_launch_variable(*e)) envp.push_back(*e);
+  envp.push_back(nullptr);
   const int log = open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log < 0)
     throw RunError(
@@ -47,7 +57,7 @@ pid_t spawn_silo(const std::vector<std::string>& args, const std::filesystem::pa
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
     if (dup2(log, STDOUT_FILENO) < 0 || dup2(log, STDERR_FILENO) < 0) _exit(127);
-    execv("/proc/self/exe", argv.data());
+    execve("/proc/self/exe", argv.data(), envp.data());
     _exit(127);
   }
   const int fork_errno = errno;

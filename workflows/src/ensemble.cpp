@@ -1,6 +1,7 @@
 #include "ensemble.hpp"
 
 #include "child_run.hpp"
+#include "mpi_farm.hpp"
 #include "run_dem_discharge.hpp"
 
 #include <fcntl.h>
@@ -207,75 +208,233 @@ void aggregate_members(const std::vector<fs::path>& members, ResultWriter& out, 
 
 namespace {
 
+// What became of one member: its result file (and beside it <file>.checkpoint if it kept its
+// final state) or why it failed.
+struct MemberOutcome {
+  std::size_t index = 0;
+  std::uint64_t seed = 0;
+  bool ok = false;
+  std::string failure;
+  fs::path file;
+};
+
+fs::path member_file(const fs::path& dir, std::size_t index) { return dir / fmt::format("member_{:04d}.h5", index); }
+fs::path member_log(const fs::path& dir, std::size_t index) { return dir / fmt::format("member_{:04d}.log", index); }
+
+// The arguments of `silo` that run one member as a process of its own: the same run as the
+// member of a rank (run_member_in_process), which records them as its command.
+std::vector<std::string> member_arguments(const fs::path& scene_path, const RunContext& ctx, const fs::path& file,
+                                          std::uint64_t seed, int threads) {
+  std::vector<std::string> args = {"run",      scene_path.string(),  "-o",        file.string(),
+                                   "--seed",   std::to_string(seed), "--threads", std::to_string(threads),
+                                   "--no-plot"};
+  for (const auto& o : ctx.overrides) args.insert(args.end(), {"--set", o});
+  return args;
+}
+
 struct Child {
   pid_t pid = -1;
   std::size_t index = 0;
-  std::uint64_t seed = 0;
-  fs::path log;
   WallClock clock;
 };
 
-// Runs the members, `jobs` at a time, into `member_files`; returns the first failure ("" if
-// none). A stop signal stops the running members and throws Interrupted.
-std::string run_members(const fs::path& scene_path, const RunContext& ctx, const fs::path& work,
-                        std::uint64_t base_seed, std::vector<fs::path>& member_files, const WallClock& clock) {
+// Runs every member, `jobs` at a time, each as a child `silo` into `work`. A member that fails
+// is reported and the others go on. A stop signal stops the running members and throws
+// Interrupted.
+std::vector<MemberOutcome> run_members_in_children(const fs::path& scene_path, const RunContext& ctx,
+                                                   const fs::path& work, std::uint64_t base_seed,
+                                                   const WallClock& clock) {
   std::ostream& log = *ctx.log;
   const int n = ctx.seeds;
   const int jobs = ensemble_jobs(n, ctx.threads);
   const int threads_each = ensemble_threads_per_member(n, ctx.threads);
+  std::vector<MemberOutcome> outcomes(static_cast<std::size_t>(n));
   std::vector<Child> running;
   int next = 0, done = 0;
-  std::string failure;
-  {
-    const StopSignals stop;  // a stopped ensemble stops its members first (child_run.hpp)
-    while ((next < n || !running.empty()) && failure.empty() && !stop_signal()) {
-      while (next < n && static_cast<int>(running.size()) < jobs) {
-        Child c;
-        c.index = static_cast<std::size_t>(next);
-        c.seed = base_seed + static_cast<std::uint64_t>(next);
-        member_files[c.index] = work / fmt::format("member_{:04d}.h5", next);
-        c.log = work / fmt::format("member_{:04d}.log", next);
-        std::vector<std::string> args = {
-            "run",      scene_path.string(),    "-o",        member_files[c.index].string(),
-            "--seed",   std::to_string(c.seed), "--threads", std::to_string(threads_each),
-            "--no-plot"};
-        for (const auto& o : ctx.overrides) args.insert(args.end(), {"--set", o});
-        c.pid = spawn_silo(args, c.log, fmt::format("ensemble member {}", next));
-        running.push_back(std::move(c));
-        ++next;
-      }
-      int status = 0;
-      // Polled, not blocking: a stop signal between the loop's test and a blocking wait would go
-      // unseen until a member ended.
-      const pid_t pid = waitpid(-1, &status, WNOHANG);
-      if (pid == 0 || (pid < 0 && errno == EINTR)) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        continue;
-      }
-      if (pid < 0) break;
-      const auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
-      if (it == running.end()) continue;
-      if (stop_signal()) {  // ended by the stop (the signal reaches a pipeline stage's whole group): no failure
-        running.erase(it);
-        break;
-      }
-      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      ++done;
-      log << fmt::format("ensemble: member {}/{} (seed {}) {} in {:.1f} s; elapsed {:.1f} s\n", it->index + 1, n,
-                         it->seed, ok ? "done" : "FAILED", it->clock.seconds(), clock.seconds());
-      if (!ok) {
-        failure = fmt::format("member {} (seed {}) exited with status {}:\n{}", it->index, it->seed,
-                              WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), log_tail(it->log));
-      }
-      running.erase(it);
+  const StopSignals stop;  // a stopped ensemble stops its members first (child_run.hpp)
+  while ((next < n || !running.empty()) && !stop_signal()) {
+    while (next < n && static_cast<int>(running.size()) < jobs) {
+      const auto i = static_cast<std::size_t>(next);
+      MemberOutcome& m = outcomes[i];
+      m.index = i;
+      m.seed = base_seed + i;
+      m.file = member_file(work, i);
+      Child c;
+      c.index = i;
+      c.pid = spawn_silo(member_arguments(scene_path, ctx, m.file, m.seed, threads_each), member_log(work, i),
+                         fmt::format("ensemble member {}", next));
+      running.push_back(std::move(c));
+      ++next;
     }
-    std::vector<pid_t> members;
-    for (const auto& c : running) members.push_back(c.pid);
-    const int sig = stop_signal();
-    stop_children(members, sig ? sig : SIGTERM, false);
-    if (sig) throw Interrupted(sig, fmt::format("ensemble ({} of {} members done)", done, n));
+    int status = 0;
+    // Polled, not blocking: a stop signal between the loop's test and a blocking wait would go
+    // unseen until a member ended.
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid == 0 || (pid < 0 && errno == EINTR)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    if (pid < 0) break;
+    const auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
+    if (it == running.end()) continue;
+    if (stop_signal()) {  // ended by the stop (the signal reaches a pipeline stage's whole group): no failure
+      running.erase(it);
+      break;
+    }
+    MemberOutcome& m = outcomes[it->index];
+    m.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    ++done;
+    log << fmt::format("ensemble: member {}/{} (seed {}) {} in {:.1f} s; elapsed {:.1f} s\n", m.index + 1, n, m.seed,
+                       m.ok ? "done" : "FAILED", it->clock.seconds(), clock.seconds());
+    if (!m.ok)
+      m.failure = fmt::format("member {} (seed {}) exited with status {}:\n{}", m.index, m.seed,
+                              WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status),
+                              log_tail(member_log(work, m.index)));
+    running.erase(it);
   }
-  return failure;
+  std::vector<pid_t> members;
+  for (const auto& c : running) members.push_back(c.pid);
+  const int sig = stop_signal();
+  stop_children(members, sig ? sig : SIGTERM, false);
+  if (sig) throw Interrupted(sig, fmt::format("ensemble ({} of {} members done)", done, n));
+  return outcomes;
+}
+
+// Runs member `index` in this process (a rank of an MPI farm) into `dir`, its log beside it,
+// as `silo run` would in a child with member_arguments. Its failure is reported, not thrown.
+farm::TaskReport run_member_in_process(const Scene& scene, const fs::path& scene_path, const RunContext& ctx,
+                                       const fs::path& dir, std::size_t index, std::uint64_t seed,
+                                       const WallClock& clock, int rank) {
+  const fs::path file = member_file(dir, index), log_file = member_log(dir, index);
+  RunContext member = ctx;
+  member.output = file;
+  member.seed = seed;
+  member.seeds = 1;
+  member.threads_forced = true;
+  member.no_plot = true;
+  member.farm_over_ranks = false;
+  std::string command = "silo";
+  for (const auto& a : member_arguments(scene_path, ctx, file, seed, ctx.threads)) command += " " + a;
+  member.command = command + fmt::format(" (in the process of MPI rank {})", rank);
+  std::ofstream member_log_stream(log_file);
+  member.log = &member_log_stream;
+  farm::TaskReport report;
+  const WallClock member_clock;
+  try {
+    report.ok = run_scene_of_its_kind(scene, member) == 0;
+    if (!report.ok) report.note = "its runner returned a non-zero status";
+  } catch (const InputError& e) {
+    report.note = fmt::format("bad input: {}", e.what());
+  } catch (const std::exception& e) {
+    report.note = fmt::format("run failed: {}", e.what());
+  }
+  member_log_stream << (report.ok ? "" : "silo: " + report.note + "\n");
+  member_log_stream.close();
+  *ctx.log << fmt::format("ensemble: member {}/{} (seed {}) {} on rank {} in {:.1f} s; elapsed {:.1f} s\n", index + 1,
+                          ctx.seeds, seed, report.ok ? "done" : "FAILED", rank, member_clock.seconds(),
+                          clock.seconds());
+  if (!report.ok)
+    report.note = fmt::format("member {} (seed {}) failed on MPI rank {}:\n{}", index, seed, rank, log_tail(log_file));
+  report.files = {file, file.string() + ".checkpoint"};
+  return report;
+}
+
+// Runs every member in the processes of the MPI ranks (mpi_farm.hpp), `ctx.threads` threads
+// each, one member at a time per rank: HDF5's serial build is not thread-safe. Rank 0 gathers
+// the members into `work` and returns them; the other ranks return nothing.
+std::vector<MemberOutcome> run_members_over_ranks(const Scene& scene, const fs::path& scene_path, const RunContext& ctx,
+                                                  const fs::path& work, std::uint64_t base_seed,
+                                                  const WallClock& clock) {
+  const farm::World& world = farm::join();
+  const auto n = static_cast<std::size_t>(ctx.seeds);
+  // Rank 0 runs its members where it gathers the others; another rank in a folder of its node
+  // (TMPDIR), since the members travel to rank 0 as messages.
+  const fs::path own =
+      world.rank == 0 ? work
+                      : fs::temp_directory_path() / fmt::format(".silo-{}.members-{}-rank{}",
+                                                                ctx.output.filename().string(), getpid(), world.rank);
+  fs::create_directories(own);
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!p.empty()) fs::remove_all(p, ec);
+    }
+  } cleanup{world.rank == 0 ? fs::path() : own};
+  if (world.rank == 0)
+    *ctx.log << fmt::format(
+        "ensemble: {} members over {} MPI ranks (member i on rank i mod {}), one at a time per "
+        "rank with {} thread(s) each\n",
+        n, world.size, world.size, ctx.threads);
+  const auto reports = farm::run_tasks_over_ranks(
+      n,
+      [&](std::size_t i) {
+        return run_member_in_process(scene, scene_path, ctx, own, i, base_seed + i, clock, world.rank);
+      },
+      work, *ctx.log);
+  std::vector<MemberOutcome> outcomes;
+  for (std::size_t i = 0; i < reports.size(); ++i)
+    outcomes.push_back({i, base_seed + i, reports[i].ok, reports[i].note, member_file(work, i)});
+  return outcomes;
+}
+
+// The ensemble's result from the members that succeeded, the failed ones named in it
+// (/ensemble/failed_seeds, /ensemble/failures/member_<i>); every member's final state kept as
+// <result>.seed-<seed>.checkpoint. Throws RunError if a member failed, once the result of the
+// others is written, and without writing anything if none succeeded.
+void write_ensemble_result(const Scene& scene, const RunContext& ctx, const std::vector<MemberOutcome>& members,
+                           std::uint64_t base_seed, const WallClock& clock, int ranks) {
+  std::ostream& log = *ctx.log;
+  std::vector<fs::path> kept;
+  std::vector<std::int64_t> kept_seeds, failed_seeds;
+  std::string failures;
+  for (const auto& m : members) {
+    if (m.ok) {
+      kept.push_back(m.file);
+      kept_seeds.push_back(static_cast<std::int64_t>(m.seed));
+    } else {
+      failed_seeds.push_back(static_cast<std::int64_t>(m.seed));
+      failures += m.failure + "\n";
+    }
+  }
+  const std::size_t n = members.size();
+  if (kept.empty()) throw RunError(fmt::format("ensemble: all {} members failed; no result written:\n{}", n, failures));
+  ResultWriter out(ctx.output);
+  write_scene_group(out, scene);
+  aggregate_members(kept, out);
+  out.write_int_vector("/ensemble/member_seeds", kept_seeds);
+  out.set_attribute("/", "ensemble_members_failed", static_cast<std::int64_t>(failed_seeds.size()));
+  if (!failed_seeds.empty()) out.write_int_vector("/ensemble/failed_seeds", failed_seeds);
+  for (const auto& m : members)
+    if (!m.ok) out.write_text(fmt::format("/ensemble/failures/member_{:04d}", m.index), m.failure);
+  Provenance prov = Provenance::start();
+  prov.seed = base_seed;
+  prov.threads = ctx.threads;
+  prov.command = ctx.command;
+  prov.wall_time_s = clock.seconds();
+  prov.write(out);
+  out.set_attribute("/provenance", "seeds", fmt::format("{}..{}", base_seed, base_seed + n - 1));
+  if (ranks > 0) out.set_attribute("/provenance", "mpi_ranks", static_cast<std::int64_t>(ranks));
+  out.write_scalar("ensemble_wall_time_s", {prov.wall_time_s, "s", "wall time of the whole ensemble"});
+  out.commit();
+  log << "wrote " << ctx.output.string() << "\n";
+  // Each member's final state, so that another run (a discharge after this filling) can resume
+  // the same packings: <result>.seed-<seed>.checkpoint. Moved only once the result exists.
+  for (const auto& m : members) {
+    const fs::path ck = m.file.string() + ".checkpoint";
+    if (!m.ok || !fs::exists(ck)) continue;
+    const fs::path kept_ck = ctx.output.string() + fmt::format(".seed-{}.checkpoint", m.seed);
+    std::error_code ec;
+    fs::rename(ck, kept_ck, ec);
+    if (ec) fs::copy_file(ck, kept_ck, fs::copy_options::overwrite_existing);
+  }
+  // The discharge plots of the ensemble: members' mean with the band (the script reads the
+  // first member's velocity fields).
+  if (!ctx.no_plot && scene.kind() == "dem" && discharge_enabled(scene)) plot_discharge(ctx.output, log);
+  if (!failed_seeds.empty())
+    throw RunError(fmt::format("ensemble: {} of {} members failed (seeds {}); {} keeps the other {}:\n{}",
+                               failed_seeds.size(), n, fmt::join(failed_seeds, ", "), ctx.output.string(), kept.size(),
+                               failures));
 }
 
 }  // namespace
@@ -284,56 +443,31 @@ int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContex
   std::ostream& log = *ctx.log;
   const int n = ctx.seeds;
   const std::uint64_t base_seed = ctx.seed.value_or(static_cast<std::uint64_t>(scene.integer("scene.seed")));
-  const int jobs = ensemble_jobs(n, ctx.threads);
-  const int threads_each = ensemble_threads_per_member(n, ctx.threads);
   WallClock clock;
 
   const fs::path dir = ctx.output.parent_path().empty() ? fs::path(".") : ctx.output.parent_path();
-  fs::create_directories(dir);
   const fs::path work = dir / fmt::format(".{}.members-{}", ctx.output.filename().string(), getpid());
-  fs::create_directories(work);
+  const bool gathers = !ctx.farm_over_ranks || farm::join().rank == 0;
+  if (gathers) fs::create_directories(work);
   struct Cleanup {
     fs::path p;
     ~Cleanup() {
       std::error_code ec;
-      fs::remove_all(p, ec);
+      if (!p.empty()) fs::remove_all(p, ec);
     }
-  } cleanup{work};
+  } cleanup{gathers ? work : fs::path()};
 
-  log << fmt::format("ensemble: {} members (seeds {}..{}), {} at a time with {} thread(s) each\n", n, base_seed,
-                     base_seed + static_cast<std::uint64_t>(n) - 1, jobs, threads_each);
-  std::vector<fs::path> member_files(static_cast<std::size_t>(n));
-  const std::string failure = run_members(scene_path, ctx, work, base_seed, member_files, clock);
-  if (!failure.empty()) throw RunError("ensemble: " + failure);
-
-  ResultWriter out(ctx.output);
-  write_scene_group(out, scene);
-  aggregate_members(member_files, out);
-  Provenance prov = Provenance::start();
-  prov.seed = base_seed;
-  prov.threads = ctx.threads;
-  prov.command = ctx.command;
-  prov.wall_time_s = clock.seconds();
-  prov.write(out);
-  out.set_attribute("/provenance", "seeds",
-                    fmt::format("{}..{}", base_seed, base_seed + static_cast<std::uint64_t>(n) - 1));
-  out.write_scalar("ensemble_wall_time_s", {prov.wall_time_s, "s", "wall time of the whole ensemble"});
-  out.commit();
-  log << "wrote " << ctx.output.string() << "\n";
-  // Each member's final state, so that another run (a discharge after this filling) can resume
-  // the same packings: <result>.seed-<seed>.checkpoint. Moved only once the result exists.
-  for (int i = 0; i < n; ++i) {
-    const fs::path ck = member_files[static_cast<std::size_t>(i)].string() + ".checkpoint";
-    if (!fs::exists(ck)) continue;
-    const fs::path kept =
-        ctx.output.string() + fmt::format(".seed-{}.checkpoint", base_seed + static_cast<std::uint64_t>(i));
-    std::error_code ec;
-    fs::rename(ck, kept, ec);
-    if (ec) fs::copy_file(ck, kept, fs::copy_options::overwrite_existing);
+  std::vector<MemberOutcome> members;
+  if (ctx.farm_over_ranks) {
+    members = run_members_over_ranks(scene, scene_path, ctx, work, base_seed, clock);
+    if (!gathers) return 0;  // this rank's members are with rank 0
+  } else {
+    log << fmt::format("ensemble: {} members (seeds {}..{}), {} at a time with {} thread(s) each\n", n, base_seed,
+                       base_seed + static_cast<std::uint64_t>(n) - 1, ensemble_jobs(n, ctx.threads),
+                       ensemble_threads_per_member(n, ctx.threads));
+    members = run_members_in_children(scene_path, ctx, work, base_seed, clock);
   }
-  // The discharge plots of the ensemble: members' mean with the band (the script reads the
-  // first member's velocity fields).
-  if (!ctx.no_plot && scene.kind() == "dem" && discharge_enabled(scene)) plot_discharge(ctx.output, log);
+  write_ensemble_result(scene, ctx, members, base_seed, clock, ctx.farm_over_ranks ? farm::join().size : 0);
   return 0;
 }
 

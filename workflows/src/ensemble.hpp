@@ -1,7 +1,12 @@
 #pragma once
 /// Seed ensembles: `silo run SCENE --seeds N` runs N realisations (seeds s, s+1, ...) as child
-/// processes, in parallel where cores allow, and writes one result holding every member and
-/// the mean and band of every profile, series and scalar (the scatter is measured, not guessed).
+/// processes, in parallel where cores allow, or under mpirun / srun in the processes of the MPI
+/// ranks (mpi_farm.hpp), and writes one result holding every member and the mean and band of
+/// every profile, series and scalar (the scatter is measured, not guessed). The result is the
+/// same either way, member for member. A member that fails is named in the log and in the
+/// result (/ensemble/failed_seeds, /ensemble/failures/member_<i>), the others are kept, and the
+/// run ends with the failure (exit status 1); /ensemble/member_seeds gives the seed of each
+/// /members/<i>.
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -37,7 +42,8 @@ inline int ensemble_threads_per_member(int seeds, int threads) {
   return std::max(1, threads / ensemble_jobs(seeds, threads));
 }
 
-/// Runs the ensemble of `scene` (read from `scene_path`) and writes ctx.output.
+/// Runs the ensemble of `scene` (read from `scene_path`) and writes ctx.output (on rank 0 of a
+/// farm; the other ranks run their members and send them there).
 int run_ensemble(const std::filesystem::path& scene_path, const Scene& scene, const RunContext& ctx);
 
 }  // namespace silo::cli

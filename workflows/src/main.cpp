@@ -15,6 +15,7 @@
 #include "child_run.hpp"
 #include "compare.hpp"
 #include "ensemble.hpp"
+#include "mpi_farm.hpp"
 #include "pipeline.hpp"
 #include "runners.hpp"
 #include "show.hpp"
@@ -45,18 +46,6 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 
 std::filesystem::path default_output(const Scene& s) {
   return std::filesystem::path("results") / (s.string("scene.name") + ".h5");
-}
-
-int dispatch(const Scene& scene, const RunContext& ctx) {
-  if (scene.kind() == "analytic") return run_analytic_scene(scene, ctx);
-  if (scene.kind() == "dem") return run_dem_scene(scene, ctx);
-  if (scene.kind() == "fem") return run_fem_scene(scene, ctx);
-  if (scene.kind() == "calibration") return run_calibration_scene(scene, ctx);
-  if (scene.kind() == "pipeline") {
-    if (ctx.check_only) return 0;
-    throw InputError(scene.origin() + ": a pipeline runs with `silo pipeline FILE`, not `silo run`");
-  }
-  throw InputError(scene.origin() + ": no runner for scene kind '" + scene.kind() + "'");
 }
 
 void print_schema(std::ostream& out, const std::string& only_kind) {
@@ -234,7 +223,7 @@ int run_scene_verb(Invocation& v) {
   if (*v.check) {
     const Scene scene = load_scene(v.scene_path, ctx.overrides);
     ctx.check_only = true;
-    dispatch(scene, ctx);
+    run_scene_of_its_kind(scene, ctx);
     std::cout << fmt::format("{}: valid scene of kind '{}'\n\n", scene.origin(), scene.kind())
               << scene.effective_toml();
     return kExitOk;
@@ -252,14 +241,54 @@ int run_scene_verb(Invocation& v) {
                     scene.origin(), scene.kind()));
   ctx.output = v.output.empty() ? default_output(scene) : std::filesystem::path(v.output);
   if (*v.run && ctx.seeds > 1) return run_ensemble(v.scene_path, scene, ctx);
-  return dispatch(scene, ctx);
+  return run_scene_of_its_kind(scene, ctx);
+}
+
+std::string verb_name(const Invocation& v) {
+  for (const CLI::App* verb :
+       {v.run, v.check, v.schema, v.show, v.analytic, v.calibrate, v.study, v.pipeline, v.compare})
+    if (*verb) return verb->get_name();
+  return "";
+}
+
+// Why a verb does not share its work over MPI ranks, for the log of the ranks it leaves idle.
+std::string why_rank_zero_only(const Invocation& v) {
+  if (*v.run)
+    return "a single run uses the threads of one process (--threads); --seeds M shares M members over the ranks";
+  if (*v.calibrate) return "its virtual tests share the threads of rank 0 (--threads)";
+  if (*v.pipeline) return "its stages run as child processes of rank 0";
+  return "it is not a set of independent runs";
+}
+
+// Under mpirun or srun (farm::launch_place): an ensemble (run --seeds M, M > 1) and a study
+// share their runs over the ranks; every other verb runs on rank 0 only, and the other ranks
+// say so and end. Returns false on a rank that has nothing to do.
+bool take_place_in_launch(Invocation& v) {
+  const auto launch = farm::launch_place();
+  if (!launch) return true;
+  const bool farms = (*v.run && v.ctx.seeds > 1) || *v.study;
+  v.ctx.farm_over_ranks = farms;
+  const std::string of = launch->size ? fmt::format(" of {}", *launch->size) : "";
+  if (farms || (launch->size && *launch->size == 1)) return true;
+  if (launch->rank != 0) {
+    std::cerr << fmt::format("silo: MPI rank {}{}: `silo {}` runs on rank 0 only ({}); nothing to do on this rank\n",
+                             launch->rank, of, verb_name(v), why_rank_zero_only(v));
+    return false;
+  }
+  std::cerr << fmt::format("silo: MPI rank 0{}: `silo {}` runs on this rank only ({})\n", of, verb_name(v),
+                           why_rank_zero_only(v));
+  return true;
 }
 
 // The verb that was given, after the options every verb shares (threads, seed) are settled.
 int run_verb(Invocation& v) {
   auto& ctx = v.ctx;
+  if (!take_place_in_launch(v)) return kExitOk;
   ctx.threads_forced = ctx.threads > 0;
-  ctx.threads = ctx.threads > 0 ? ctx.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // A rank of a farm runs on one thread unless told otherwise: the ranks, one a core, are the
+  // parallelism, and a rank on every core of its node would oversubscribe it.
+  const int all_cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ctx.threads = ctx.threads > 0 ? ctx.threads : (ctx.farm_over_ranks ? 1 : all_cores);
   if (*v.seed_opt) ctx.seed = v.seed;
   if (*v.schema) {
     print_schema(std::cout, v.kind_filter);
@@ -273,6 +302,7 @@ int run_verb(Invocation& v) {
     v.sopt.scene = v.study_scene;
     for (const auto& sw : v.sweeps) v.sopt.knobs.push_back(parse_knob(sw));
     v.sopt.output_dir = v.study_dir;
+    v.sopt.farm_over_ranks = ctx.farm_over_ranks;
     if (v.sopt.threads <= 0) v.sopt.threads = ctx.threads;
     return run_study(v.sopt, std::cerr);
   }
@@ -314,26 +344,29 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
 
+  // Every way out of a verb passes farm::leave, which ends MPI in a process that joined it (and
+  // ends all ranks after a failure that would leave the others waiting for this one).
   try {
-    return run_verb(v);
+    return farm::leave(run_verb(v), false);
   } catch (const Interrupted& e) {
     // Its children stopped and the stack unwound (temporary files removed): end by the signal
     // itself, so that whoever sent it sees it (the shell's 128 + n, a parent's WIFSIGNALED).
     std::cerr << "silo: " << e.what() << "\n" << std::flush;
+    farm::leave(128 + e.signal(), true);
     std::signal(e.signal(), SIG_DFL);
     std::raise(e.signal());
     return 128 + e.signal();
   } catch (const InputError& e) {
     std::cerr << "silo: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return farm::leave(kExitBadInput, true);
   } catch (const RunError& e) {
     std::cerr << "silo: run failed: " << e.what() << "\n";
-    return kExitRunFailed;
+    return farm::leave(kExitRunFailed, true);
   } catch (const InvariantError& e) {
     std::cerr << "silo: internal error (a bug in silo, not in the input): " << e.what() << "\n";
-    return kExitRunFailed;
+    return farm::leave(kExitRunFailed, true);
   } catch (const std::exception& e) {
     std::cerr << "silo: run failed (internal error): " << e.what() << "\n";
-    return kExitRunFailed;
+    return farm::leave(kExitRunFailed, true);
   }
 }

@@ -26,10 +26,17 @@ struct RunContext {
   std::vector<std::string> overrides;  ///< --set KEY=VALUE, applied on top of the scene file
   bool no_plot = false;                ///< --no-plot: results only
   bool check_only = false;             ///< `silo check`: validate everything, run nothing
+  /// Launched by mpirun or srun: ensemble members go to the ranks, each run in its rank's
+  /// process (workflows/src/mpi_farm.hpp), instead of to child processes.
+  bool farm_over_ranks = false;
 };
 
 /// The schema of every module (core, dem, fem, ...), built once.
 const Schema& full_schema();
+
+/// Runs a scene by the runner of its kind (below) and writes ctx.output; refuses a pipeline
+/// scene (it runs with `silo pipeline`) and a kind without a runner.
+int run_scene_of_its_kind(const Scene& scene, const RunContext& ctx);
 
 /// Scene kinds: "analytic" is in workflows; others belong to their engine's runner.
 int run_analytic_scene(const Scene& scene, const RunContext& ctx);

@@ -1,6 +1,7 @@
 #include "study.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "child_run.hpp"
+#include "mpi_farm.hpp"
 #include "runners.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/provenance.hpp"
@@ -119,6 +121,124 @@ std::string choose_profile(const ResultReader& r, const std::string& wanted) {
   return "";
 }
 
+fs::path run_result(const fs::path& dir, std::size_t i) { return dir / fmt::format("run_{:03d}.h5", i); }
+fs::path run_log(const fs::path& dir, std::size_t i) { return dir / fmt::format("run_{:03d}.log", i); }
+
+void log_point(const std::vector<Point>& points, std::size_t i, std::ostream& log) {
+  const Point& p = points[i];
+  log << fmt::format("[{}/{}] {:<40} {}\n", i + 1, points.size(), p.label,
+                     p.ok ? fmt::format("{:.2f} s", p.cost) : std::string("FAILED"));
+}
+
+// The arguments of `silo` for one run of a point, as a child or as the command a rank records.
+std::vector<std::string> point_arguments(const StudyOptions& opt, const Point& p) {
+  std::vector<std::string> args = {"run",       opt.scene.string(),         "-o", p.result.string(), "--no-plot",
+                                   "--threads", std::to_string(opt.threads)};
+  for (const auto& o : opt.overrides) args.insert(args.end(), {"--set", o});
+  for (const auto& s : p.settings) args.insert(args.end(), {"--set", s});
+  return args;
+}
+
+double wall_time_of(const fs::path& result) {
+  const ResultReader r(result);
+  return r.scalars().count("wall_time_s") ? r.scalars().at("wall_time_s").value : NAN;
+}
+
+// The point's runs (opt.repeats), each a child `silo` into p.result; sets ok, cost and note.
+void run_point_in_children(const StudyOptions& opt, Point& p, const fs::path& log_file) {
+  for (int rep = 0; rep < std::max(1, opt.repeats); ++rep) {
+    const pid_t pid = spawn_silo(point_arguments(opt, p), log_file, "study run " + p.label);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    p.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!p.ok) {
+      p.note = "run failed: " + log_tail(log_file, 300);
+      return;
+    }
+    const double t = wall_time_of(p.result);
+    p.cost = std::isnan(p.cost) ? t : std::min(p.cost, t);
+  }
+}
+
+// The point's runs in this process (a rank of an MPI farm), as run_point_in_children would run
+// them in children; reports the cost as its one number, the result and the log as its files.
+farm::TaskReport run_point_in_process(const StudyOptions& opt, const Point& p, const fs::path& log_file, int rank) {
+  std::vector<std::string> overrides = opt.overrides;
+  overrides.insert(overrides.end(), p.settings.begin(), p.settings.end());
+  std::ofstream run_log_stream(log_file);
+  RunContext ctx;
+  ctx.output = p.result;
+  ctx.threads = opt.threads;
+  ctx.threads_forced = true;
+  ctx.no_plot = true;
+  ctx.overrides = overrides;
+  ctx.log = &run_log_stream;
+  ctx.command = "silo";
+  for (const auto& a : point_arguments(opt, p)) ctx.command += " " + a;
+  ctx.command += fmt::format(" (in the process of MPI rank {})", rank);
+  farm::TaskReport report;
+  double cost = NAN;
+  try {
+    const Scene scene = Scene::from_file(opt.scene, full_schema(), overrides);
+    for (int rep = 0; rep < std::max(1, opt.repeats); ++rep) {
+      run_scene_of_its_kind(scene, ctx);
+      const double t = wall_time_of(p.result);
+      cost = std::isnan(cost) ? t : std::min(cost, t);
+    }
+    report.ok = true;
+  } catch (const std::exception& e) {
+    run_log_stream << "silo: " << e.what() << "\n";
+  }
+  run_log_stream.close();
+  if (!report.ok) report.note = "run failed: " + log_tail(log_file, 300);
+  report.numbers = {cost};
+  report.files = {p.result, log_file};
+  return report;
+}
+
+// Runs the points over the MPI ranks (mpi_farm.hpp), each rank's into a folder of its node
+// (TMPDIR) but rank 0's into `runs`, where rank 0 gathers them all and fills in the points.
+// Returns false on the other ranks.
+bool run_points_over_ranks(const StudyOptions& opt, std::vector<Point>& points, const fs::path& runs,
+                           std::ostream& log) {
+  const farm::World& world = farm::join();
+  const fs::path own =
+      world.rank == 0 ? runs
+                      : fs::temp_directory_path() / fmt::format(".silo-study.runs-{}-rank{}", getpid(), world.rank);
+  fs::create_directories(own);
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!p.empty()) fs::remove_all(p, ec);
+    }
+  } cleanup{world.rank == 0 ? fs::path() : own};
+  if (world.rank == 0)
+    log << fmt::format("study: {} points over {} MPI ranks (point i on rank i mod {}), {} thread(s) each\n",
+                       points.size(), world.size, world.size, opt.threads);
+  const auto reports = farm::run_tasks_over_ranks(
+      points.size(),
+      [&](std::size_t i) {
+        Point p = points[i];
+        p.result = run_result(own, i);
+        const auto report = run_point_in_process(opt, p, run_log(own, i), world.rank);
+        log << fmt::format("study: point {}/{} ({}) {} on rank {}\n", i + 1, points.size(), p.label,
+                           report.ok ? "done" : "FAILED", world.rank);
+        return report;
+      },
+      runs, log);
+  if (world.rank != 0) return false;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    Point& p = points[i];
+    p.result = run_result(runs, i);
+    p.ok = reports[i].ok;
+    p.note = reports[i].note;
+    p.cost = reports[i].numbers.empty() ? NAN : reports[i].numbers.front();
+    log_point(points, i, log);
+  }
+  return true;
+}
+
 }  // namespace
 
 int run_study(const StudyOptions& opt, std::ostream& log) {
@@ -136,7 +256,8 @@ int run_study(const StudyOptions& opt, std::ostream& log) {
     }
   fs::path out =
       opt.output_dir.empty() ? fs::path("results") / (scene.string("scene.name") + "_study") : opt.output_dir;
-  fs::create_directories(out / "runs");
+  // Only the rank that writes the table makes its folder (a farm's other ranks may be on other nodes).
+  if (!opt.farm_over_ranks || farm::join().rank == 0) fs::create_directories(out / "runs");
 
   std::vector<Point> points;
   Point ref;
@@ -152,29 +273,14 @@ int run_study(const StudyOptions& opt, std::ostream& log) {
       points.push_back(p);
     }
 
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    Point& p = points[i];
-    p.result = out / "runs" / fmt::format("run_{:03d}.h5", i);
-    const fs::path log_file = out / "runs" / fmt::format("run_{:03d}.log", i);
-    for (int rep = 0; rep < std::max(1, opt.repeats); ++rep) {
-      std::vector<std::string> args = {"run",       opt.scene.string(),         "-o", p.result.string(), "--no-plot",
-                                       "--threads", std::to_string(opt.threads)};
-      for (const auto& o : opt.overrides) args.insert(args.end(), {"--set", o});
-      for (const auto& s : p.settings) args.insert(args.end(), {"--set", s});
-      const pid_t pid = spawn_silo(args, log_file, "study run " + p.label);
-      int status = 0;
-      waitpid(pid, &status, 0);
-      p.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      if (!p.ok) {
-        p.note = "run failed: " + log_tail(log_file, 300);
-        break;
-      }
-      const ResultReader r(p.result);
-      const double t = r.scalars().count("wall_time_s") ? r.scalars().at("wall_time_s").value : NAN;
-      p.cost = std::isnan(p.cost) ? t : std::min(p.cost, t);
+  if (opt.farm_over_ranks) {
+    if (!run_points_over_ranks(opt, points, out / "runs", log)) return 0;  // this rank's runs are with rank 0
+  } else {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      points[i].result = run_result(out / "runs", i);
+      run_point_in_children(opt, points[i], run_log(out / "runs", i));
+      log_point(points, i, log);
     }
-    log << fmt::format("[{}/{}] {:<40} {}\n", i + 1, points.size(), p.label,
-                       p.ok ? fmt::format("{:.2f} s", p.cost) : std::string("FAILED"));
   }
   if (!points.front().ok) throw RunError("study: the reference run failed:\n" + points.front().note);
 

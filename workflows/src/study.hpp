@@ -31,6 +31,9 @@ struct StudyOptions {
   std::filesystem::path output_dir;    ///< empty: results/<scene.name>_study
   int threads = 1;
   int repeats = 1;  ///< runs per point; the cost is the fastest (least disturbed)
+  /// Launched by mpirun or srun: point i runs on rank i mod N, in that rank's process
+  /// (mpi_farm.hpp), and rank 0 writes the table; otherwise each run is a child process.
+  bool farm_over_ranks = false;
 };
 
 /// Relative RMS difference of profile (z, p) from (zr, pr) over their common height range.
