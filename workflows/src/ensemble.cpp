@@ -335,7 +335,7 @@ farm::TaskReport run_member_in_process(const Scene& scene, const fs::path& scene
                           clock.seconds());
   if (!report.ok)
     report.note = fmt::format("member {} (seed {}) failed on MPI rank {}:\n{}", index, seed, rank, log_tail(log_file));
-  report.files = {file, file.string() + ".checkpoint"};
+  report.files = farm::files_of(dir, file.stem().string());
   return report;
 }
 
@@ -394,7 +394,7 @@ void write_ensemble_result(const Scene& scene, const RunContext& ctx, const std:
       kept_seeds.push_back(static_cast<std::int64_t>(m.seed));
     } else {
       failed_seeds.push_back(static_cast<std::int64_t>(m.seed));
-      failures += m.failure + "\n";
+      failures += m.failure.substr(0, m.failure.find_last_not_of('\n') + 1) + "\n";
     }
   }
   const std::size_t n = members.size();
@@ -415,6 +415,9 @@ void write_ensemble_result(const Scene& scene, const RunContext& ctx, const std:
   prov.write(out);
   out.set_attribute("/provenance", "seeds", fmt::format("{}..{}", base_seed, base_seed + n - 1));
   if (ranks > 0) out.set_attribute("/provenance", "mpi_ranks", static_cast<std::int64_t>(ranks));
+  // Beside the seeds, so that `silo show` names the members this result lacks.
+  if (!failed_seeds.empty())
+    out.set_attribute("/provenance", "failed_seeds", fmt::format("{}", fmt::join(failed_seeds, ", ")));
   out.write_scalar("ensemble_wall_time_s", {prov.wall_time_s, "s", "wall time of the whole ensemble"});
   out.commit();
   log << "wrote " << ctx.output.string() << "\n";

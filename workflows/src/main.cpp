@@ -254,8 +254,8 @@ std::string verb_name(const Invocation& v) {
 // Why a verb does not share its work over MPI ranks, for the log of the ranks it leaves idle.
 std::string why_rank_zero_only(const Invocation& v) {
   if (*v.run)
-    return "a single run uses the threads of one process (--threads); --seeds M shares M members over the ranks";
-  if (*v.calibrate) return "its virtual tests share the threads of rank 0 (--threads)";
+    return "a single run uses the threads of one process, --threads; --seeds M shares M members over the ranks";
+  if (*v.calibrate) return "its virtual tests share the threads of rank 0, --threads";
   if (*v.pipeline) return "its stages run as child processes of rank 0";
   return "it is not a set of independent runs";
 }

@@ -73,6 +73,18 @@ bool is_launch_variable(std::string_view entry) {
          std::any_of(std::begin(kSizeVariables), std::end(kSizeVariables), named);
 }
 
+std::vector<fs::path> files_of(const fs::path& dir, const std::string& stem) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.size() > stem.size() + 1 && name.compare(0, stem.size(), stem) == 0 &&
+        name[stem.size()] == '.')
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 bool built_with_mpi() { return SILO_WITH_MPI != 0; }
 
 #if SILO_WITH_MPI

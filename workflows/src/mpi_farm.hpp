@@ -61,6 +61,10 @@ struct TaskReport {
   std::vector<std::filesystem::path> files;
 };
 
+/// The files in `dir` whose names begin with `stem` followed by a dot (a run's result, its
+/// log, the XDMF beside it, its checkpoint: run_007.h5, run_007.log, run_007.xmf, ...).
+std::vector<std::filesystem::path> files_of(const std::filesystem::path& dir, const std::string& stem);
+
 /// Runs on the calling rank the task of that index and reports it. It must not throw for a
 /// failure of the task itself (report it), and the names of the files it writes must differ
 /// between tasks (they meet in one folder on rank 0).

@@ -192,7 +192,7 @@ farm::TaskReport run_point_in_process(const StudyOptions& opt, const Point& p, c
   run_log_stream.close();
   if (!report.ok) report.note = "run failed: " + log_tail(log_file, 300);
   report.numbers = {cost};
-  report.files = {p.result, log_file};
+  report.files = farm::files_of(log_file.parent_path(), log_file.stem().string());
   return report;
 }
 
