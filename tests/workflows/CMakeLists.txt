@@ -1,8 +1,31 @@
 silo_add_test_executable(silo_cli_tests
-  SOURCES cli_test.cpp ensemble_test.cpp study_test.cpp stage_cache_test.cpp pipeline_stop_test.cpp
+  SOURCES cli_test.cpp ensemble_test.cpp ensemble_failure_test.cpp study_test.cpp stage_cache_test.cpp
+          pipeline_stop_test.cpp
   LIBRARIES silo_workflows nlohmann_json::nlohmann_json)
 target_compile_definitions(silo_cli_tests PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>")
 add_dependencies(silo_cli_tests silo)
+
+# silo under mpirun (mpi_farm_test.cpp), in a build with MPI. The tests run as root under CI,
+# which Open MPI refuses unless both of its run-as-root variables are set; a machine with fewer
+# cores than ranks needs --oversubscribe (Open MPI's mpirun(1)).
+if(SILO_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(silo_mpi_tests mpi_farm_test.cpp)
+  target_link_libraries(silo_mpi_tests PRIVATE silo::core silo_warnings GTest::gtest_main)
+  if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
+    set(silo_mpiexec_preflags "--oversubscribe")
+  else()
+    set(silo_mpiexec_preflags "")
+  endif()
+  target_compile_definitions(silo_mpi_tests PRIVATE SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SILO_EXECUTABLE="$<TARGET_FILE:silo>" SILO_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+    SILO_MPIEXEC_PREFLAGS="${silo_mpiexec_preflags}")
+  add_dependencies(silo_mpi_tests silo)
+  # Found in the source at configure time (gtest_add_tests), so that the tests get a list of
+  # environment variables (the properties of discovered tests take one value each).
+  gtest_add_tests(TARGET silo_mpi_tests TEST_LIST silo_mpi_test_names)
+  set_tests_properties(${silo_mpi_test_names} PROPERTIES LABELS "default;mpi" TIMEOUT 120
+    ENVIRONMENT "OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
 
 # The extremes suite (bench/extremes.py) in its reduced form: no case may be "failed".
 # Its virtual-test cases run bench/extremes_lab, built with the benchmarks.
