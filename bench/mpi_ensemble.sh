@@ -79,12 +79,14 @@ member_mean() { grep -o 'done on rank [0-9]* in [0-9.]* s' "$1" | awk '{s += $6;
 m1=$(member_mean "$work/np1.log") m2=$(member_mean "$work/np2.log")
 
 # A model of T(N) for N ranks, one core each: T(N) = s + ceil(M / N) t, with t a member's time
-# and s the part that does not shrink with the ranks (reading the scene, rank 0's gathering and
-# the ensemble's statistics), both solved from the two measurements: T(1) = s + M t and
-# T(2) = s + ceil(M / 2) t. A negative s (noise of a shared machine) is taken as 0.
-half=$(((members + 1) / 2))
-t=$(printf '%.2f' "$(echo "scale=6; ($t1 - $t2) / ($members - $half)" | bc)")
+# alone on a core (the mean member at -np 1) and s the rest of T(1) = s + M t, which does not
+# shrink with the ranks (mpirun's start, reading the scene, rank 0's gathering and the band).
+# The -np 2 run tests it: its members take longer than t only if the two ranks did not have
+# two cores to themselves (the contention, m2 / m1, is 1 on a quiet machine).
+t=$m1
 s=$(printf '%.1f' "$(echo "scale=6; x = $t1 - $members * $t; if (x < 0) x = 0; x" | bc)")
+predicted2=$(printf '%.1f' "$(echo "scale=3; $s + $(((members + 1) / 2)) * $t" | bc)")
+contention=$(printf '%.2f' "$(echo "scale=4; $m2 / $m1" | bc)")
 speedup=$(printf '%.2f' "$(echo "scale=4; $t1 / $t2" | bc)")
 rph() { printf '%.0f' "$(echo "scale=3; 3600 * $members / $1" | bc)"; }
 {
@@ -105,11 +107,15 @@ rph() { printf '%.0f' "$(echo "scale=3; 3600 * $members / $1" | bc)"; }
   echo
   echo "## Beyond two ranks (a model, not a measurement)"
   echo
-  echo "Members are independent and rank i runs members i, i + N, ...: T(N) = s + ceil(M / N) t with"
-  echo "t = $t s a member and s = $s s that does not shrink with N, solved from the two rows above."
-  echo "It holds while each rank has a core of its own and the members fit in a node's memory"
-  echo "(one member's state is MBs); ranks beyond M stay idle. Rank 0 then receives every member's"
-  echo "result file (a few MB each) and computes the band: that part grows with M, not with N."
+  echo "Members are independent and rank i runs members i, i + N, ...: T(N) = s + ceil(M / N) t, with"
+  echo "t = $t s a member alone on a core (the mean member at -np 1) and s = $s s the rest of T(1), which"
+  echo "does not shrink with N (mpirun's start, reading the scene, rank 0's gathering and the band)."
+  echo "At N = 2 it predicts $predicted2 s against $t2 s measured; a member took $contention times as long"
+  echo "at -np 2 as at -np 1 (1 when the two ranks have two cores to themselves; more is the share"
+  echo "of the machine that other work took). The model holds while each rank has a core of its own"
+  echo "and the members fit in a node's memory (one member's state is MBs); ranks beyond M stay"
+  echo "idle, so runs per hour grow as 3600 N / t for M a multiple of N. Rank 0 receives every"
+  echo "member's result file (a few MB each) and computes the band: that part grows with M, not N."
   echo
   echo "| ranks N | members M | modelled wall time (s) | runs per hour |"
   echo "|---|---|---|---|"
