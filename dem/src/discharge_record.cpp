@@ -113,10 +113,10 @@ void DischargeRecorder::add_to_windows(const Engine& engine, const WallForces& l
         w.samples_with_discs[k] += 1.0;
       }
     w.last = field;
-    w.discs = engine.particles();
     if (w.samples == 0) {
       w.surface = extent.surface;
       w.extent = extent;
+      w.discs = engine.particles();
     }
     ++w.samples;
   }
@@ -200,6 +200,7 @@ InstantReport reduce_instant(const InstantWindow& w, const DischargeSeries& s, c
       slice_vertical_stress(w.discs, o.engine.gravity, o.silo.width, {&r.walls.left, &r.walls.right}, mean.z);
   r.lateral_ratio = pointwise_ratio(mean.normal, mean.vertical);
   if (o.janssen_fit) r.janssen = fit_janssen_to_fill(mean, w.extent, o.silo.width);
+  r.discs = w.discs;
   if (o.silo.hopper_height > 0) r.hopper = hopper_wall_pressure(w.walls, mean, o);
   r.velocity = mean_velocity(w);
   r.zone.resize(r.velocity.vx.size());

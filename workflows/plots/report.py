@@ -398,6 +398,85 @@ def discharge_figure(results):
     return png(fig)
 
 
+def hopper_height(results):
+    """The hopper's height from a stage's effective scene (/scene/effective), 0 without one."""
+    import tomllib
+    for r in results:
+        with h5py.File(r.path, "r") as f:
+            if "scene/effective" not in f:
+                continue
+            try:
+                geometry = tomllib.loads(text(f["scene/effective"][()])).get("geometry", {})
+            except tomllib.TOMLDecodeError:
+                continue
+            if geometry.get("bottom") == "hopper":
+                return float(geometry.get("hopper_height", 0.0))
+    return 0.0
+
+
+def hopper_states(results):
+    """The states that hold DEM hopper-wall profiles: filled first, then the instants by time."""
+    states = {st for r in results for (st, src) in r.profiles if src.startswith("dem_hopper_")}
+    timed = sorted((float(st[2:]), st) for st in states if st.startswith("t_"))
+    return (["filled"] if "filled" in states else []) + [st for _, st in timed]
+
+
+def hopper_figure(results, hh):
+    """Normal pressure on the inclined walls of the hopper (both DEM walls with their bands, the
+    FEM's right wall below the transition) after filling and at each DEM instant; the FEM's
+    discharge state is its flow initiation, drawn at every instant."""
+    states = hopper_states(results)
+    if not states or hh <= 0:
+        return None
+    fig, axes = plt.subplots(1, len(states), figsize=(3.8 * len(states), 6.5), sharey=True, squeeze=False)
+    for ax, state in zip(axes[0], states):
+        for r in results:
+            if state == "filled" and r.stage.endswith("_discharge") and any(q.stage.endswith("_fill") for q in results):
+                continue
+            for side, colour in (("left", "tab:orange"), ("right", "tab:red")):
+                p = r.profiles.get((state, f"dem_hopper_{side}_cg"))
+                if p is not None:
+                    band(ax, p["z"], p, "normal", 1e-3, colour, f"{r.stage}: DEM {side} hopper wall")
+            fem_state = "filled" if state == "filled" else "discharge"
+            p = r.profiles.get((fem_state, "fem_right"))
+            if p is not None and (state == "filled") == r.stage.endswith("_fill"):
+                below = p["z"] <= hh
+                ax.plot(p["normal"][below] * 1e-3, p["z"][below], color="tab:blue", lw=1.5,
+                        label=f"{r.stage}: FEM" + ("" if state == "filled" else " at flow initiation"))
+        ax.set_title("after filling" if state == "filled" else f"t = {state[2:]} s", fontsize=10)
+        ax.set_xlabel("hopper wall normal pressure (kPa)")
+        ax.set_ylim(0, hh)
+        ax.grid(True, alpha=0.3)
+    axes[0][0].set_ylabel("z above the outlet (m)")
+    axes[0][0].legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    return png(fig)
+
+
+def hopper_section(results, figs_dir):
+    hh = hopper_height(results)
+    img = hopper_figure(results, hh)
+    if not img:
+        return None
+    cols = ["stage", "state", "profile", "max p_n (kPa)", "at z (m)", "p_n at the lowest point, near the outlet (kPa)",
+            "at z (m)"]
+    rows = []
+    for state in hopper_states(results):
+        for r in results:
+            for (st, src), p in sorted(r.profiles.items()):
+                keep = src.startswith("dem_hopper_") or (src == "fem_right" and r.stage.startswith("fem_"))
+                if st != state or not keep or "normal" not in p or len(p["z"]) == 0:
+                    continue
+                below = p["z"] <= hh
+                z, pn = p["z"][below], p["normal"][below]
+                if len(z) == 0:
+                    continue
+                i, j = int(np.argmax(pn)), int(np.argmin(z))
+                rows.append((r.stage, state, p["label"], fmt(pn[i] / 1e3), fmt(z[i]), fmt(pn[j] / 1e3), fmt(z[j])))
+    return ("Hopper walls (exercise 3)", embed(figs_dir, "hopper_walls.png", img) + html_table(cols, rows),
+            ["![hopper walls](report/hopper_walls.png)", ""] + md_table(cols, rows))
+
+
 def descent_figure(results):
     """Wall against centre-line descent at every instant, one thin line per ensemble member: near
     1 the wall layer descends with the core (mass flow), near 0 it rests (funnel flow)."""
@@ -864,6 +943,7 @@ def main():
         profile_section(results, "filled", "Wall pressures after filling", figs_dir),
         profile_section(results, "discharge", "Wall pressures during discharge", figs_dir),
         instants_section(results, figs_dir),
+        hopper_section(results, figs_dir),
         scalar_section(results, janssen_names(results), "Lateral pressure ratio and wall friction (Janssen fits)",
                        ["stage", "quantity", "value", "std. error"]),
         equilibrium_section(results),

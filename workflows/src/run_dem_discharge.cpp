@@ -198,6 +198,19 @@ void write_instant_flow_pattern(ResultWriter& out, const dem::InstantReport& r, 
          "cells of the relative channel / occupied cells");
 }
 
+// The discs at the instant (the window's first sample): positions and velocities.
+void write_instant_particles(ResultWriter& out, const dem::Particles& p, double t, const std::string& label) {
+  const std::string g = "/fields/instant_particles/" + label;
+  std::vector<double> d(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) d[i] = 2.0 * p.r[i];
+  out.write_vector(g + "/x", p.x, "m");
+  out.write_vector(g + "/y", p.y, "m");
+  out.write_vector(g + "/d", d, "m");
+  out.write_vector(g + "/vx", p.vx, "m/s");
+  out.write_vector(g + "/vy", p.vy, "m/s");
+  out.set_attribute(g, "time_s", t);
+}
+
 // Rate, porosity and repose at the instant: the first sample at or after it.
 void write_instant_sample(ResultWriter& out, std::size_t k, const dem::DischargeSeries& s, const dem::FlowRateSeries& q,
                           double rate_window, const std::string& key) {
@@ -252,6 +265,7 @@ void write_instant(ResultWriter& out, const dem::InstantReport& r, const dem::Di
   write_instant_velocity(out, r, o.silo, d.cell, label);
   write_instant_channel(out, r.channel, r.t, d.flowing_speed, label, key);
   write_instant_flow_pattern(out, r, d.channel_fraction, label, key);
+  write_instant_particles(out, r.discs, r.t, label);
   if (r.sample) write_instant_sample(out, *r.sample, s, q, d.rate_window, key);
   log << fmt::format(
       "dem: t = {} s: flow rate {:.4g} kg/s/m, effective transition {:.3g} m (relative channel {:.3g} m), mean "

@@ -46,8 +46,8 @@ struct DischargeSeries {
 double porosity_above_outlet(const Particles& p, const FillExtent& extent);
 
 /// The samples of one instant's window [t, t + profile_window): wall forces, the velocity
-/// field summed cell by cell over the samples that hold discs, the fill's extent (surface, unit
-/// weight) at its first sample and the discs at its last (the slices' weight).
+/// field summed cell by cell over the samples that hold discs, and at its first sample the fill's
+/// extent (surface, unit weight) and the discs (the slices' weight; the instant's particles).
 struct InstantWindow {
   double t = 0.0;  ///< s after the gate opened
   int samples = 0;
@@ -115,6 +115,7 @@ struct InstantReport {
   /// where the descent is steady (away from the outlet and the opening's first waves).
   std::vector<double> lateral_ratio;
   std::optional<FilledJanssenFit> janssen;  ///< the Janssen curve refitted to the instant's profile
+  Particles discs;                          ///< at the instant (the window's first sample)
   /// Mean over the heights inside the filled profile and below the filled surface of the
   /// change, and the ratio of the sums of p(t) and p(filled) there (0 without such heights).
   double mean_pressure_change = 0.0, pressure_ratio = 0.0;
