@@ -140,7 +140,9 @@ def parts_section(parts, failed):
         time = sum(r.wall_time for r in part.results if np.isfinite(r.wall_time))
         cells = (part.name, status, stages, headline, fmt(time, "s"))
         rows.append(cells)
-        link = f"<a href='{html.escape(part.name)}/report.html'>{html.escape(part.name)}</a>"
+        # A part that failed before its report has its logs, not a report, to show.
+        target = "report.html" if os.path.exists(os.path.join(part.folder, "report.html")) else "logs/"
+        link = f"<a href='{html.escape(part.name)}/{target}'>{html.escape(part.name)}</a>"
         html_rows.append("<tr>" + f"<td>{link}</td>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells[1:]) + "</tr>")
     cols = ["part", "status", "stages", "FEM against DEM after filling", "stage time (sum)"]
     body = ("<table><tr>" + "".join(f"<th>{c}</th>" for c in cols) + "</tr>" + "".join(html_rows) + "</table>"
@@ -182,7 +184,7 @@ def main():
     sections = [verdict_section(parts, a.failed), parts_section(parts, a.failed),
                 scale_section(pair, figs_dir) if len(pair) == 2 else None]
     head = f"{html.escape(a.silo)}, profile {html.escape(a.profile)}, total {fmt(a.total_seconds, 's')}"
-    report.write_pages(a.out, head, [s for s in sections if s is not None])
+    report.write_pages(a.out, head, [s for s in sections if s is not None], title="silo benchmark report")
     return 0
 
 

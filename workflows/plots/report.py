@@ -902,13 +902,13 @@ def write_atomically(path, content):
     os.replace(tmp, path)
 
 
-def write_pages(out, head, sections):
+def write_pages(out, head, sections, title="silo validation report"):
     body = "".join(f"<h2>{html.escape(t)}</h2>{b}" for t, b, _ in sections)
     write_atomically(os.path.join(out, "report.html"),
-                     "<!DOCTYPE html><html><head><meta charset='utf-8'><title>silo validation report</title>"
-                     f"<style>{STYLE}</style></head><body><h1>silo validation report</h1><p>{head}</p>{body}"
+                     f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+                     f"<style>{STYLE}</style></head><body><h1>{html.escape(title)}</h1><p>{head}</p>{body}"
                      "</body></html>")
-    lines = ["# silo validation report", "", head, ""]
+    lines = [f"# {title}", "", head, ""]
     for t, _, m in sections:
         if m:
             lines += [f"## {t}", ""] + m + [""]
