@@ -55,8 +55,8 @@ MacroMaterial material_from_outputs(const std::vector<std::string>& names, const
 // biaxial's initial slopes (nu 0.25 for the cobbles) are the discs' small-strain stiffness, not
 // the ratio a fill locks in (docs/calibration.md). K >= 1 has no elastic nu below 0.5: the
 // largest nu the FEM accepts, 0.49 (K = 0.96), is written and said.
-void choose_poisson(const Scene& sc, const std::vector<std::string>& names, const std::vector<double>& means,
-                    MacroMaterial& m, std::ostream* log) {
+void apply_measured_lateral_ratio(const Scene& sc, const std::vector<std::string>& names,
+                                  const std::vector<double>& means, MacroMaterial& m, std::ostream* log) {
   const std::string from = sc.string("calibration.poisson_from");
   const bool has_fill = std::find(names.begin(), names.end(), "k_fill") != names.end();
   const bool has_k0 = m.k0 > 0.0;
@@ -281,7 +281,7 @@ MacroMaterial material_at_point(const Scene& sc, const PointMeasurement& m,
     material = material_from_outputs(target_names(report->targets), report->best_outputs, material);
     if (log) *log << "material: the target outputs are the confirmed seed means (" << report->confirmation << ")\n";
   }
-  choose_poisson(sc, m.names, m.mean, material, log);
+  apply_measured_lateral_ratio(sc, m.names, m.mean, material, log);
   // The weight the FEM gets: a measured bulk density of the user's wins over the lab's.
   if (sc.has("calibration.bulk_density")) {
     material.density = sc.number("calibration.bulk_density");

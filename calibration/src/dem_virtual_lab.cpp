@@ -10,13 +10,13 @@
 #include <numbers>
 
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 #include "silo/core/units.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/filled_state.hpp"
 #include "silo/dem/filling.hpp"
 #include "silo/dem/pair_properties.hpp"
 #include "silo/dem/probes.hpp"
-#include "silo/dem/random.hpp"
 
 namespace silo::calibration {
 namespace {
@@ -164,7 +164,7 @@ Specimen make_specimen(const DemLabOptions& o, const EngineConfig& c, int n, dou
   sp.engine->reserve(d.size());
   // The jitter's stream is apart from the diameters' (sample_diameters draws from `seed`); the
   // portable generator gives the same specimen on every standard library.
-  dem::Random rng(seed * 0x9E3779B97F4A7C15ull + 17);
+  Random rng(seed * 0x9E3779B97F4A7C15ull + 17);
   for (int k = 0; k < n; ++k) {
     const double gap = 0.5 * (s - d[k]);
     const double x = (k % cols + 0.5) * s + 0.9 * gap * rng.uniform(-1.0, 1.0);

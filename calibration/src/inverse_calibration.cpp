@@ -32,14 +32,14 @@
 #include "silo/calibration/sequential_confirmation.hpp"
 #include "silo/core/assert.hpp"
 #include "silo/core/error.hpp"
-#include "unit_interval.hpp"
+#include "silo/core/random.hpp"
 
 namespace silo::calibration {
 namespace {
 
 constexpr double kBoundEps = 1e-3;  // a unit-cube coordinate this close to 0 or 1 is "at a bound"
 
-// Knuth shuffle with our own uniform draws (unit_interval.hpp): std::shuffle's use of the
+// Knuth shuffle with our own uniform draws (silo/core/random.hpp): std::shuffle's use of the
 // engine is unspecified, this one gives the same design on every standard library.
 void shuffle(std::vector<int>& v, std::mt19937_64& g) {
   for (std::size_t i = v.size(); i > 1; --i) {

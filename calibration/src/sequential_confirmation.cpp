@@ -14,8 +14,8 @@
 
 #include "silo/calibration/target_verdict.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 #include "silo/core/student_t.hpp"
-#include "unit_interval.hpp"
 
 namespace silo::calibration {
 

@@ -10,7 +10,7 @@
 #include <numbers>
 
 #include "silo/core/error.hpp"
-#include "unit_interval.hpp"
+#include "silo/core/random.hpp"
 
 namespace silo::calibration {
 namespace {

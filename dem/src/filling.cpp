@@ -7,7 +7,7 @@
 #include <string>
 
 #include "silo/core/error.hpp"
-#include "silo/dem/random.hpp"
+#include "silo/core/random.hpp"
 
 namespace silo::dem {
 

@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "silo/calibration/dilatancy_fit.hpp"
 #include "silo/calibration/elastic_fit.hpp"
 #include "silo/calibration/k0_fit.hpp"
 #include "silo/calibration/wall_friction_fit.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 #include "synthetic_curves.hpp"
 
 namespace silo::calibration {
@@ -38,9 +38,9 @@ TEST(DilatancyFit, RecoversPsiFromThePlaneStrainRelation) {
 TEST(DilatancyFit, NoisyErrorsMatchTheLineRegression) {
   testing::SyntheticMaterial m;
   auto c = testing::biaxial_curve(m, 100e3);
-  std::mt19937_64 g(3);
-  std::normal_distribution<double> noise(0.0, 2e-5);
-  for (double& v : c.volumetric_strain) v += noise(g);
+  Random g(3);
+  auto noise = [&g] { return g.normal(0.0, 2e-5); };
+  for (double& v : c.volumetric_strain) v += noise();
   const auto fit = fit_dilatancy(c);
   std::vector<double> x, y;
   for (std::size_t i = 0; i < c.axial_strain.size(); ++i)
@@ -165,10 +165,10 @@ TEST(JanbuFit, RecoversNumberAndExponentExactly) {
 // residual-variance scaling cancels: same estimate, same standard errors.
 TEST(JanbuFit, EqualRelativeWeightsGiveTheUnweightedFit) {
   testing::SyntheticMaterial m;
-  std::mt19937_64 g(13);
-  std::normal_distribution<double> noise(0.0, 0.05);
+  Random g(13);
+  auto noise = [&g] { return g.normal(0.0, 0.05); };
   std::vector<double> s3 = {25e3, 50e3, 100e3, 200e3, 400e3}, e, se;
-  for (double s : s3) e.push_back(testing::janbu_e(m, s) * std::exp(noise(g))), se.push_back(0.05 * e.back());
+  for (double s : s3) e.push_back(testing::janbu_e(m, s) * std::exp(noise())), se.push_back(0.05 * e.back());
   const auto plain = fit_janbu(s3, e, m.p_atm);
   const auto weighted = fit_janbu(s3, e, m.p_atm, se);
   EXPECT_NEAR(weighted.exponent.value, plain.exponent.value, 1e-10);
@@ -181,11 +181,11 @@ TEST(JanbuFit, EqualRelativeWeightsGiveTheUnweightedFit) {
 // of ln E on ln(s3/p_a), se(n) = s_res / sqrt(Sxx) exactly.
 TEST(JanbuFit, NoisyErrorsMatchTheLogSpaceRegression) {
   testing::SyntheticMaterial m;
-  std::mt19937_64 g(11);
-  std::normal_distribution<double> noise(0.0, 0.05);
+  Random g(11);
+  auto noise = [&g] { return g.normal(0.0, 0.05); };
   std::vector<double> s3 = {25e3, 50e3, 75e3, 100e3, 150e3, 200e3, 300e3, 400e3}, e, x, y;
   for (double s : s3) {
-    e.push_back(testing::janbu_e(m, s) * std::exp(noise(g)));
+    e.push_back(testing::janbu_e(m, s) * std::exp(noise()));
     x.push_back(std::log(s / m.p_atm));
     y.push_back(std::log(e.back() / m.p_atm));
   }
@@ -284,11 +284,11 @@ TEST(WallFrictionFit, RecoversPeakAndSteadyWallFriction) {
 // Through-origin regression tau = mu sigma_n: se(mu) = s_res / sqrt(sum sigma_n^2) and
 // se(phi_w) = se(mu) cos^2(phi_w) (d atan(mu)/d mu = 1/(1 + mu^2)).
 TEST(WallFrictionFit, NoisyErrorsMatchTheClosedForm) {
-  std::mt19937_64 g(5);
-  std::normal_distribution<double> noise(0.0, 1e3);
+  Random g(5);
+  auto noise = [&g] { return g.normal(0.0, 1e3); };
   std::vector<double> sn = {20e3, 40e3, 60e3, 80e3, 100e3, 120e3}, tau;
   const double mu = std::tan(18 * kDeg);
-  for (double s : sn) tau.push_back(mu * s + noise(g));
+  for (double s : sn) tau.push_back(mu * s + noise());
   const auto fit = fit_wall_friction_line(sn, tau, false);
   double sxx = 0, sxy = 0;
   for (std::size_t i = 0; i < sn.size(); ++i) sxx += sn[i] * sn[i], sxy += sn[i] * tau[i];

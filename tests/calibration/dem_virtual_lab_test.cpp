@@ -253,7 +253,7 @@ TEST(DemVirtualLab, RepeatableForASeed) {
 }
 
 // Golden values: the cheapest reading (a biaxial of 150 discs to 2 % axial strain, seed 11, one
-// thread) against numbers stored here, so that a change in the specimen's draw (dem::Random
+// thread) against numbers stored here, so that a change in the specimen's draw (silo::Random
 // through make_specimen), in a contact kernel or in the engine's time stepping is caught, which
 // RepeatableForASeed (a run against itself) cannot see. The values are this build's output for
 // lab dem-lab/8 on x86-64 with GCC, Release; each is compared within 8 ulps of the curve's

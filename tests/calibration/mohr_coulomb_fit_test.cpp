@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 #include "synthetic_curves.hpp"
 
 namespace silo::calibration {
@@ -55,12 +55,12 @@ TEST(MohrCoulombFit, CohesionlessFitReproducesTheStressRatio) {
 // reparametrisation (b = sin phi, a = c cos phi), so the delta-method errors of the Ceres fit
 // must equal the OLS closed form se(b) = s_res / sqrt(Sxx), se(phi) = se(b) / cos(phi).
 TEST(MohrCoulombFit, StandardErrorsMatchTheLinearRegressionClosedForm) {
-  std::mt19937_64 g(7);
-  std::normal_distribution<double> noise(0.0, 2e3);
+  Random g(7);
+  auto noise = [&g] { return g.normal(0.0, 2e3); };
   auto states = exact_states(32.0, 5e3, {40e3, 80e3, 120e3, 160e3, 200e3, 300e3, 400e3, 500e3});
   std::vector<double> s, t;
   for (auto& st : states) {
-    const double dt = noise(g);
+    const double dt = noise();
     st.sigma1 += 2.0 * dt;  // t = (sigma1 - sigma3)/2 moves by dt; s moves by dt too
     s.push_back(0.5 * (st.sigma1 + st.sigma3));
     t.push_back(0.5 * (st.sigma1 - st.sigma3));
@@ -86,14 +86,14 @@ TEST(MohrCoulombFit, StandardErrorsMatchTheLinearRegressionClosedForm) {
 // cover the true phi in 95% of 400 replicates; the binomial standard error of the rate is
 // sqrt(0.95 * 0.05 / 400) = 0.011, so 4 of them bound the rate to [0.906, 0.994].
 TEST(MohrCoulombFit, StandardErrorsCoverTheTruthAtTheNominalRate) {
-  std::mt19937_64 g(2026);
-  std::normal_distribution<double> noise(0.0, 3e3);
+  Random g(2026);
+  auto noise = [&g] { return g.normal(0.0, 3e3); };
   const double phi = 30.0, c = 0.0;
   int covered = 0;
   const int reps = 400;
   for (int k = 0; k < reps; ++k) {
     auto states = exact_states(phi, c, {40e3, 80e3, 120e3, 160e3, 200e3, 300e3, 400e3, 500e3});
-    for (auto& st : states) st.sigma1 += 2.0 * noise(g);
+    for (auto& st : states) st.sigma1 += 2.0 * noise();
     const auto fit = fit_mohr_coulomb(states);
     ASSERT_TRUE(fit.info.ok);
     if (std::abs(fit.phi_deg.value - phi) <= 2.447 * fit.phi_deg.se) ++covered;

@@ -1,10 +1,9 @@
 #include "silo/core/beverloo_fit.hpp"
 
-#include <random>
-
 #include <gtest/gtest.h>
 
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 
 namespace silo {
 namespace {
@@ -36,8 +35,8 @@ TEST(BeverlooFit, StandardErrorsCoverTheTruth) {
   // gives it per width). Over 200 seeds the 95% intervals must cover the truth in a fraction
   // inside the binomial band. With n - 2 = 3 degrees of freedom the Student t quantile is
   // 3.182, not 1.96: we use it, as the fit's user must.
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> noise(0.0, 0.03);
+  Random rng(11);
+  auto noise = [&rng] { return rng.normal(0.0, 0.03); };
   const double t95 = 3.182;
   int cover_c = 0, cover_k = 0;
   const int trials = 200;
@@ -46,7 +45,7 @@ TEST(BeverlooFit, StandardErrorsCoverTheTruth) {
   for (double v : truth) sd.push_back(0.03 * v);
   for (int s = 0; s < trials; ++s) {
     auto q = truth;
-    for (double& v : q) v *= 1.0 + noise(rng);
+    for (double& v : q) v *= 1.0 + noise();
     const auto fit = fit_beverloo(kWidths, q, kOpt, sd);
     ASSERT_TRUE(fit.ok) << fit.message;
     EXPECT_NEAR(fit.c, 0.7, 0.2);

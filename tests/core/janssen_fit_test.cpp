@@ -21,10 +21,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 
 namespace silo {
 namespace {
@@ -40,13 +40,12 @@ struct Profile {
 };
 
 Profile synthetic(unsigned seed, int n = 500, double noise = 0.05) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> e(0.0, 1.0);
+  Random rng(seed);
   Profile out;
   for (int i = 0; i < n; ++i) {
     const double z = kH0 * i / n;
     out.z.push_back(z);
-    out.p.push_back(truth(z) * (1 + noise * e(rng)));
+    out.p.push_back(truth(z) * (1 + noise * rng.normal()));
   }
   return out;
 }

@@ -13,11 +13,11 @@
 #include <sstream>
 #include <utility>
 
+#include "silo/core/random.hpp"
 #include "silo/dem/checkpoint.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/linear_spring_dashpot.hpp"
 #include "silo/dem/neighbor_list.hpp"
-#include "silo/dem/random.hpp"
 
 namespace silo::dem {
 namespace {

@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 #include "silo/dem/checkpoint.hpp"
 #include "silo/dem/engine.hpp"
-#include "silo/dem/random.hpp"
 
 namespace silo::dem {
 namespace {

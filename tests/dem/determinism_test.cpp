@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <numbers>
 
+#include "silo/core/random.hpp"
 #include "silo/dem/engine.hpp"
-#include "silo/dem/random.hpp"
 #include "silo/dem/size_distribution.hpp"
 
 namespace silo::dem {

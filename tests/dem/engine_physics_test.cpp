@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "silo/core/error.hpp"
+#include "silo/core/random.hpp"
 #include "silo/dem/engine.hpp"
-#include "silo/dem/random.hpp"
 
 namespace silo::dem {
 namespace {

@@ -7,8 +7,8 @@
 #include <set>
 #include <utility>
 
+#include "silo/core/random.hpp"
 #include "silo/dem/neighbor_list.hpp"
-#include "silo/dem/random.hpp"
 
 namespace silo::dem {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <unistd.h>
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include "silo/core/random.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,8 +28,7 @@ TEST(Ensemble, QuantileIsTypeSeven) {
 
 TEST(Ensemble, StatisticsMatchADirectComputation) {
   const fs::path dir = scratch_dir("direct");
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> noise(0.0, 1.0);
+  Random rng(7);
   const int members = 6, points = 11;
   std::vector<fs::path> files;
   std::vector<std::vector<double>> normals;
@@ -38,10 +37,10 @@ TEST(Ensemble, StatisticsMatchADirectComputation) {
     std::vector<double> z(points), p(points);
     for (int i = 0; i < points; ++i) {
       z[i] = 10.0 - i;  // top first, as profiles are written
-      p[i] = 1000.0 * i + 50.0 * noise(rng);
+      p[i] = 1000.0 * i + 50.0 * rng.normal();
     }
     normals.push_back(p);
-    ks.push_back(0.45 + 0.01 * noise(rng));
+    ks.push_back(0.45 + 0.01 * rng.normal());
     files.push_back(dir / ("m" + std::to_string(m) + ".h5"));
     ResultWriter w(files.back());
     w.write_vector("/profiles/filled/dem/z", z, "m");

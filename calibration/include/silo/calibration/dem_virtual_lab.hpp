@@ -140,7 +140,7 @@ struct DemLabStats {
 /// The version of the DEM lab's tests, the head of DemVirtualLab::identity() (so of every
 /// evaluation-cache key); bumped when a test's numbers change (silo/core/model_version.hpp).
 /// dem-lab/8: the lattice jitter of the biaxial, oedometer and wall-shear specimens drawn from the
-/// portable dem::Random (the same specimen on every standard library), so their readings of a
+/// portable silo::Random (silo/core/random.hpp: the same specimen on every standard library), so their readings of a
 /// seed differ from dem-lab/7's; the heap and the fill test (poured by dem/'s filling) and the
 /// procedures are those of dem-lab/7 (the fill test loaded to the silo's height, the wall
 /// shear's box carried with its velocity: bench/fill_test_results.md,
