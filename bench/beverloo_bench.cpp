@@ -1,37 +1,21 @@
-// Beverloo check of the DEM engine (issue 4): a small silo (W = 0.3 m = 30 d, 1500 discs of
-// d = 0.01 m, Table 2 particles with K_n = 1e5 N/m/m) filled once and discharged through seven
-// outlet widths from 4 to 10 d, for two packings (seeds); C and k of the 2D Beverloo law are
-// fitted to all non-jammed points (silo::fit_beverloo) and written with their standard errors.
+// Beverloo check of the DEM engine (docs/benchmark.md "Tests for truth"): the library's small
+// silo (soft_rod_beverloo_study: W = 0.3 m = 30 d, Table 2 rods of d = 0.01 m with K_n = 1e5
+// N/m/m) with 1500 discs, filled once and discharged through seven outlet widths from 4 to 10
+// d, for two packings (seeds); C and k of the 2D Beverloo law are fitted to all non-jammed
+// points (silo::fit_beverloo) and written with their standard errors.
 // usage: beverloo_bench [OUT.md]   (default: stdout only)
 #include <fmt/format.h>
 
 #include <chrono>
-#include <cmath>
 #include <fstream>
 #include <iostream>
-#include <numbers>
 
 #include "silo/dem/beverloo_study.hpp"
 
 int main(int argc, char** argv) {
   using namespace silo::dem;
-  BeverlooStudyOptions o;
-  o.engine.pp.kn = 1e5;
-  o.engine.pp.ks = 1e4;
-  o.engine.pp.mu = 0.43;
-  o.engine.pp.cn = 47.0;
-  o.engine.pw.kn = 1.5e5;
-  o.engine.pw.ks = 1.5e4;
-  o.engine.pw.mu = 0.33;
-  o.engine.pw.cn = 120.0;
-  o.sizes = {0.01, 0.05, 2.0};
-  o.density = 1190.0;
-  const double m_min = o.density * std::numbers::pi * std::pow(o.sizes.min_diameter(), 2) / 4.0;
-  o.engine.dt = 0.15 * critical_time_step(o.engine, m_min, 0.5 * o.sizes.min_diameter());
-  o.engine.skin = 0.3 * o.sizes.mean_diameter;
-  o.engine.threads = 1;
+  BeverlooStudyOptions o = soft_rod_beverloo_study();
   o.count = 1500;
-  o.width = 0.3;
   o.height = 0.7;
   o.max_time = 2.0;
   o.outlets = {0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.10};

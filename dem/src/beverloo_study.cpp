@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <ostream>
 
 #include "silo/core/error.hpp"
@@ -12,6 +13,26 @@
 #include "silo/dem/probes.hpp"
 
 namespace silo::dem {
+
+BeverlooStudyOptions soft_rod_beverloo_study() {
+  BeverlooStudyOptions o;
+  o.engine.pp.kn = 1e5;
+  o.engine.pp.ks = 1e4;
+  o.engine.pp.mu = 0.43;
+  o.engine.pp.cn = 47.0;
+  o.engine.pw.kn = 1.5e5;
+  o.engine.pw.ks = 1.5e4;
+  o.engine.pw.mu = 0.33;
+  o.engine.pw.cn = 120.0;
+  o.sizes = {0.01, 0.05, 2.0};
+  o.density = 1190.0;
+  const double m_min = o.density * std::numbers::pi * std::pow(o.sizes.min_diameter(), 2) / 4.0;
+  o.engine.dt = 0.15 * critical_time_step(o.engine, m_min, 0.5 * o.sizes.min_diameter());
+  o.engine.skin = 0.3 * o.sizes.mean_diameter;
+  o.engine.threads = 1;
+  o.width = 0.3;
+  return o;
+}
 
 BeverlooStudyResult run_beverloo_study(const BeverlooStudyOptions& o, std::ostream* log) {
   if (o.outlets.empty()) throw InputError("beverloo study: no outlet widths");

@@ -4,35 +4,18 @@
 // uncertainty of C and k), and C must be of the order that a free-fall arch gives.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <iostream>
-#include <numbers>
 
 #include "silo/dem/beverloo_study.hpp"
 
 namespace silo::dem {
 namespace {
 
+// The library's soft-rod Beverloo silo (beverloo_study.hpp), 1200 discs deep enough for five
+// discharges of 1.5 s.
 BeverlooStudyOptions small_study() {
-  BeverlooStudyOptions o;
-  // Table 2 particles with a softer spring (1e5 N/m/m: overlaps stay below 1% of d in a fill
-  // this shallow) so that the five discharges take a few seconds.
-  o.engine.pp.kn = 1e5;
-  o.engine.pp.ks = 1e4;
-  o.engine.pp.mu = 0.43;
-  o.engine.pp.cn = 47.0;
-  o.engine.pw.kn = 1.5e5;
-  o.engine.pw.ks = 1.5e4;
-  o.engine.pw.mu = 0.33;
-  o.engine.pw.cn = 120.0;
-  o.sizes = {0.01, 0.05, 2.0};
-  o.density = 1190.0;
-  const double m_min = o.density * std::numbers::pi * std::pow(o.sizes.min_diameter(), 2) / 4.0;
-  o.engine.dt = 0.15 * critical_time_step(o.engine, m_min, 0.5 * o.sizes.min_diameter());
-  o.engine.skin = 0.3 * o.sizes.mean_diameter;
-  o.engine.threads = 1;
+  BeverlooStudyOptions o = soft_rod_beverloo_study();
   o.count = 1200;
-  o.width = 0.3;
   o.height = 0.6;
   o.max_time = 1.5;
   return o;

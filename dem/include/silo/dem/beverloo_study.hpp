@@ -46,6 +46,14 @@ struct BeverlooStudyResult {
   BeverlooFitOptions fit_options;
 };
 
+/// The small Beverloo silo of bench/beverloo_bench.cpp and tests/dem/beverloo_study_test.cpp:
+/// Table 2's rods (docs/benchmark.md: d = 0.01 m, CoV 0.05, 1190 kg/m^3, mu_pp 0.43, mu_pw
+/// 0.33) with springs ten times softer (K_n = 1e5 N/m/m particle-particle, 1.5e5 particle-wall:
+/// overlaps stay below 1% of d in a fill this shallow, and the discharges take seconds), a time
+/// step of 0.15 of the critical one, a skin of 0.3 d and one thread, in a silo W = 0.3 m (30 d).
+/// The disc count, wall height, outlets and discharge time are the caller's.
+BeverlooStudyOptions soft_rod_beverloo_study();
+
 /// Fills once, then discharges at every outlet. Throws RunError if the filling does not settle.
 BeverlooStudyResult run_beverloo_study(const BeverlooStudyOptions& options, std::ostream* log);
 
