@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include <fmt/format.h>
+
+#include "silo/core/assert.hpp"
 
 namespace silo {
 
@@ -81,47 +84,111 @@ KeyBuilder Schema::add(KeySpec spec) {
   return KeyBuilder(&keys_.back());
 }
 
-KeyBuilder Schema::number(std::string key, std::optional<double> def) {
+namespace {
+
+template <class T>
+KeySpec key_of_type(std::string key, ValueType type, std::optional<T> def) {
   KeySpec s;
   s.key = std::move(key);
-  s.type = ValueType::kNumber;
-  if (def) s.default_value = *def;
-  return add(std::move(s));
+  s.type = type;
+  if (def) s.default_value = std::move(*def);
+  return s;
+}
+
+template <class T>
+KeySpec table_row(std::string key, ValueType type, KeyDefault<T> def, std::string help) {
+  KeySpec s = key_of_type(std::move(key), type, std::move(def.value));
+  s.optional = def.derived;
+  s.help = std::move(help);
+  return s;
+}
+
+// One end of an interval: "[1" or "(0" (lower), "1e5]" or "inf)" (upper); an infinite end
+// keeps the KeySpec default (inclusive), as KeyBuilder leaves it.
+void set_interval(KeySpec& s, std::string_view interval) {
+  const auto comma = interval.find(',');
+  SILO_ASSERT(interval.size() >= 5 && comma != std::string_view::npos &&
+                  (interval.front() == '[' || interval.front() == '(') &&
+                  (interval.back() == ']' || interval.back() == ')'),
+              "a key's interval is written \"[a, b]\", \"(a, b)\" or half-open: " + s.key);
+  const std::string lo(interval.substr(1, comma - 1)), hi(interval.substr(comma + 1, interval.size() - comma - 2));
+  char* end = nullptr;
+  s.min = std::strtod(lo.c_str(), &end);
+  SILO_ASSERT(end != lo.c_str() && *end == '\0', "the lower end of " + s.key + "'s interval is not a number");
+  s.max = std::strtod(hi.c_str(), &end);
+  SILO_ASSERT(end != hi.c_str() && *end == '\0', "the upper end of " + s.key + "'s interval is not a number");
+  SILO_ASSERT(s.min <= s.max, "the interval of " + s.key + " is empty");
+  if (std::isfinite(s.min)) s.min_inclusive = interval.front() == '[';
+  if (std::isfinite(s.max)) s.max_inclusive = interval.back() == ']';
+}
+
+}  // namespace
+
+KeyBuilder Schema::number(std::string key, std::optional<double> def) {
+  return add(key_of_type(std::move(key), ValueType::kNumber, std::move(def)));
 }
 KeyBuilder Schema::integer(std::string key, std::optional<std::int64_t> def) {
-  KeySpec s;
-  s.key = std::move(key);
-  s.type = ValueType::kInteger;
-  if (def) s.default_value = *def;
-  return add(std::move(s));
+  return add(key_of_type(std::move(key), ValueType::kInteger, std::move(def)));
 }
 KeyBuilder Schema::boolean(std::string key, std::optional<bool> def) {
-  KeySpec s;
-  s.key = std::move(key);
-  s.type = ValueType::kBool;
-  if (def) s.default_value = *def;
-  return add(std::move(s));
+  return add(key_of_type(std::move(key), ValueType::kBool, std::move(def)));
 }
 KeyBuilder Schema::string(std::string key, std::optional<std::string> def) {
-  KeySpec s;
-  s.key = std::move(key);
-  s.type = ValueType::kString;
-  if (def) s.default_value = *def;
-  return add(std::move(s));
+  return add(key_of_type(std::move(key), ValueType::kString, std::move(def)));
 }
 KeyBuilder Schema::number_list(std::string key, std::optional<std::vector<double>> def) {
-  KeySpec s;
-  s.key = std::move(key);
-  s.type = ValueType::kNumberList;
-  if (def) s.default_value = *def;
-  return add(std::move(s));
+  return add(key_of_type(std::move(key), ValueType::kNumberList, std::move(def)));
 }
 KeyBuilder Schema::string_list(std::string key, std::optional<std::vector<std::string>> def) {
-  KeySpec s;
-  s.key = std::move(key);
-  s.type = ValueType::kStringList;
-  if (def) s.default_value = *def;
-  return add(std::move(s));
+  return add(key_of_type(std::move(key), ValueType::kStringList, std::move(def)));
+}
+
+void Schema::declare(std::vector<KeySpec> rows) {
+  for (auto& r : rows) keys_.push_back(std::move(r));
+}
+
+KeySpec number_key(std::string key, KeyDefault<double> def, Dimension unit, std::string_view interval,
+                   std::string help) {
+  KeySpec s = table_row(std::move(key), ValueType::kNumber, std::move(def), std::move(help));
+  s.dimension = unit;
+  set_interval(s, interval);
+  return s;
+}
+KeySpec number_key(std::string key, KeyDefault<double> def, std::string_view interval, std::string help) {
+  return number_key(std::move(key), std::move(def), Dimension::kNone, interval, std::move(help));
+}
+KeySpec integer_key(std::string key, KeyDefault<std::int64_t> def, std::string_view interval, std::string help) {
+  KeySpec s = table_row(std::move(key), ValueType::kInteger, std::move(def), std::move(help));
+  set_interval(s, interval);
+  return s;
+}
+KeySpec boolean_key(std::string key, KeyDefault<bool> def, std::string help) {
+  return table_row(std::move(key), ValueType::kBool, std::move(def), std::move(help));
+}
+KeySpec string_key(std::string key, KeyDefault<std::string> def, std::string help) {
+  return table_row(std::move(key), ValueType::kString, std::move(def), std::move(help));
+}
+KeySpec string_key(std::string key, KeyDefault<std::string> def, std::vector<std::string> choices, std::string help) {
+  KeySpec s = table_row(std::move(key), ValueType::kString, std::move(def), std::move(help));
+  s.choices = std::move(choices);
+  return s;
+}
+KeySpec number_list_key(std::string key, KeyDefault<std::vector<double>> def, Dimension unit, std::string_view interval,
+                        std::string help) {
+  KeySpec s = table_row(std::move(key), ValueType::kNumberList, std::move(def), std::move(help));
+  s.dimension = unit;
+  set_interval(s, interval);
+  return s;
+}
+KeySpec number_list_key(std::string key, KeyDefault<std::vector<double>> def, std::string_view interval,
+                        std::string help) {
+  return number_list_key(std::move(key), std::move(def), Dimension::kNone, interval, std::move(help));
+}
+KeySpec string_list_key(std::string key, KeyDefault<std::vector<std::string>> def, std::vector<std::string> choices,
+                        std::string help) {
+  KeySpec s = table_row(std::move(key), ValueType::kStringList, std::move(def), std::move(help));
+  s.choices = std::move(choices);
+  return s;
 }
 
 void Schema::add_kind(SceneKindSpec kind) { kinds_.push_back(std::move(kind)); }

@@ -2,11 +2,14 @@
 /// The declaration of every scene key, once: type, default, unit, allowed range and help.
 /// Modules add their keys through explicit functions (no static self-registration);
 /// `silo schema` prints them all and the scene parser checks files against them.
+#include <concepts>
 #include <cstdint>
 #include <deque>
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -78,6 +81,40 @@ class KeyBuilder {
   KeySpec* spec_;
 };
 
+/// The default of a key that has none in a table of keys (key_rows below): the file must give
+/// it, or the run derives it when the file does not.
+enum class NoDefault { kRequired, kDerived };
+inline constexpr NoDefault kRequired = NoDefault::kRequired;
+inline constexpr NoDefault kDerived = NoDefault::kDerived;
+
+/// A key's default as a row of a table gives it: a value of the key's type, or NoDefault.
+template <class T>
+struct KeyDefault {
+  KeyDefault(T v) : value(std::move(v)) {}
+  template <class U>
+  requires std::constructible_from<T, U> KeyDefault(U&& v) : value(T(std::forward<U>(v))) {}
+  KeyDefault(NoDefault n) : derived(n == NoDefault::kDerived) {}
+  std::optional<T> value;
+  bool derived = false;
+};
+
+/// Rows of a module's table of keys (Schema::declare), one function per type. `interval` is
+/// the allowed range in interval notation, "(0, 1]", "[1, 1e5]", "[0, inf)", "(-inf, inf)"
+/// (an infinite end is open); `choices` the allowed strings (empty: any text).
+KeySpec number_key(std::string key, KeyDefault<double> def, Dimension unit, std::string_view interval,
+                   std::string help);
+KeySpec number_key(std::string key, KeyDefault<double> def, std::string_view interval, std::string help);
+KeySpec integer_key(std::string key, KeyDefault<std::int64_t> def, std::string_view interval, std::string help);
+KeySpec boolean_key(std::string key, KeyDefault<bool> def, std::string help);
+KeySpec string_key(std::string key, KeyDefault<std::string> def, std::string help);
+KeySpec string_key(std::string key, KeyDefault<std::string> def, std::vector<std::string> choices, std::string help);
+KeySpec number_list_key(std::string key, KeyDefault<std::vector<double>> def, Dimension unit, std::string_view interval,
+                        std::string help);
+KeySpec number_list_key(std::string key, KeyDefault<std::vector<double>> def, std::string_view interval,
+                        std::string help);
+KeySpec string_list_key(std::string key, KeyDefault<std::vector<std::string>> def, std::vector<std::string> choices,
+                        std::string help);
+
 /// A scene kind ("analytic", "dem", "fem", ...) and the top-level tables it reads.
 struct SceneKindSpec {
   std::string name;
@@ -94,6 +131,8 @@ class Schema {
   KeyBuilder string(std::string key, std::optional<std::string> def);
   KeyBuilder number_list(std::string key, std::optional<std::vector<double>> def);
   KeyBuilder string_list(std::string key, std::optional<std::vector<std::string>> def);
+  /// Declare the rows of a table of keys (number_key, string_key, ...), in their order.
+  void declare(std::vector<KeySpec> rows);
   void add_kind(SceneKindSpec kind);
 
   const KeySpec* find(std::string_view key) const;
