@@ -159,15 +159,28 @@ std::vector<std::pair<std::string, double>> window_quantities(const DischargeRes
   return q;
 }
 
+const std::string kExercises = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
+
+Scene read_fem_scene(const std::string& path) {
+  Schema schema;
+  add_core_schema(schema);
+  add_fem_schema(schema);
+  return Scene::from_file(path, schema);
+}
+
+// The gate reaction's smallest value over the discharge (negative: the gate pulls).
+double min_reaction(const DischargeResult& r) {
+  double rmin = r.steps.front().reaction;
+  for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
+  return rmin;
+}
+
 // psi_deg: dilatancy angle of the discharge; NaN keeps the scene's. `thresholds`: also rerun the
 // coarsest mesh with other flow thresholds.
 // gate: -1 the scene's, 0 held, 1 compression-only.
 void table(std::ostream& md, const std::string& scene_file, const std::vector<std::pair<int, int>>& meshes, bool hopper,
            double psi_deg = std::nan(""), bool thresholds = true, int gate = -1) {
-  Schema schema;
-  add_core_schema(schema);
-  add_fem_schema(schema);
-  const Scene scene = Scene::from_file(scene_file, schema);
+  const Scene scene = read_fem_scene(scene_file);
   const FillOptions base = fill_options(scene);
   DischargeOptions d = discharge_options(scene);
   if (!std::isnan(psi_deg)) d.psi = psi_deg * 3.14159265358979323846 / 180.0;
@@ -190,8 +203,7 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
     o.mesh.nx = nx;
     o.mesh.ny = ny;
     const DischargeResult r = run_discharge(o, d, nullptr);
-    double rmin = r.steps.front().reaction;
-    for (const auto& s : r.steps) rmin = std::min(rmin, s.reaction);
+    const double rmin = min_reaction(r);
     const DischargePressures p = discharge_pressures(r, o.mesh);
     int backtracking = 0, pseudo_transient = 0;
     for (const auto& s : r.steps) {
@@ -245,83 +257,62 @@ void table(std::ostream& md, const std::string& scene_file, const std::vector<st
   md << "\n";
 }
 
-}  // namespace
+// One discharge of a scene on an nx x ny mesh, its discharge options adjusted by `adjust`.
+template <class Adjust>
+DischargeResult discharge_on_mesh(const Scene& scene, int nx, int ny, Adjust adjust, std::ostream* log = nullptr) {
+  FillOptions o = fill_options(scene);
+  o.mesh.nx = nx;
+  o.mesh.ny = ny;
+  DischargeOptions d = discharge_options(scene);
+  adjust(d);
+  return run_discharge(o, d, log);
+}
 
-int main(int argc, char** argv) {
-  bool quick = false, unilateral = false, held = false;
-  std::string out = std::string(SILO_SOURCE_DIR) + "/bench/fem_discharge_results.md";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << "fem_discharge_bench [OUT.md] [options]: discharge of the ex2 and ex3 scenes on a mesh sequence;\n"
-                   "writes OUT.md (default bench/fem_discharge_results.md) when the whole run has finished.\n"
-                   "  --quick               the two coarsest meshes only\n"
-                   "  --convergence OUT.md  the mesh-convergence tables only\n"
-                   "  --window W            window length of the averaged wall pressures, m (default 1)\n"
-                   "  --psi DEG             dilatancy angle of the discharge (default: the scene's)\n"
-                   "  --single SCENE NX NY  one discharge, log on stderr, no file (with --held, --unilateral,\n"
-                   "                        --active-set, --no-cycle-stop, --psi)\n";
-      return 0;
-    }
-    if (a == "--quick")
-      quick = true;
-    else if (a == "--window" && i + 1 < argc)
-      g_window = std::stod(argv[++i]);
-    else if (a == "--psi" && i + 1 < argc)
-      g_psi = std::stod(argv[++i]);
-    else if (a == "--active-set")
-      g_active_set = true;
-    else if (a == "--no-cycle-stop")
-      g_no_cycle_stop = true;
-    else if (a == "--convergence" && i + 1 < argc) {
-      // The mesh-convergence tables of the two scenes only (their section of the results file).
-      std::ofstream md(argv[i + 1]);
-      const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
-      const std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
-      table(md, dir + "ex2_discharge_fem.toml", meshes, false, std::nan(""), false);
-      table(md, dir + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false);
-      table(md, dir + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false, 0);
-      std::cout << "wrote " << argv[i + 1] << "\n";
-      return 0;
-    } else if (a == "--unilateral")
-      unilateral = true;
-    else if (a == "--held")
-      held = true;
-    else if (a == "--single" && i + 3 < argc) {
-      // One discharge for profiling and A/B timings: no results file.
-      Schema schema;
-      add_core_schema(schema);
-      add_fem_schema(schema);
-      const Scene scene = Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/" + argv[i + 1], schema);
-      FillOptions o = fill_options(scene);
-      o.mesh.nx = std::stoi(argv[i + 2]);
-      o.mesh.ny = std::stoi(argv[i + 3]);
-      DischargeOptions d = discharge_options(scene);
-      if (unilateral) d.unilateral_gate = true;
-      if (held) d.unilateral_gate = false;
-      d.gate_active_set = g_active_set;
-      d.stop_on_cycle = !g_no_cycle_stop;
-      if (!std::isnan(g_psi)) d.psi = g_psi * 3.14159265358979323846 / 180.0;
-      const DischargeResult r = run_discharge(o, d, &std::cerr);
-      double rmin = r.steps.front().reaction;
-      for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
-      std::cout << fmt::format(
-          "{} {} x {}: converged {}, R0 {:.0f}, R_end {:.0f}, R_min {:.0f} N/m, z_eff {:.2f} m, "
-          "mass flow {}, discharge {:.2f} s\n",
-          argv[i + 1], o.mesh.nx, o.mesh.ny, r.converged, r.steps.front().reaction, r.steps.back().reaction, rmin,
-          r.effective_transition_height, r.mass_flow, r.discharge_time_s);
-      return r.converged ? 0 : 1;
-    } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "fem_discharge_bench: unknown option " << a << " (see --help)\n";
-      return 2;
-    } else
-      out = a;
-  }
-  std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
-  if (quick) meshes.resize(2);
-  // Written beside the target and renamed when complete: an interrupted run keeps the old file.
-  const std::string partial = out + ".partial";
-  std::ofstream md(partial);
+void print_help() {
+  std::cout << "fem_discharge_bench [OUT.md] [options]: discharge of the ex2 and ex3 scenes on a mesh sequence;\n"
+               "writes OUT.md (default bench/fem_discharge_results.md) when the whole run has finished.\n"
+               "  --quick               the two coarsest meshes only\n"
+               "  --convergence OUT.md  the mesh-convergence tables only\n"
+               "  --window W            window length of the averaged wall pressures, m (default 1)\n"
+               "  --psi DEG             dilatancy angle of the discharge (default: the scene's)\n"
+               "  --single SCENE NX NY  one discharge, log on stderr, no file (with --held, --unilateral,\n"
+               "                        --active-set, --no-cycle-stop, --psi)\n";
+}
+
+// --single SCENE NX NY: one discharge for profiling and A/B timings, no results file.
+int run_single(const std::string& scene_name, int nx, int ny, bool unilateral, bool held) {
+  const Scene scene = read_fem_scene(kExercises + scene_name);
+  const DischargeResult r = discharge_on_mesh(
+      scene, nx, ny,
+      [&](DischargeOptions& d) {
+        if (unilateral) d.unilateral_gate = true;
+        if (held) d.unilateral_gate = false;
+        d.gate_active_set = g_active_set;
+        d.stop_on_cycle = !g_no_cycle_stop;
+        if (!std::isnan(g_psi)) d.psi = g_psi * 3.14159265358979323846 / 180.0;
+      },
+      &std::cerr);
+  std::cout << fmt::format(
+      "{} {} x {}: converged {}, R0 {:.0f}, R_end {:.0f}, R_min {:.0f} N/m, z_eff {:.2f} m, "
+      "mass flow {}, discharge {:.2f} s\n",
+      scene_name, nx, ny, r.converged, r.steps.front().reaction, r.steps.back().reaction, min_reaction(r),
+      r.effective_transition_height, r.mass_flow, r.discharge_time_s);
+  return r.converged ? 0 : 1;
+}
+
+// --convergence OUT.md: the mesh-convergence tables of the two scenes only (their section of
+// the results file).
+int write_convergence_tables(const std::string& path) {
+  std::ofstream md(path);
+  const std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
+  table(md, kExercises + "ex2_discharge_fem.toml", meshes, false, std::nan(""), false);
+  table(md, kExercises + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false);
+  table(md, kExercises + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false, 0);
+  std::cout << "wrote " << path << "\n";
+  return 0;
+}
+
+void write_header(std::ostream& md) {
   md << "# FEM discharge: time and mesh convergence\n\n"
         "Written by bench/fem_discharge_bench.cpp. Half models of the shipped scenes with nx x ny elements\n"
         "(a quarter of the columns across the outlet); gate lowered 0.1 m in 20 increments growing as k^2;\n"
@@ -346,85 +337,55 @@ int main(int argc, char** argv) {
         "tables alone: `build/bench/fem_discharge_bench --convergence out.md` (add `--window 2` for 2 m windows).\n"
         "Machine: 2 cores shared with other jobs (load averages in the section titles); wall-clock times are\n"
         "distorted by that load.\n";
-  const std::string dir = std::string(SILO_SOURCE_DIR) + "/data/exercises/";
-  table(md, dir + "ex2_discharge_fem.toml", meshes, false);
-  // ex3: the scene's compression-only gate, to 28 x 84 (below 20 x 60 the solid hangs), and the
-  // held gate on the five meshes.
-  std::vector<std::pair<int, int>> ex3_meshes = meshes;
-  if (!quick) ex3_meshes.emplace_back(28, 84);
-  table(md, dir + "ex3_discharge_fem.toml", ex3_meshes, true);
-  table(md, dir + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false, 0);
-  // The flat bottom's window means with windows of 2 m (0.4 W): the rise where the flow
-  // channel meets the wall is spread over a band that the 1 m windows cut.
-  md << "\n## Flat bottom with 2 m windows\n";
-  g_window = 2.0;
-  table(md, dir + "ex2_discharge_fem.toml", meshes, false, std::nan(""), false);
-  g_window = std::nan("");
-  // The same mesh sequence with the other dilatancy of the two scenes (ex2 ships psi = 0, ex3
-  // psi = 5 deg): the psi = 0 rate problem loses uniqueness at the hopper's re-entrant corner
-  // (see "Reading the tables").
-  md << "\n## Mesh convergence with the other dilatancy angle (ex2 at psi = 5 deg, ex3 at psi = 0)\n";
-  std::vector<std::pair<int, int>> fine = {{12, 36}, {16, 48}, {20, 60}, {24, 72}};
-  if (quick) fine.resize(2);
-  table(md, dir + "ex2_discharge_fem.toml", fine, false, 5.0, false);
-  table(md, dir + "ex3_discharge_fem.toml", fine, true, 0.0, false);
-  // Dilatancy during the discharge: a modelling choice the results depend on.
+}
+
+// Dilatancy during the discharge: a modelling choice the results depend on.
+void dilatancy_table(std::ostream& md) {
   md << "\n### Dilatancy angle during the discharge (machine load " << load()
      << ")\n\n"
         "| scene | nx x ny | psi deg | converged | discharge s | R_end N/m | R_min N/m | z_eff m | stagnant m^2 | mass "
         "flow |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : {"ex2_discharge_fem.toml", "ex3_discharge_fem.toml"}) {
-    Schema schema;
-    add_core_schema(schema);
-    add_fem_schema(schema);
-    const Scene scene = Scene::from_file(dir + name, schema);
+    const Scene scene = read_fem_scene(kExercises + name);
     for (const auto& [nx, ny] : std::vector<std::pair<int, int>>{{12, 36}, {20, 60}})
       for (double psi : {0.0, 5.0, 10.0}) {
-        FillOptions o = fill_options(scene);
-        o.mesh.nx = nx;
-        o.mesh.ny = ny;
-        DischargeOptions d = discharge_options(scene);
-        d.psi = psi * 3.14159265358979323846 / 180.0;
-        const DischargeResult r = run_discharge(o, d, nullptr);
-        double rmin = r.steps.front().reaction;
-        for (const auto& s : r.steps) rmin = std::min(rmin, s.reaction);
+        const DischargeResult r = discharge_on_mesh(
+            scene, nx, ny, [&](DischargeOptions& d) { d.psi = psi * 3.14159265358979323846 / 180.0; });
         md << fmt::format("| {} | {} x {} | {:g} | {} | {:.2f} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {} |\n", name, nx,
-                          ny, psi, r.converged ? "yes" : "NO", r.discharge_time_s, r.steps.back().reaction, rmin,
-                          r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no");
+                          ny, psi, r.converged ? "yes" : "NO", r.discharge_time_s, r.steps.back().reaction,
+                          min_reaction(r), r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no");
         md.flush();
       }
   }
-  // The held gate against the compression-only gate (fem.discharge.gate) on both scenes, at
-  // each scene's psi: cost, the reaction's sign and the flow pattern.
+}
+
+// The held gate against the compression-only gate (fem.discharge.gate) on both scenes, at each
+// scene's psi: cost, the reaction's sign and the flow pattern.
+void gate_table(std::ostream& md, const std::vector<std::pair<int, int>>& meshes) {
   md << "\n### Held against compression-only gate (machine load " << load()
      << ")\n\n"
         "| scene | nx x ny | gate | converged | discharge s | iterations | R_end N/m | R_min N/m | z_eff m | stagnant "
         "m^2 | mass flow | solid hangs |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : {"ex2_discharge_fem.toml", "ex3_discharge_fem.toml"}) {
-    Schema schema;
-    add_core_schema(schema);
-    add_fem_schema(schema);
-    const Scene scene = Scene::from_file(dir + name, schema);
-    for (const auto& [nx, ny] : fine)
+    const Scene scene = read_fem_scene(kExercises + name);
+    for (const auto& [nx, ny] : meshes)
       for (bool compression_only : {false, true}) {
-        FillOptions o = fill_options(scene);
-        o.mesh.nx = nx;
-        o.mesh.ny = ny;
-        DischargeOptions d = discharge_options(scene);
-        d.unilateral_gate = compression_only;
-        const DischargeResult r = run_discharge(o, d, nullptr);
-        double rmin = r.steps.front().reaction;
-        for (const auto& st : r.steps) rmin = std::min(rmin, st.reaction);
+        const DischargeResult r =
+            discharge_on_mesh(scene, nx, ny, [&](DischargeOptions& d) { d.unilateral_gate = compression_only; });
         md << fmt::format("| {} | {} x {} | {} | {} | {:.2f} | {} | {:.0f} | {:.0f} | {:.2f} | {:.2f} | {} | {} |\n",
                           name, nx, ny, compression_only ? "compression-only" : "held", r.converged ? "yes" : "NO",
                           r.discharge_time_s, r.newton_iterations - r.filled.newton_iterations, r.steps.back().reaction,
-                          rmin, r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no",
+                          min_reaction(r), r.effective_transition_height, r.stagnant_area, r.mass_flow ? "yes" : "no",
                           r.solid_hangs ? "yes" : "no");
         md.flush();
       }
   }
+}
+
+// What the tables of this machine's last full run show, and the decisions taken by them.
+void write_reading_of_the_tables(std::ostream& md) {
   md << "\n## Reading the tables\n\n"
         "- Mesh-objective outputs (issue 7, done-when \"results converge with mesh refinement\"). Pointwise\n"
         "  wall pressures next to a singularity do not converge and are kept only as SINGULAR rows: the\n"
@@ -524,6 +485,73 @@ int main(int argc, char** argv) {
         "  20 x 60 (previous session: the first gate increment stalls at the vertical-wall contact nodes,\n"
         "  all slipping); the chain keeps 12 x 36. The dilatancy angle of the discharge is a modelling choice\n"
         "  the results depend on (table above): psi = 10 deg loses the flow mechanism.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false, unilateral = false, held = false;
+  std::string out = std::string(SILO_SOURCE_DIR) + "/bench/fem_discharge_results.md";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      print_help();
+      return 0;
+    }
+    if (a == "--quick")
+      quick = true;
+    else if (a == "--window" && i + 1 < argc)
+      g_window = std::stod(argv[++i]);
+    else if (a == "--psi" && i + 1 < argc)
+      g_psi = std::stod(argv[++i]);
+    else if (a == "--active-set")
+      g_active_set = true;
+    else if (a == "--no-cycle-stop")
+      g_no_cycle_stop = true;
+    else if (a == "--convergence" && i + 1 < argc)
+      return write_convergence_tables(argv[i + 1]);
+    else if (a == "--unilateral")
+      unilateral = true;
+    else if (a == "--held")
+      held = true;
+    else if (a == "--single" && i + 3 < argc)
+      return run_single(argv[i + 1], std::stoi(argv[i + 2]), std::stoi(argv[i + 3]), unilateral, held);
+    else if (!a.empty() && a[0] == '-') {
+      std::cerr << "fem_discharge_bench: unknown option " << a << " (see --help)\n";
+      return 2;
+    } else
+      out = a;
+  }
+  std::vector<std::pair<int, int>> meshes = {{10, 30}, {12, 36}, {16, 48}, {20, 60}, {24, 72}};
+  if (quick) meshes.resize(2);
+  // Written beside the target and renamed when complete: an interrupted run keeps the old file.
+  const std::string partial = out + ".partial";
+  std::ofstream md(partial);
+  write_header(md);
+  table(md, kExercises + "ex2_discharge_fem.toml", meshes, false);
+  // ex3: the scene's compression-only gate, to 28 x 84 (below 20 x 60 the solid hangs), and the
+  // held gate on the five meshes.
+  std::vector<std::pair<int, int>> ex3_meshes = meshes;
+  if (!quick) ex3_meshes.emplace_back(28, 84);
+  table(md, kExercises + "ex3_discharge_fem.toml", ex3_meshes, true);
+  table(md, kExercises + "ex3_discharge_fem.toml", meshes, true, std::nan(""), false, 0);
+  // The flat bottom's window means with windows of 2 m (0.4 W): the rise where the flow
+  // channel meets the wall is spread over a band that the 1 m windows cut.
+  md << "\n## Flat bottom with 2 m windows\n";
+  g_window = 2.0;
+  table(md, kExercises + "ex2_discharge_fem.toml", meshes, false, std::nan(""), false);
+  g_window = std::nan("");
+  // The same mesh sequence with the other dilatancy of the two scenes (ex2 ships psi = 0, ex3
+  // psi = 5 deg): the psi = 0 rate problem loses uniqueness at the hopper's re-entrant corner
+  // (see "Reading the tables").
+  md << "\n## Mesh convergence with the other dilatancy angle (ex2 at psi = 5 deg, ex3 at psi = 0)\n";
+  std::vector<std::pair<int, int>> fine = {{12, 36}, {16, 48}, {20, 60}, {24, 72}};
+  if (quick) fine.resize(2);
+  table(md, kExercises + "ex2_discharge_fem.toml", fine, false, 5.0, false);
+  table(md, kExercises + "ex3_discharge_fem.toml", fine, true, 0.0, false);
+  dilatancy_table(md);
+  gate_table(md, fine);
+  write_reading_of_the_tables(md);
   md.close();
   if (!md || std::rename(partial.c_str(), out.c_str()) != 0) {
     std::cerr << "fem_discharge_bench: could not write " << out << "\n";
