@@ -122,6 +122,179 @@ const char* kHeader =
     "middle 80% | equilibrium |\n"
     "|---|---|---|---|---|---|---|---|---|---|\n";
 
+// --single NX NY LAYERS: one filling (layered if LAYERS > 0) for profiling (perf record) and A/B
+// timings, no results file.
+int run_single(const FillOptions& base, const int single[3], double cohesion, int watchdog) {
+  FillOptions o = base;
+  o.mesh.nx = single[0];
+  o.mesh.ny = single[1];
+  o.method = single[2] > 0 ? FillMethod::kLayers : FillMethod::kGravity;
+  if (single[2] > 0) o.layers = single[2];
+  if (cohesion >= 0.0) o.cohesion = cohesion;
+  if (watchdog >= 0) o.solver.watchdog = watchdog;
+  const double c0 = cpu_now();
+  const auto t0 = std::chrono::steady_clock::now();
+  const FillResult r = run_fill(o, &std::cerr);
+  std::cout << fmt::format(
+      "{} x {}, {} layers: {} iterations, {} factorisations, wall {:.2f} s, cpu {:.2f} s, "
+      "equilibrium {:.1e}, converged {}\n",
+      single[0], single[1], single[2], r.newton_iterations, r.factorizations,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), cpu_now() - c0, r.equilibrium_error,
+      r.converged);
+  return r.converged ? 0 : 1;
+}
+
+void write_intro(std::ostream& md, const char* command, bool quick) {
+  double load[3] = {0, 0, 0};
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = -1;
+    std::fclose(f);
+  }
+  md << "# FEM filling benchmark (exercise 2, Table 1 sand, Mohr-Coulomb + Janbu, rough base)\n\n";
+  md << fmt::format(
+      "Command: `{}{}`. OpenMP threads: {}, hardware threads: {}, load average at start: {:.2f}. "
+      "Error: wall pressure on the vertical wall against the reference run, relative to its "
+      "maximum. Half model. Newton with a watchdog of {} full steps (fem.solver.watchdog). "
+      "OMP_WAIT_POLICY={} (passive: idle OpenMP threads sleep instead of spinning, which "
+      "on a loaded machine cut the CPU time of 35 x 120 elements with 30 layers from 8.9 to 6.4 s at load 11).\n\n",
+      command, quick ? " --quick" : "", omp_get_max_threads(), std::thread::hardware_concurrency(), load[0],
+      NonlinearOptions{}.watchdog, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset");
+}
+
+// 1. Mesh sizes, incremented gravity (10 steps).
+void mesh_size_section(std::ostream& md, const FillOptions& base, bool quick) {
+  md << "## Mesh size (incremented gravity, 10 steps); reference: the finest mesh\n\n" << kHeader;
+  std::vector<std::pair<int, int>> meshes = {{5, 15}, {10, 30}, {20, 60}, {35, 120}, {50, 200}};
+  if (quick) meshes = {{5, 15}, {10, 30}, {20, 60}};
+  std::vector<Run> runs;
+  for (auto [nx, ny] : meshes) {
+    FillOptions o = base;
+    o.mesh.nx = nx;
+    o.mesh.ny = ny;
+    runs.push_back(run(o));
+    std::cerr << "mesh " << nx << "x" << ny << ": " << runs.back().seconds << " s\n";
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    md << row(fmt::format("{} x {}", meshes[k].first, meshes[k].second), runs[k], &runs.back().r);
+  md << "\n";
+}
+
+// 2. Gravity increments at the default mesh.
+void gravity_increments_section(std::ostream& md, const FillOptions& base) {
+  md << "## Gravity increments (20 x 60 mesh); reference: 40 increments\n\n" << kHeader;
+  std::vector<int> steps = {1, 2, 5, 10, 20, 40};
+  std::vector<Run> runs;
+  for (int n : steps) {
+    FillOptions o = base;
+    o.gravity_steps = n;
+    runs.push_back(run(o));
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k) md << row(fmt::format("{} steps", steps[k]), runs[k], &runs.back().r);
+  md << "\n";
+}
+
+// 3. Layers: the count at the default mesh.
+void layers_section(std::ostream& md, const FillOptions& base, bool quick) {
+  md << "## Layers (20 x 60 mesh); reference: 100 layers; last row: gravity (10 steps) against the same reference\n\n"
+     << kHeader;
+  std::vector<int> layers = {5, 10, 20, 50, 100};
+  if (quick) layers = {5, 10, 20, 40};
+  std::vector<Run> runs;
+  for (int n : layers) {
+    FillOptions o = base;
+    o.method = FillMethod::kLayers;
+    o.layers = n;
+    runs.push_back(run(o));
+    std::cerr << "layers " << n << ": " << runs.back().seconds << " s\n";
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k) md << row(fmt::format("{} layers", layers[k]), runs[k], &runs.back().r);
+  md << row("gravity, 10 steps", run(base), &runs.back().r) << "\n";
+}
+
+// The target case at about 10 000 elements.
+void target_section(std::ostream& md, const FillOptions& base) {
+  md << "## Target: about 10 000 elements (50 x 200)\n\n" << kHeader;
+  FillOptions o = base;
+  o.mesh.nx = 50;
+  o.mesh.ny = 200;
+  const Run g = run(o);
+  md << row("gravity, 10 steps", g, nullptr);
+  o.gravity_steps = 5;
+  md << row("gravity, 5 steps", run(o), &g.r);
+  o.method = FillMethod::kLayers;
+  o.layers = 100;
+  const Run l = run(o);
+  md << row("100 layers", l, nullptr);
+  // Before/after: Newton with backtracking at every iteration (the solver before the watchdog).
+  o.solver.watchdog = 0;
+  md << row("100 layers, backtracking only", run(o), &l.r) << "\n";
+}
+
+// 4. Newton against KINSOL, and the linear solvers.
+void solvers_section(std::ostream& md, const FillOptions& base) {
+  md << "## Nonlinear and linear solvers (20 x 60 mesh, gravity 10 steps, and 20 layers); reference: Newton + "
+        "auto\n\n"
+     << kHeader;
+  for (FillMethod m : {FillMethod::kGravity, FillMethod::kLayers}) {
+    FillOptions o = base;
+    o.method = m;
+    const std::string what = m == FillMethod::kGravity ? "gravity" : "20 layers";
+    const Run newton = run(o);
+    md << row("Newton, " + what, newton, nullptr);
+    o.solver.method = NonlinearMethod::kKinsol;
+    md << row("KINSOL, " + what, run(o), &newton.r);
+    o.solver.method = NonlinearMethod::kNewton;
+    for (auto [lb, name] : {std::pair{LinearBackend::kKlu, "KLU"},
+                            {LinearBackend::kUmfpack, "UMFPACK"},
+                            {LinearBackend::kSparseLu, "Eigen SparseLU"}}) {
+      o.linear = lb;
+      md << row(std::string("Newton + ") + name + ", " + what, run(o), &newton.r);
+    }
+  }
+  md << "\n";
+}
+
+// 5. The numerical cohesion (Table 1 has c = 0; the scenes use 100 Pa).
+void cohesion_section(std::ostream& md, const FillOptions& base) {
+  md << "## Numerical cohesion (20 x 60 mesh, gravity 10 steps); reference: c = 0\n\n" << kHeader;
+  FillOptions o = base;
+  o.cohesion = 0.0;
+  const Run c0 = run(o);
+  md << row("c = 0", c0, nullptr);
+  for (double c : {100.0, 300.0, 1000.0}) {
+    o.cohesion = c;
+    md << row(fmt::format("c = {} Pa", c), run(o), &c0.r);
+  }
+  md << "\n";
+}
+
+void write_notes(std::ostream& md) {
+  md << "## Notes\n"
+        "\n"
+        "- Progressive filling uses Newton with a watchdog (fem.solver.watchdog = 5, Chamberlain et al.\n"
+        "  1982): in a new layer's first 2-3 iterations the residual grows 10-50 times (the new layer's wall\n"
+        "  contacts closing, its staircase top yielding) before the quadratic phase; the backtracking line\n"
+        "  search took steps of 1/8 to 1/256 there. The last row of the target table is the same run with\n"
+        "  backtracking at every iteration (the solver before the watchdog).\n"
+        "- Per iteration at 20 000 dofs, the UMFPACK numeric factorisation is about 60% of the CPU time (perf,\n"
+        "  35 x 120 with 30 layers, OMP_WAIT_POLICY=passive), the element loop (Mohr-Coulomb returns) most of\n"
+        "  the rest. The sparsity pattern holds every element from the start (inactive dofs pinned by identity\n"
+        "  rows), so the symbolic analysis is done once per run. No Cholesky/LDLT: the tangent is unsymmetric\n"
+        "  as soon as a wall contact slips (Coulomb friction), which happens in every stage of a Janssen fill.\n"
+        "- With OMP_WAIT_POLICY unset, idle OpenMP threads spin: on a loaded machine that costs about a\n"
+        "  quarter of the CPU time (35 x 120, 30 layers: 8.9 s against 6.4 s at load 11).\n"
+        "- c = 0 with layers still fails: 20 x 60 with 20 layers stalls at layer 14 at a residual 6e-8 of\n"
+        "  the force scale (points of the staircase top at the Mohr-Coulomb apex have no stiffness; command\n"
+        "  `build/bench/fem_bench --cohesion 0 --single 20 60 20`). The scenes keep c = 1 kPa.\n";
+}
+
+// The results so far, to the file and to stdout: a long run leaves its finished sections.
+void publish(const std::ostringstream& md, const std::filesystem::path& out_path) {
+  std::filesystem::create_directories(out_path.parent_path().empty() ? "." : out_path.parent_path());
+  std::ofstream(out_path) << md.str();
+  std::cout << md.str() << std::flush;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,172 +323,25 @@ int main(int argc, char** argv) {
   const Scene scene =
       Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/ex2_fill_fem.toml", cli::full_schema());
   const FillOptions base = fill_options(scene);
-  if (single[0] > 0) {
-    // One layered filling for profiling (perf record) and A/B timings: no results file.
-    FillOptions o = base;
-    o.mesh.nx = single[0];
-    o.mesh.ny = single[1];
-    o.method = single[2] > 0 ? FillMethod::kLayers : FillMethod::kGravity;
-    if (single[2] > 0) o.layers = single[2];
-    if (cohesion >= 0.0) o.cohesion = cohesion;
-    if (watchdog >= 0) o.solver.watchdog = watchdog;
-    const double c0 = cpu_now();
-    const auto t0 = std::chrono::steady_clock::now();
-    const FillResult r = run_fill(o, &std::cerr);
-    std::cout << fmt::format(
-        "{} x {}, {} layers: {} iterations, {} factorisations, wall {:.2f} s, cpu {:.2f} s, "
-        "equilibrium {:.1e}, converged {}\n",
-        single[0], single[1], single[2], r.newton_iterations, r.factorizations,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), cpu_now() - c0,
-        r.equilibrium_error, r.converged);
-    return r.converged ? 0 : 1;
-  }
+  if (single[0] > 0) return run_single(base, single, cohesion, watchdog);
   std::ostringstream md;
-  double load[3] = {0, 0, 0};
-  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = -1;
-    std::fclose(f);
-  }
-  md << "# FEM filling benchmark (exercise 2, Table 1 sand, Mohr-Coulomb + Janbu, rough base)\n\n";
-  md << fmt::format(
-      "Command: `{}{}`. OpenMP threads: {}, hardware threads: {}, load average at start: {:.2f}. "
-      "Error: wall pressure on the vertical wall against the reference run, relative to its "
-      "maximum. Half model. Newton with a watchdog of {} full steps (fem.solver.watchdog). "
-      "OMP_WAIT_POLICY={} (passive: idle OpenMP threads sleep instead of spinning, which "
-      "on a loaded machine cut the CPU time of 35 x 120 elements with 30 layers from 8.9 to 6.4 s at load 11).\n\n",
-      argv[0], quick ? " --quick" : "", omp_get_max_threads(), std::thread::hardware_concurrency(), load[0],
-      NonlinearOptions{}.watchdog, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset");
-  auto flush = [&] {
-    std::filesystem::create_directories(out_path.parent_path().empty() ? "." : out_path.parent_path());
-    std::ofstream(out_path) << md.str();
-    std::cout << md.str() << std::flush;
-  };
-
-  // 1. Mesh sizes, incremented gravity (10 steps).
-  {
-    md << "## Mesh size (incremented gravity, 10 steps); reference: the finest mesh\n\n" << kHeader;
-    std::vector<std::pair<int, int>> meshes = {{5, 15}, {10, 30}, {20, 60}, {35, 120}, {50, 200}};
-    if (quick) meshes = {{5, 15}, {10, 30}, {20, 60}};
-    std::vector<Run> runs;
-    for (auto [nx, ny] : meshes) {
-      FillOptions o = base;
-      o.mesh.nx = nx;
-      o.mesh.ny = ny;
-      runs.push_back(run(o));
-      std::cerr << "mesh " << nx << "x" << ny << ": " << runs.back().seconds << " s\n";
-    }
-    for (std::size_t k = 0; k < runs.size(); ++k)
-      md << row(fmt::format("{} x {}", meshes[k].first, meshes[k].second), runs[k], &runs.back().r);
-    md << "\n";
-    flush();
-  }
-  // 2. Gravity increments at the default mesh.
-  {
-    md << "## Gravity increments (20 x 60 mesh); reference: 40 increments\n\n" << kHeader;
-    std::vector<int> steps = {1, 2, 5, 10, 20, 40};
-    std::vector<Run> runs;
-    for (int n : steps) {
-      FillOptions o = base;
-      o.gravity_steps = n;
-      runs.push_back(run(o));
-    }
-    for (std::size_t k = 0; k < runs.size(); ++k) md << row(fmt::format("{} steps", steps[k]), runs[k], &runs.back().r);
-    md << "\n";
-    flush();
-  }
-  // 3. Layers: count at the default mesh, and the target case at about 10 000 elements.
-  {
-    md << "## Layers (20 x 60 mesh); reference: 100 layers; last row: gravity (10 steps) against the same reference\n\n"
-       << kHeader;
-    std::vector<int> layers = {5, 10, 20, 50, 100};
-    if (quick) layers = {5, 10, 20, 40};
-    std::vector<Run> runs;
-    for (int n : layers) {
-      FillOptions o = base;
-      o.method = FillMethod::kLayers;
-      o.layers = n;
-      runs.push_back(run(o));
-      std::cerr << "layers " << n << ": " << runs.back().seconds << " s\n";
-    }
-    for (std::size_t k = 0; k < runs.size(); ++k)
-      md << row(fmt::format("{} layers", layers[k]), runs[k], &runs.back().r);
-    md << row("gravity, 10 steps", run(base), &runs.back().r) << "\n";
-    flush();
-  }
+  write_intro(md, argv[0], quick);
+  mesh_size_section(md, base, quick);
+  publish(md, out_path);
+  gravity_increments_section(md, base);
+  publish(md, out_path);
+  layers_section(md, base, quick);
+  publish(md, out_path);
   if (!quick) {
-    md << "## Target: about 10 000 elements (50 x 200)\n\n" << kHeader;
-    FillOptions o = base;
-    o.mesh.nx = 50;
-    o.mesh.ny = 200;
-    const Run g = run(o);
-    md << row("gravity, 10 steps", g, nullptr);
-    o.gravity_steps = 5;
-    md << row("gravity, 5 steps", run(o), &g.r);
-    o.method = FillMethod::kLayers;
-    o.layers = 100;
-    const Run l = run(o);
-    md << row("100 layers", l, nullptr);
-    // Before/after: Newton with backtracking at every iteration (the solver before the watchdog).
-    o.solver.watchdog = 0;
-    md << row("100 layers, backtracking only", run(o), &l.r) << "\n";
-    flush();
+    target_section(md, base);
+    publish(md, out_path);
   }
-  // 4. Newton against KINSOL, and the linear solvers.
-  {
-    md << "## Nonlinear and linear solvers (20 x 60 mesh, gravity 10 steps, and 20 layers); reference: Newton + "
-          "auto\n\n"
-       << kHeader;
-    for (FillMethod m : {FillMethod::kGravity, FillMethod::kLayers}) {
-      FillOptions o = base;
-      o.method = m;
-      const std::string what = m == FillMethod::kGravity ? "gravity" : "20 layers";
-      const Run newton = run(o);
-      md << row("Newton, " + what, newton, nullptr);
-      o.solver.method = NonlinearMethod::kKinsol;
-      md << row("KINSOL, " + what, run(o), &newton.r);
-      o.solver.method = NonlinearMethod::kNewton;
-      for (auto [lb, name] : {std::pair{LinearBackend::kKlu, "KLU"},
-                              {LinearBackend::kUmfpack, "UMFPACK"},
-                              {LinearBackend::kSparseLu, "Eigen SparseLU"}}) {
-        o.linear = lb;
-        md << row(std::string("Newton + ") + name + ", " + what, run(o), &newton.r);
-      }
-    }
-    md << "\n";
-    flush();
-  }
-  // 5. The numerical cohesion (Table 1 has c = 0; the scenes use 100 Pa).
-  {
-    md << "## Numerical cohesion (20 x 60 mesh, gravity 10 steps); reference: c = 0\n\n" << kHeader;
-    FillOptions o = base;
-    o.cohesion = 0.0;
-    const Run c0 = run(o);
-    md << row("c = 0", c0, nullptr);
-    for (double c : {100.0, 300.0, 1000.0}) {
-      o.cohesion = c;
-      md << row(fmt::format("c = {} Pa", c), run(o), &c0.r);
-    }
-    md << "\n";
-    flush();
-  }
-  md << "## Notes\n"
-        "\n"
-        "- Progressive filling uses Newton with a watchdog (fem.solver.watchdog = 5, Chamberlain et al.\n"
-        "  1982): in a new layer's first 2-3 iterations the residual grows 10-50 times (the new layer's wall\n"
-        "  contacts closing, its staircase top yielding) before the quadratic phase; the backtracking line\n"
-        "  search took steps of 1/8 to 1/256 there. The last row of the target table is the same run with\n"
-        "  backtracking at every iteration (the solver before the watchdog).\n"
-        "- Per iteration at 20 000 dofs, the UMFPACK numeric factorisation is about 60% of the CPU time (perf,\n"
-        "  35 x 120 with 30 layers, OMP_WAIT_POLICY=passive), the element loop (Mohr-Coulomb returns) most of\n"
-        "  the rest. The sparsity pattern holds every element from the start (inactive dofs pinned by identity\n"
-        "  rows), so the symbolic analysis is done once per run. No Cholesky/LDLT: the tangent is unsymmetric\n"
-        "  as soon as a wall contact slips (Coulomb friction), which happens in every stage of a Janssen fill.\n"
-        "- With OMP_WAIT_POLICY unset, idle OpenMP threads spin: on a loaded machine that costs about a\n"
-        "  quarter of the CPU time (35 x 120, 30 layers: 8.9 s against 6.4 s at load 11).\n"
-        "- c = 0 with layers still fails: 20 x 60 with 20 layers stalls at layer 14 at a residual 6e-8 of\n"
-        "  the force scale (points of the staircase top at the Mohr-Coulomb apex have no stiffness; command\n"
-        "  `build/bench/fem_bench --cohesion 0 --single 20 60 20`). The scenes keep c = 1 kPa.\n";
-  flush();
+  solvers_section(md, base);
+  publish(md, out_path);
+  cohesion_section(md, base);
+  publish(md, out_path);
+  write_notes(md);
+  publish(md, out_path);
   std::cerr << "wrote " << out_path << "\n";
   return 0;
 }
