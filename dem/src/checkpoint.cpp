@@ -51,21 +51,36 @@ void each_array(Particles& p, NeighborList& nl, Fn&& fn) {
 
 }  // namespace
 
+// The order of the engine's fields in the file, written once for the writer and the reader.
+struct CheckpointLayout {
+  // The run's counters.
+  template <class E, class Fn>
+  static void counters(E& e, Fn&& fn) {
+    fn(e.step_);
+    fn(e.particle_steps_);
+    fn(e.max_overlap_run_);
+    fn(e.max_overlap_step_);
+    fn(e.warn_steps_);
+    fn(e.first_warn_step_);
+  }
+  // The neighbour list's bookkeeping and the walls.
+  template <class E, class Fn>
+  static void bookkeeping(E& e, Fn&& fn) {
+    fn(e.nl_.builds);
+    fn(e.nl_.max_row);
+    fn(e.nl_.chunks);
+    fn(e.walls_);
+  }
+};
+
 void save_checkpoint(const Engine& e, std::ostream& out) {
   out.write(kTag, sizeof kTag);
   put(out, e.c_.dt);
-  put(out, e.step_);
-  put(out, e.particle_steps_);
-  put(out, e.max_overlap_run_);
-  put(out, e.max_overlap_step_);
-  put(out, e.warn_steps_);
-  put(out, e.first_warn_step_);
+  const auto write = [&out](const auto& v) { put(out, v); };
+  CheckpointLayout::counters(e, write);
   put(out, static_cast<std::uint8_t>(e.dirty_));
   put(out, static_cast<std::uint8_t>(e.forces_valid_));
-  put(out, e.nl_.builds);
-  put(out, e.nl_.max_row);
-  put(out, e.nl_.chunks);
-  put(out, e.walls_);
+  CheckpointLayout::bookkeeping(e, write);
   auto& p = const_cast<Particles&>(e.p_);
   auto& nl = const_cast<NeighborList&>(e.nl_);
   each_array<std::ostream>(p, nl, [&out](const auto& v) { put(out, v); });
@@ -81,21 +96,14 @@ void load_checkpoint(Engine& e, std::istream& in) {
   if (dt != e.c_.dt)
     throw InputError("checkpoint: written with dt = " + std::to_string(dt) +
                      " s, this run has dt = " + std::to_string(e.c_.dt) + " s: resume only with the same scene");
-  get(in, e.step_);
-  get(in, e.particle_steps_);
-  get(in, e.max_overlap_run_);
-  get(in, e.max_overlap_step_);
-  get(in, e.warn_steps_);
-  get(in, e.first_warn_step_);
+  const auto read = [&in](auto& v) { get(in, v); };
+  CheckpointLayout::counters(e, read);
   std::uint8_t dirty = 0, valid = 0;
   get(in, dirty);
   get(in, valid);
   e.dirty_ = dirty != 0;
   e.forces_valid_ = valid != 0;
-  get(in, e.nl_.builds);
-  get(in, e.nl_.max_row);
-  get(in, e.nl_.chunks);
-  get(in, e.walls_);
+  CheckpointLayout::bookkeeping(e, read);
   each_array<std::istream>(e.p_, e.nl_, [&in](auto& v) { get(in, v); });
   if (e.nl_.chunks != e.threads_for(e.p_.size()))
     throw InputError("checkpoint: written by a run with " + std::to_string(e.nl_.chunks) +

@@ -7,6 +7,29 @@
 
 namespace silo::dem {
 
+namespace {
+
+// One wall contact along the wall: position s from the lower end, height, normal and shear force.
+struct ContactRow {
+  double s, z, n, t;
+};
+
+// The columns of `w` from rows in wall order (replacing what they held).
+void set_columns(const std::vector<ContactRow>& rows, WallForces& w) {
+  w.s.clear();
+  w.z.clear();
+  w.normal.clear();
+  w.shear.clear();
+  for (const auto& r : rows) {
+    w.s.push_back(r.s);
+    w.z.push_back(r.z);
+    w.normal.push_back(r.n);
+    w.shear.push_back(r.t);
+  }
+}
+
+}  // namespace
+
 WallForces wall_forces(const Engine& eng, WallTag tag) {
   WallForces w;
   w.tag = tag;
@@ -34,22 +57,14 @@ WallForces wall_forces(const Engine& eng, WallTag tag) {
     nx = -nx;
     ny = -ny;
   }  // point into the wall
-  struct Row {
-    double s, z, n, t;
-  };
-  std::vector<Row> rows;
+  std::vector<ContactRow> rows;
   for (const auto& c : eng.wall_contacts()) {
     if (walls[c.segment].tag != tag) continue;
     const double s = (c.cx - ax) * w.dir_x + (c.cy - ay) * w.dir_y;
     rows.push_back({s, c.cy, c.fx * nx + c.fy * ny, -(c.fx * w.dir_x + c.fy * w.dir_y)});
   }
-  std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.s < b.s; });
-  for (const auto& r : rows) {
-    w.s.push_back(r.s);
-    w.z.push_back(r.z);
-    w.normal.push_back(r.n);
-    w.shear.push_back(r.t);
-  }
+  std::sort(rows.begin(), rows.end(), [](const ContactRow& a, const ContactRow& b) { return a.s < b.s; });
+  set_columns(rows, w);
   return w;
 }
 
@@ -57,24 +72,12 @@ WallForces merge_snapshots(const std::vector<WallForces>& snaps) {
   WallForces out;
   if (snaps.empty()) return out;
   out = snaps[0];
-  out.s.clear();
-  out.z.clear();
-  out.normal.clear();
-  out.shear.clear();
-  struct Row {
-    double s, z, n, t;
-  };
-  std::vector<Row> rows;
+  std::vector<ContactRow> rows;
   const double wgt = 1.0 / static_cast<double>(snaps.size());
   for (const auto& w : snaps)
     for (std::size_t k = 0; k < w.s.size(); ++k) rows.push_back({w.s[k], w.z[k], w.normal[k] * wgt, w.shear[k] * wgt});
-  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.s < b.s; });
-  for (const auto& r : rows) {
-    out.s.push_back(r.s);
-    out.z.push_back(r.z);
-    out.normal.push_back(r.n);
-    out.shear.push_back(r.t);
-  }
+  std::stable_sort(rows.begin(), rows.end(), [](const ContactRow& a, const ContactRow& b) { return a.s < b.s; });
+  set_columns(rows, out);
   return out;
 }
 

@@ -140,6 +140,7 @@ class Engine {
  private:
   friend void save_checkpoint(const Engine&, std::ostream&);
   friend void load_checkpoint(Engine&, std::istream&);
+  friend struct CheckpointLayout;
   template <ContactLaw L, bool kRoll, bool kRot>
   void run_impl(std::int64_t steps);
   enum class Kick { kNone, kHalf, kFused };
