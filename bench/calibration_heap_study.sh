@@ -9,6 +9,7 @@
 # default base surf surf600 ke1e-3 pour10. Each writes OUT_DIR/NAME.txt;
 # summarise with python3 bench/calibration_heap_summary.py OUT_DIR/*.txt
 set -e
+. "$(dirname "$0")/timed_run.sh"
 build=${1:?build dir}
 out=${2:?output dir}
 seeds=${3:-8}
@@ -36,8 +37,6 @@ for c in $configs; do
     *) echo "unknown config $c" >&2; exit 2 ;;
   esac
   echo "config $c: $point $args seeds=$seeds" > "$out/$c.txt"
-  uptime >> "$out/$c.txt"
-  /usr/bin/time -f "time: wall %e s user %U s sys %S s" \
-    "$build/bench/calibration_probe_bench" heap $point $args seeds="$seeds" >> "$out/$c.txt" 2>&1 || true
-  uptime >> "$out/$c.txt"
+  # shellcheck disable=SC2086
+  timed_run "$out/$c.txt" "$build/bench/calibration_probe_bench" heap $point $args seeds="$seeds" || true
 done

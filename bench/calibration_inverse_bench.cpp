@@ -62,6 +62,14 @@ InverseCalibrationOptions table1(double mu_r_upper, int k) {
   return o;
 }
 
+// The biaxial and wall-shear tests only (no oedometer, no heap): what the Table 1 targets read.
+VirtualLabPlan biaxial_and_wall_plan() {
+  VirtualLabPlan plan;
+  plan.oedometer_stress = 0.0;
+  plan.heap = false;
+  return plan;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,10 +106,7 @@ int main(int argc, char** argv) {
         "|---|---|---|---|---|---|---|---|---|\n";
   for (int k : {1, 2, 3, 5, -1}) {  // -1: K = 1 and the best point confirmed over 5 seeds
     SyntheticVirtualLab l(0.003);
-    VirtualLabPlan plan;
-    plan.oedometer_stress = 0.0;
-    plan.heap = false;
-    VirtualLabModel model(l, plan);
+    VirtualLabModel model(l, biaxial_and_wall_plan());
     EvaluationCache cache;
     auto o = table1(0.3, k < 0 ? 1 : k);
     if (k < 0) o.confirm_seeds = 5;
@@ -116,10 +121,7 @@ int main(int argc, char** argv) {
   // 3. Unreachable: no rolling resistance.
   {
     SyntheticVirtualLab l(0.003);
-    VirtualLabPlan plan;
-    plan.oedometer_stress = 0.0;
-    plan.heap = false;
-    VirtualLabModel model(l, plan);
+    VirtualLabModel model(l, biaxial_and_wall_plan());
     EvaluationCache cache;
     auto o = table1(0.0, 2);
     o.max_forward_runs = 120;

@@ -7,6 +7,7 @@
 # solid fraction and coordination, and the servo's sigma_xx / sigma3 (mean over the shearing,
 # and at the peak). One engine thread, tests one after the other (about 70 s of CPU at 4 seeds).
 # Usage: sh bench/calibration_servo_size.sh BUILD_DIR OUT_DIR [SEEDS]
+. "$(dirname "$0")/timed_run.sh"
 build=${1:?build dir}
 out=${2:?output dir}
 seeds=${3:-4}
@@ -14,10 +15,9 @@ mkdir -p "$out"
 for si in 0 0.05; do
   for n in 400 800 1600; do
     f="$out/servo${si}_n$n.txt"
-    uptime > "$f"
-    /usr/bin/time -f "time: wall %e s user %U s sys %S s" "$build/bench/calibration_probe_bench" biaxial \
-      mu=0.8 mu_r=0.734 kn=1.22e7 n=$n stop=0.02 seeds=$seeds servo_i=$si >> "$f" 2>&1
-    uptime >> "$f"
+    : > "$f"
+    timed_run "$f" "$build/bench/calibration_probe_bench" biaxial \
+      mu=0.8 mu_r=0.734 kn=1.22e7 n=$n stop=0.02 seeds=$seeds servo_i=$si
   done
 done
 /usr/bin/python3 - "$out" <<'PY'

@@ -5,20 +5,20 @@
 # biaxial of calibration.specimen_particles = 400, 800, 1600 discs. Per-seed phi_i from
 # /calibration/point/outputs (column 1), CPU time from /usr/bin/time.
 # Usage: sh bench/calibration_specimen_size.sh BUILD_DIR OUT_DIR [SEEDS]
+. "$(dirname "$0")/timed_run.sh"
 build=${1:?build dir}
 out=${2:?output dir}
 seeds=${3:-8}
 mkdir -p "$out"
 for n in 400 800 1600; do
-  uptime > "$out/time_$n.txt"
-  /usr/bin/time -f "time: wall %e s user %U s sys %S s" "$build/bin/silo" calibrate data/calibration/table1_sand_inverse.toml \
+  : > "$out/time_$n.txt"
+  timed_run "$out/time_$n.txt" "$build/bin/silo" calibrate data/calibration/table1_sand_inverse.toml \
     -o "$out/n$n/size.h5" --threads 2 \
     --set 'calibration.direction="forward"' --set 'parameters.rolling_resistance=[0.734, 0.734]' \
     --set 'parameters.stiffness=[1.22e7, 1.22e7]' --set 'parameters.wall_friction=[0.325, 0.325]' \
     --set calibration.heap=false --set calibration.oedometer_stress=0 \
     --set calibration.seeds_per_point=$seeds --set calibration.max_forward_runs=$seeds \
-    --set calibration.specimen_particles=$n >> "$out/time_$n.txt" 2>&1
-  uptime >> "$out/time_$n.txt"
+    --set calibration.specimen_particles=$n
 done
 /usr/bin/python3 - "$out" <<'PY'
 import sys, h5py, numpy as np

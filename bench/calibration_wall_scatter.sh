@@ -13,6 +13,7 @@
 # tan phi_i = 0.43: where the failure leaves the wall); cob_murX: the cobbles with a rolling
 # resistance X (Table 3 has none: do the wall discs roll?). One engine thread, tests one after the other (about 15 min of CPU at 8 seeds).
 # Usage: sh bench/calibration_wall_scatter.sh BUILD_DIR OUT_DIR [SEEDS] [CASES]
+. "$(dirname "$0")/timed_run.sh"
 build=${1:?build dir}
 out=${2:?output dir}
 seeds=${3:-8}
@@ -36,10 +37,7 @@ for c in $cases; do
   esac
   f="$out/$c.txt"
   echo "args: $a" > "$f"
-  uptime >> "$f"
   # shellcheck disable=SC2086
-  /usr/bin/time -f "time: wall %e s user %U s sys %S s" "$build/bench/calibration_probe_bench" wall $a \
-    seeds=$seeds curve=1 >> "$f" 2>&1
-  uptime >> "$f"
+  timed_run "$f" "$build/bench/calibration_probe_bench" wall $a seeds=$seeds curve=1
 done
 /usr/bin/python3 bench/calibration_wall_scatter.py "$out" $cases

@@ -486,14 +486,22 @@ def names_key(msg, key):
     return any(k in msg for k in (key if isinstance(key, tuple) else (key,)))
 
 
-def run_lab(lab, test, label, overrides, key, timeout):
-    cmd = [lab, f"test={test}"] + overrides
+def run_with_timeout(cmd, timeout):
+    """The finished process and its wall time, or None and the time waited if it gave no answer
+    within `timeout` s (a hang)."""
     t0 = time.time()
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
-        return "failed", f"no answer within {timeout} s (hang)", time.time() - t0
-    dt = time.time() - t0
+        return None, time.time() - t0
+    return p, time.time() - t0
+
+
+def run_lab(lab, test, label, overrides, key, timeout):
+    cmd = [lab, f"test={test}"] + overrides
+    p, dt = run_with_timeout(cmd, timeout)
+    if p is None:
+        return "failed", f"no answer within {timeout} s (hang)", dt
     msg = (p.stderr.strip().splitlines() or [""])[-1].replace("|", "/")
     if p.returncode in (1, 2):
         if names_key(msg, key) and names_limit(msg):
@@ -516,12 +524,9 @@ def run_case(silo, engine, base, label, overrides, key, tmp, timeout):
     cmd = [silo, "run", scene(base), "-o", out, "--no-plot", "--threads", "1"]
     for o in overrides:
         cmd += ["--set", o]
-    t0 = time.time()
-    try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return "failed", f"no answer within {timeout} s (hang)", time.time() - t0
-    dt = time.time() - t0
+    p, dt = run_with_timeout(cmd, timeout)
+    if p is None:
+        return "failed", f"no answer within {timeout} s (hang)", dt
     log = p.stdout + p.stderr
     msg = (p.stderr.strip().splitlines() or [""])[-1]
     msg = msg.replace(ROOT + os.sep, "").replace(work + os.sep, "")  # the table names no machine paths
