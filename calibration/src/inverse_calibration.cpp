@@ -275,13 +275,8 @@ class Driver {
     for (int k = 0; k < o_.confirm_seeds; ++k) seeds.push_back(o_.base_seed + static_cast<std::uint64_t>(k));
     SeedAveragedObjective confirm(model_, cache_, o_.targets, seeds, reserve_);
     try {
-      const auto pe = confirm.evaluate(best_.parameters);
-      best_.mean = pe.mean;
-      best_.se = pe.se;
-      best_.residuals = pe.residuals;
-      best_.objective = pe.objective;
-      best_.objective_se = pe.objective_se;
-      best_.within_tolerance = pe.within_tolerance;
+      // The same point over more seeds, as the sequential confirmation's c.point replaces it.
+      best_ = confirm.evaluate(best_.parameters);
       report_.best_seeds = o_.confirm_seeds;
     } catch (const BudgetExhausted&) {
       // cannot happen: the runs were reserved; keep the search's values if it does

@@ -282,14 +282,7 @@ void NeighborList::search_rows(const Particles& p, const std::vector<WallSegment
   const std::int32_t n = static_cast<std::int32_t>(p.size());
   const double half = 0.5 * skin;
   if (static_cast<int>(chunks_.size()) < threads) chunks_.resize(threads);
-  for (auto& ch : chunks_) {  // a runtime may give fewer threads than asked: no stale chunks
-    ch.j.clear();
-    ch.xi.clear();
-    ch.roll.clear();
-    ch.wseg.clear();
-    ch.wxi.clear();
-    ch.wroll.clear();
-  }
+  for (auto& ch : chunks_) ch.clear();  // a runtime may give fewer threads than asked: no stale chunks
   count_.assign(n, 0);
   wcount_.assign(n, 0);
 #pragma omp parallel num_threads(threads)
@@ -305,12 +298,7 @@ void NeighborList::search_rows(const Particles& p, const std::vector<WallSegment
     const std::int32_t* cell_of = cell_of_.data();
     const std::int32_t* xs = extra_start_.data();
     const std::int32_t* xj = extra_j_.data();
-    ch.j.clear();
-    ch.xi.clear();
-    ch.roll.clear();
-    ch.wseg.clear();
-    ch.wxi.clear();
-    ch.wroll.clear();
+    ch.clear();
     for (std::int32_t i = lo; i < hi; ++i) {
       const double xi_ = p.x[i], yi_ = p.y[i], ri = p.r[i];
       const std::int32_t c = cell_of[i];

@@ -63,6 +63,14 @@ class NeighborList {
   struct Chunk {
     std::vector<std::int32_t> j, wseg;
     std::vector<double> xi, roll, wxi, wroll;
+    void clear() {  // empties the rows, keeps the capacity
+      j.clear();
+      xi.clear();
+      roll.clear();
+      wseg.clear();
+      wxi.clear();
+      wroll.clear();
+    }
   };
   /// Square cells of side 1/inv_h over the particles' bounding box, row-major (c = cy nx + cx).
   struct CellGrid {
