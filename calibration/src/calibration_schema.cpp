@@ -146,8 +146,7 @@ void add_search_keys(Schema& s) {
   s.declare({
       integer_key("calibration.seeds_per_point", 3, "[1, 100]",
                   "K: runs averaged per point, seeds scene.seed .. scene.seed + K - 1 (common random numbers)"),
-      integer_key("calibration.max_forward_runs", 60, "[1, 1e6]",
-                  "budget of new (uncached) forward runs; issue 5 target: 60"),
+      integer_key("calibration.max_forward_runs", 60, "[1, 1e6]", "budget of new (uncached) forward runs"),
       integer_key("calibration.global_points", -1, "[-1, 1e5]",
                   "Latin-hypercube start points; -1: 2 d + 1 for d free parameters; 0: none"),
       string_key("calibration.local_method", "bobyqa", {"bobyqa", "neldermead", "sbplx", "cobyla", "response_surface"},
@@ -165,7 +164,7 @@ void add_search_keys(Schema& s) {
           "or max_wall_seconds runs out; 0: a fixed confirmation over confirm_seeds"),
       number_key("calibration.max_wall_seconds", 0.0, D::kTime, "[0, inf)",
                  "wall-clock limit of the search and confirmation: a confirmation look that would pass it is not "
-                 "started; 0: none (issue 5 target: 15 min for the whole command)"),
+                 "started; 0: none"),
       number_key("calibration.xtol", 1e-3, "(0, 0.5]",
                  "local convergence: step below this fraction of each parameter range"),
       integer_key("calibration.stall_points", 10, "[2, 1000]",
@@ -220,8 +219,8 @@ void add_verdict_keys(Schema& s) {
   using D = Dimension;
   s.declare({
       number_key("targets.angle_tolerance", 1.0, D::kAngle, "(0, inf)",
-                 "a friction-angle target is reached within this (issue 5: 1 deg)"),
-      number_key("targets.k_tolerance", 0.02, "(0, inf)", "a K target is reached within this (issue 5: 0.02)"),
+                 "a friction-angle target is reached within this"),
+      number_key("targets.k_tolerance", 0.02, "(0, inf)", "a K target is reached within this"),
       number_key(
           "targets.se_multiple", 2.0, "[0, 10]",
           "a target is reached when |mean - target| + se_multiple x (standard error of the seed mean) is "

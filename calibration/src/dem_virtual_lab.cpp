@@ -1,4 +1,4 @@
-// DEM virtual tests on small disc specimens (issue 5): biaxial with a confining servo,
+// DEM virtual tests on small disc specimens (docs/calibration.md): biaxial with a confining servo,
 // oedometer, wall shear and poured heap. Walls move between short engine runs; a wall's stress
 // is the sum of its contact forces over its length (boundary stress, plane strain per metre).
 #include "silo/calibration/dem_virtual_lab.hpp"

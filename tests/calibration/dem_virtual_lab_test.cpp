@@ -1,4 +1,4 @@
-// DEM virtual lab (issue 5 "Done when"): a biaxial series reproduces the Mohr-Coulomb stress
+// DEM virtual lab (docs/calibration.md): a biaxial series reproduces the Mohr-Coulomb stress
 // ratio of its own fitted phi; K0 of a frictionless disc packing where the literature puts it;
 // the wall-shear Coulomb bound; repeatability for a seed; bad input.
 #include "silo/calibration/dem_virtual_lab.hpp"
@@ -499,7 +499,7 @@ TEST(DemVirtualLab, HeapAboveTheEnergyThresholdIsReadWhenItsSurfaceRests) {
   EXPECT_NEAR(rested.angle_deg, settled.angle_deg, 0.5);
 }
 
-// The confining servo holds sigma3 (issue 5, "Specimen size"). The proportional servo moves a
+// The confining servo holds sigma3 (bench/calibration_table1_results.md, "Specimen size"). The proportional servo moves a
 // lateral wall by 0.2 (sigma_xx - sigma3) L / (k_w N_c) per update, so a wall that must keep
 // moving at v lags by sigma_xx - sigma3 = v dt_chunk k_w N_c / (0.2 L), v growing with the
 // specimen's width: sigma_xx rose to 1.5 sigma3 at 400 discs and 2 sigma3 at 1600, and phi_i

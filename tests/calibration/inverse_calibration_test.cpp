@@ -161,9 +161,9 @@ TEST(InverseCalibration, UnreachableTargetIsReportedWithTheClosestPoint) {
   EXPECT_NE(r.text().find("NOT reached"), std::string::npos);
 }
 
-// Noisy surrogate (sd 0.5 deg, 0.3 deg, 0.01 per run), K = 2 seeds, 60-run budget (issue 5):
-// the targets are reached, and the noise-free outputs at the best point lie within the
-// tolerance plus 4 seed-scatter standard errors (sd/sqrt(2)) of each target.
+// Noisy surrogate (sd 0.5 deg, 0.3 deg, 0.01 per run), K = 2 seeds, 60-run budget (the default
+// calibration.max_forward_runs): the targets are reached, and the noise-free outputs at the best
+// point lie within the tolerance plus 4 seed-scatter standard errors (sd/sqrt(2)) of each target.
 TEST(InverseCalibration, NoisySurrogateReachesTheTargetsWithinTheBudget) {
   DiscSurrogateModel model(1.0);
   EvaluationCache cache;

@@ -189,7 +189,7 @@ TEST(ResponseSurface, SearchFindsTheRootOfANoisyModelInFewerRunsThanNelderMead) 
   EXPECT_LE(rs_obj, nm_obj);
 }
 
-// Search plus sequential confirmation within 60 runs (issue 5 budget): the verdict is decided
+// Search plus sequential confirmation within 60 runs (the default calibration.max_forward_runs): the verdict is decided
 // and right about the noise-free truth, and the reported seed mean is honest (within 3 se).
 TEST(ResponseSurface, SearchThenSequentialConfirmationDecidesWithinTheBudget) {
   SeedBlockedModel model;

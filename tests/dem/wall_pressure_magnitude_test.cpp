@@ -1,5 +1,5 @@
-// Magnitude of the DEM wall pressure, checked independently of the probes' bookkeeping (issue 4,
-// item 7: is the lateral ratio K > 1 of the fills a bug?). The raw wall contacts of the engine
+// Magnitude of the DEM wall pressure, checked independently of the probes' bookkeeping (is the
+// lateral ratio K > 1 of the fills a bug?). The raw wall contacts of the engine
 // (Engine::wall_contacts, the force of each disc on the wall) are compared with the integral of
 // the coarse-grained pressure profile over height bands: the profile must carry exactly the
 // force the contacts carry.

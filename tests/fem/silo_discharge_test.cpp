@@ -1,4 +1,4 @@
-// Discharge verification (issue 7): equilibrium at every converged step, the gate reaction
+// Discharge verification (docs/benchmark.md "FEM discharge"): equilibrium at every converged step, the gate reaction
 // falling monotonically to a residual, a stagnant zone beside the outlet of the flat-bottomed
 // silo, mass flow in the 14 deg hopper as Jenike's criterion predicts, and the Jenike limit.
 #include <algorithm>
