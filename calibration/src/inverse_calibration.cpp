@@ -32,14 +32,14 @@
 #include "silo/calibration/sequential_confirmation.hpp"
 #include "silo/core/assert.hpp"
 #include "silo/core/error.hpp"
-#include "unit_interval.hpp"
+#include "silo/core/random.hpp"
 
 namespace silo::calibration {
 namespace {
 
 constexpr double kBoundEps = 1e-3;  // a unit-cube coordinate this close to 0 or 1 is "at a bound"
 
-// Knuth shuffle with our own uniform draws (unit_interval.hpp): std::shuffle's use of the
+// Knuth shuffle with our own uniform draws (silo/core/random.hpp): std::shuffle's use of the
 // engine is unspecified, this one gives the same design on every standard library.
 void shuffle(std::vector<int>& v, std::mt19937_64& g) {
   for (std::size_t i = v.size(); i > 1; --i) {
@@ -275,13 +275,8 @@ class Driver {
     for (int k = 0; k < o_.confirm_seeds; ++k) seeds.push_back(o_.base_seed + static_cast<std::uint64_t>(k));
     SeedAveragedObjective confirm(model_, cache_, o_.targets, seeds, reserve_);
     try {
-      const auto pe = confirm.evaluate(best_.parameters);
-      best_.mean = pe.mean;
-      best_.se = pe.se;
-      best_.residuals = pe.residuals;
-      best_.objective = pe.objective;
-      best_.objective_se = pe.objective_se;
-      best_.within_tolerance = pe.within_tolerance;
+      // The same point over more seeds, as the sequential confirmation's c.point replaces it.
+      best_ = confirm.evaluate(best_.parameters);
       report_.best_seeds = o_.confirm_seeds;
     } catch (const BudgetExhausted&) {
       // cannot happen: the runs were reserved; keep the search's values if it does

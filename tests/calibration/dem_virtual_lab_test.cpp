@@ -1,4 +1,4 @@
-// DEM virtual lab (issue 5 "Done when"): a biaxial series reproduces the Mohr-Coulomb stress
+// DEM virtual lab (docs/calibration.md): a biaxial series reproduces the Mohr-Coulomb stress
 // ratio of its own fitted phi; K0 of a frictionless disc packing where the literature puts it;
 // the wall-shear Coulomb bound; repeatability for a seed; bad input.
 #include "silo/calibration/dem_virtual_lab.hpp"
@@ -253,7 +253,7 @@ TEST(DemVirtualLab, RepeatableForASeed) {
 }
 
 // Golden values: the cheapest reading (a biaxial of 150 discs to 2 % axial strain, seed 11, one
-// thread) against numbers stored here, so that a change in the specimen's draw (dem::Random
+// thread) against numbers stored here, so that a change in the specimen's draw (silo::Random
 // through make_specimen), in a contact kernel or in the engine's time stepping is caught, which
 // RepeatableForASeed (a run against itself) cannot see. The values are this build's output for
 // lab dem-lab/8 on x86-64 with GCC, Release; each is compared within 8 ulps of the curve's
@@ -499,7 +499,7 @@ TEST(DemVirtualLab, HeapAboveTheEnergyThresholdIsReadWhenItsSurfaceRests) {
   EXPECT_NEAR(rested.angle_deg, settled.angle_deg, 0.5);
 }
 
-// The confining servo holds sigma3 (issue 5, "Specimen size"). The proportional servo moves a
+// The confining servo holds sigma3 (bench/calibration_table1_results.md, "Specimen size"). The proportional servo moves a
 // lateral wall by 0.2 (sigma_xx - sigma3) L / (k_w N_c) per update, so a wall that must keep
 // moving at v lags by sigma_xx - sigma3 = v dt_chunk k_w N_c / (0.2 L), v growing with the
 // specimen's width: sigma_xx rose to 1.5 sigma3 at 400 discs and 2 sigma3 at 1600, and phi_i
