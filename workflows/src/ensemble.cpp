@@ -349,18 +349,8 @@ std::vector<MemberOutcome> run_members_over_ranks(const Scene& scene, const fs::
   const auto n = static_cast<std::size_t>(ctx.seeds);
   // Rank 0 runs its members where it gathers the others; another rank in a folder of its node
   // (TMPDIR), since the members travel to rank 0 as messages.
-  const fs::path own =
-      world.rank == 0 ? work
-                      : fs::temp_directory_path() / fmt::format(".silo-{}.members-{}-rank{}",
-                                                                ctx.output.filename().string(), getpid(), world.rank);
-  fs::create_directories(own);
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      if (!p.empty()) fs::remove_all(p, ec);
-    }
-  } cleanup{world.rank == 0 ? fs::path() : own};
+  const farm::RankFolder folder(world, work, ctx.output.filename().string() + ".members");
+  const fs::path& own = folder.path();
   if (world.rank == 0)
     *ctx.log << fmt::format(
         "ensemble: {} members over {} MPI ranks (member i on rank i mod {}), one at a time per "

@@ -73,6 +73,18 @@ bool is_launch_variable(std::string_view entry) {
          std::any_of(std::begin(kSizeVariables), std::end(kSizeVariables), named);
 }
 
+RankFolder::RankFolder(const World& world, const fs::path& gather_dir, const std::string& tag)
+    : path_(world.rank == 0 ? gather_dir
+                            : fs::temp_directory_path() / fmt::format(".silo-{}-{}-rank{}", tag, getpid(), world.rank)),
+      owned_(world.rank != 0) {
+  fs::create_directories(path_);
+}
+
+RankFolder::~RankFolder() {
+  std::error_code ec;
+  if (owned_) fs::remove_all(path_, ec);
+}
+
 std::vector<fs::path> files_of(const fs::path& dir, const std::string& stem) {
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir)) {

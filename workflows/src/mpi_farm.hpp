@@ -76,6 +76,22 @@ inline int rank_of_task(std::size_t task, int ranks) {
   return static_cast<int>(task % static_cast<std::size_t>(ranks));
 }
 
+/// The folder a rank of a farm works in: on rank 0 `gather_dir` itself (where the others' files
+/// arrive), on another rank a fresh folder under TMPDIR named by `tag`, the rank and the pid (its
+/// files travel to rank 0 as messages, so it need not be shared), removed with this object.
+class RankFolder {
+ public:
+  RankFolder(const World& world, const std::filesystem::path& gather_dir, const std::string& tag);
+  ~RankFolder();
+  RankFolder(const RankFolder&) = delete;
+  RankFolder& operator=(const RankFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  bool owned_ = false;
+};
+
 /// Runs tasks 0..tasks-1 over the world's ranks (each its own, in order), then sends every
 /// report and its files to rank 0, which writes the files of the other ranks' tasks into
 /// `gather_dir` under their file names. Returns the `tasks` reports, in task order, on rank

@@ -202,17 +202,8 @@ farm::TaskReport run_point_in_process(const StudyOptions& opt, const Point& p, c
 bool run_points_over_ranks(const StudyOptions& opt, std::vector<Point>& points, const fs::path& runs,
                            std::ostream& log) {
   const farm::World& world = farm::join();
-  const fs::path own =
-      world.rank == 0 ? runs
-                      : fs::temp_directory_path() / fmt::format(".silo-study.runs-{}-rank{}", getpid(), world.rank);
-  fs::create_directories(own);
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code ec;
-      if (!p.empty()) fs::remove_all(p, ec);
-    }
-  } cleanup{world.rank == 0 ? fs::path() : own};
+  const farm::RankFolder folder(world, runs, "study.runs");
+  const fs::path& own = folder.path();
   if (world.rank == 0)
     log << fmt::format("study: {} points over {} MPI ranks (point i on rank i mod {}), {} thread(s) each\n",
                        points.size(), world.size, world.size, opt.threads);
