@@ -29,7 +29,7 @@ SliceEquilibrium slice_equilibrium(const SliceOptions& o, const SliceResult& r);
 /// below the solver's tolerance even where the profile is coarse or z0 is tiny (very rough
 /// walls): 40 points per z0 over the fill, between 2001 and 200001. Only for filling: in
 /// discharge the profile's wall pressures carry C_h and C_w, which sigma_v does not, so no
-/// balance holds (std::logic_error).
+/// balance holds (an InvariantError, SILO_ASSERT).
 SliceEquilibrium check_slice_equilibrium(const SliceOptions& o);
 
 }  // namespace silo
