@@ -477,6 +477,42 @@ def hopper_section(results, figs_dir):
             ["![hopper walls](report/hopper_walls.png)", ""] + md_table(cols, rows))
 
 
+def fast_particles_figure(results, threshold=1.0):
+    """The benchmark's picture of the flow (docs/benchmark.md): every disc at each instant as a
+    dot, and a vector for each disc faster than `threshold` (1 m/s), for the first member."""
+    panels = []
+    for r in results:
+        with h5py.File(r.path, "r") as f:
+            root = f["fields"] if "fields/instant_particles" in f else (
+                f["members/0/fields"] if "members/0/fields/instant_particles" in f else None)
+            if root is None:
+                continue
+            for t, n in sorted_instants(list(root["instant_particles"].keys())):
+                g = root["instant_particles"][n]
+                panels.append((r.stage, t, {k: g[k][()] for k in ("x", "y", "vx", "vy")}))
+    if not panels:
+        return None
+    cols = min(len(panels), 5)
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3.4 * cols, 7.5 * rows), squeeze=False)
+    for ax, (stage, t, p) in zip(axes.flat, panels):
+        speed = np.hypot(p["vx"], p["vy"])
+        fast = speed > threshold
+        ax.scatter(p["x"], p["y"], s=0.3, color="0.75", rasterized=True)
+        q = ax.quiver(p["x"][fast], p["y"][fast], p["vx"][fast], p["vy"][fast], speed[fast], cmap="plasma",
+                      angles="xy", scale_units="xy", scale=4.0, width=0.004)
+        ax.set_title(f"{stage}: t = {t:g} s, {int(fast.sum())} discs > {threshold:g} m/s", fontsize=8)
+        ax.set_xlabel("x (m)")
+        ax.set_aspect("equal", adjustable="box")
+        if fast.any():
+            fig.colorbar(q, ax=ax, label="speed (m/s)", shrink=0.6)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
+    axes[0][0].set_ylabel("z (m)")
+    fig.tight_layout()
+    return png(fig)
+
+
 def descent_figure(results):
     """Wall against centre-line descent at every instant, one thin line per ensemble member: near
     1 the wall layer descends with the core (mass flow), near 0 it rests (funnel flow)."""
@@ -768,6 +804,50 @@ def profile_section(results, state, title, figs_dir):
             [f"![{title}](report/profiles_{state}.png)", ""] + md_table(cols, rows))
 
 
+def surface_figure(results):
+    """The DEM's top surface (the top of the highest disc in each bin) after filling and at each
+    instant of the discharge, the first member's, with the repose angle the result states."""
+    curves = []
+    for r in results:
+        with h5py.File(r.path, "r") as f:
+            root = f["members/0/profiles"] if "members/0/profiles" in f else (f["profiles"] if "profiles" in f else None)
+            if root is None:
+                continue
+            states = [("filled", "filled")] + [(f"t = {t:g} s", n) for t, n in sorted_instants(list(root.keys()))]
+            for label, n in states:
+                if n in root and "surface" in root[n] and "x" in root[n]["surface"]:
+                    curves.append((r.stage, label, root[n]["surface"]["x"][()], root[n]["surface"]["z"][()]))
+    # A discharge result repeats its filling's filled surface.
+    seen, unique = set(), []
+    for stage, label, x, z in curves:
+        if label == "filled" and "filled" in seen:
+            continue
+        seen.add(label)
+        unique.append((stage, label, x, z))
+    if not unique:
+        return None
+    fig, ax = plt.subplots(figsize=(10, 4.5))
+    for stage, label, x, z in unique:
+        ax.plot(x, z, lw=1.8 if label == "filled" else 1.1, label=f"{stage}: {label}")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("top of the discs, z (m)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    return png(fig)
+
+
+def surface_section(results, figs_dir):
+    img = surface_figure(results)
+    if not img:
+        return None
+    rows = [(r.stage, k, fmt(r.scalars[k], "deg")) for r in results for k in sorted(r.scalars)
+            if k.startswith("repose_angle_deg") and not k.endswith(("_p05", "_p95", "_std"))]
+    cols = ["stage", "quantity", "value"]
+    return ("Top surface", "<p>The DEM's top surface, first member.</p>" + embed(figs_dir, "surface.png", img)
+            + html_table(cols, rows), ["![top surface](report/surface.png)", ""] + md_table(cols, rows))
+
+
 def instants_section(results, figs_dir):
     img = instants_figure(results)
     if not img:
@@ -871,6 +951,12 @@ def discharge_section(results, figs_dir):
     if img:
         body += embed(figs_dir, "discharge_flow.png", img)
         md += ["![flow channels](report/discharge_flow.png)", ""]
+    fast = fast_particles_figure(results)
+    if fast:
+        body += ("<p>The discs at each instant (first member): grey dots, and a vector (length 0.25 m per m/s) for "
+                 "every disc faster than 1 m/s, the benchmark's picture of where the solid flows fast.</p>"
+                 + embed(figs_dir, "fast_particles.png", fast))
+        md += ["![fast particles](report/fast_particles.png)", ""]
     descent = descent_figure(results)
     if descent:
         body += ("<p>The flow pattern without an absolute speed: the downward speed at the walls over the centre "
@@ -944,6 +1030,7 @@ def main():
         profile_section(results, "discharge", "Wall pressures during discharge", figs_dir),
         instants_section(results, figs_dir),
         hopper_section(results, figs_dir),
+        surface_section(results, figs_dir),
         scalar_section(results, janssen_names(results), "Lateral pressure ratio and wall friction (Janssen fits)",
                        ["stage", "quantity", "value", "std. error"]),
         equilibrium_section(results),

@@ -66,53 +66,61 @@ const std::vector<std::string>& pipeline_stage_names() {
   return names;
 }
 
-void add_pipeline_schema(Schema& s) {
-  s.string("pipeline.profile", std::string("quick"))
-      .choices({"quick", "full"})
-      .help("which profile runs: quick (smaller specimens, coarser meshes, fewer seeds) or full");
-  s.string("pipeline.output_dir", std::string(""))
-      .help("folder of the results, cache, logs and report; empty: results/<scene.name>");
-  s.boolean("pipeline.report", true).help("write report.html and summary.md after the stages");
-  s.string("pipeline.validation", std::string("same_material"))
-      .choices({"same_material", "reproduction"})
-      .help(
-          "same_material: one material end to end (the DEM silo runs the discs the calibration found, the "
-          "calibration's fill test copies the DEM silo's filling, the analytic and FEM stages get the DEM fill's "
-          "solid: bulk density, surface height, repose) and the report's FEM-DEM figures are a consistency "
-          "check; reproduction: every stage runs its scene as written (e.g. the benchmark's own pairing of two "
-          "materials) and the figures compare, they do not check");
-  for (const char* profile : {"quick", "full"}) {
-    for (const auto& st : stage_specs()) {
-      s.string(fmt::format("pipeline.{}.{}", profile, st.name), std::string(""))
-          .help(fmt::format("{} profile: scene file of the {} stage ({}), relative to this file; empty: "
-                            "stage not run",
-                            profile, st.name, st.help));
-      s.string_list(fmt::format("pipeline.{}.{}_set", profile, st.name), std::vector<std::string>{})
-          .help(fmt::format("{} profile: KEY=VALUE overrides of the {} stage's scene (as `silo run --set`), "
-                            "e.g. a finer mesh or fewer particles",
-                            profile, st.name));
-      s.integer(fmt::format("pipeline.{}.{}_seeds", profile, st.name), 1)
-          .min(1)
-          .max(1000)
-          .help(fmt::format("{} profile: ensemble members of the {} stage", profile, st.name));
-    }
+namespace {
+
+// The keys of one profile's stages: scene, overrides and members of each, and the FEM filling's
+// variants.
+std::vector<KeySpec> profile_keys(const std::string& profile) {
+  const std::vector<std::string> none;
+  std::vector<KeySpec> rows;
+  for (const auto& st : stage_specs()) {
+    const std::string k = fmt::format("pipeline.{}.{}", profile, st.name);
+    rows.push_back(string_key(k, std::string(""),
+                              fmt::format("{} profile: scene file of the {} stage ({}), relative to this file; "
+                                          "empty: stage not run",
+                                          profile, st.name, st.help)));
+    rows.push_back(string_list_key(k + "_set", none, {},
+                                   fmt::format("{} profile: KEY=VALUE overrides of the {} stage's scene (as `silo "
+                                               "run --set`), e.g. a finer mesh or fewer particles",
+                                               profile, st.name)));
+    rows.push_back(integer_key(k + "_seeds", 1, "[1, 1000]",
+                               fmt::format("{} profile: ensemble members of the {} stage", profile, st.name)));
   }
-  for (const char* profile : {"quick", "full"})
-    s.string_list(fmt::format("pipeline.{}.fem_fill_variants", profile), std::vector<std::string>{})
-        .help(fmt::format("{} profile: variants of the FEM filling, each \"NAME: KEY=VALUE; KEY=VALUE\" (e.g. "
-                          "\"smooth_base: fem.base.condition=smooth\"): the fem_fill scene with its overrides and "
-                          "these, run as stage fem_fill_NAME and drawn beside it",
-                          profile));
-  s.string_list("pipeline.parts", std::vector<std::string>{})
-      .help(
-          "pipeline files (relative to this one) run one after the other with this profile, each into "
-          "<output>/<its scene.name>/, instead of stages of this file's own; report.html then joins their "
-          "verdicts (the benchmark: data/pipelines/benchmark.toml)");
-  s.string_list("pipeline.scale_pair", std::vector<std::string>{})
-      .help(
-          "two part names (scene.name of two pipeline.parts) whose silos are geometrically similar, e.g. "
-          "exercises 1A and 1B: the report draws their filled wall pressures in dimensionless form, p/(gamma W) "
-          "against z/W");
+  rows.push_back(string_list_key(
+      fmt::format("pipeline.{}.fem_fill_variants", profile), none, {},
+      fmt::format("{} profile: variants of the FEM filling, each \"NAME: KEY=VALUE; KEY=VALUE\" (e.g. "
+                  "\"smooth_base: fem.base.condition=smooth\"): the fem_fill scene with its overrides and these, run "
+                  "as stage fem_fill_NAME and drawn beside it",
+                  profile)));
+  return rows;
+}
+
+}  // namespace
+
+void add_pipeline_schema(Schema& s) {
+  const std::vector<std::string> none;
+  s.declare({
+      string_key("pipeline.profile", std::string("quick"), {"quick", "full"},
+                 "which profile runs: quick (smaller specimens, coarser meshes, fewer seeds) or full"),
+      string_key("pipeline.output_dir", std::string(""),
+                 "folder of the results, cache, logs and report; empty: results/<scene.name>"),
+      boolean_key("pipeline.report", true, "write report.html and summary.md after the stages"),
+      string_key("pipeline.validation", std::string("same_material"), {"same_material", "reproduction"},
+                 "same_material: one material end to end (the DEM silo runs the discs the calibration found, the "
+                 "calibration's fill test copies the DEM silo's filling, the analytic and FEM stages get the DEM "
+                 "fill's solid: bulk density, surface height, repose) and the report's FEM-DEM figures are a "
+                 "consistency check; reproduction: every stage runs its scene as written (e.g. the benchmark's "
+                 "own pairing of two materials) and the figures compare, they do not check"),
+      string_list_key("pipeline.parts", none, {},
+                      "pipeline files (relative to this one) run one after the other with this profile, each into "
+                      "<output>/<its scene.name>/, instead of stages of this file's own; report.html then joins "
+                      "their verdicts (the benchmark: data/pipelines/benchmark.toml)"),
+      string_list_key("pipeline.scale_pair", none, {},
+                      "two part names (scene.name of two pipeline.parts) whose silos are geometrically similar, "
+                      "e.g. exercises 1A and 1B: the report draws their filled wall pressures in dimensionless "
+                      "form, p/(gamma W) against z/W"),
+  });
+  for (const char* profile : {"quick", "full"}) s.declare(profile_keys(profile));
   s.add_kind({"pipeline", {"scene", "pipeline"}, "the end-to-end chain of stages and the report (silo pipeline)"});
 }
 
