@@ -167,6 +167,30 @@ TEST(DischargeRecord, AnInstantOfDiscsAtKnownVelocities) {
   EXPECT_DOUBLE_EQ(r.pressure_ratio, 0.0);
 }
 
+// One sample of both vertical walls, `length` long, loaded by a uniform normal pressure and no
+// shear, in segments of 0.025 m.
+void load_both_walls(InstantWindow& w, double length, double pressure) {
+  const double ds = 0.025;
+  for (auto* wall : {&w.walls.left, &w.walls.right}) {
+    WallForces f;
+    f.length = length;
+    for (double z = 0.5 * ds; z < length; z += ds) {
+      f.s.push_back(z);
+      f.z.push_back(z);
+      f.normal.push_back(pressure * ds);
+      f.shear.push_back(0.0);
+    }
+    wall->push_back(f);
+  }
+}
+
+// A velocity grid of one empty cell.
+void leave_the_field_empty(InstantWindow& w) {
+  w.last.nx = w.last.nz = 1;
+  w.last.vx = w.last.vz = w.last.speed = w.last.count = w.last.solid_fraction = {0.0};
+  w.vx_sum = w.vz_sum = w.samples_with_discs = {0.0};
+}
+
 TEST(DischargeRecord, PressureChangeFromTheFilledState) {
   // Both walls carry 1500 Pa at the instant, 2000 Pa when filled (surface 2 m): the change is
   // -500 Pa and the ratio 0.75 below the surface, whatever the kernel does to a uniform load.
@@ -176,21 +200,9 @@ TEST(DischargeRecord, PressureChangeFromTheFilledState) {
   InstantWindow w;
   w.t = 1.0;
   w.samples = 1;
-  const double L = 3.0, ds = 0.025;
-  for (auto* wall : {&w.walls.left, &w.walls.right}) {
-    WallForces f;
-    f.length = L;
-    for (double z = 0.5 * ds; z < L; z += ds) {
-      f.s.push_back(z);
-      f.z.push_back(z);
-      f.normal.push_back(1500.0 * ds);
-      f.shear.push_back(0.0);
-    }
-    wall->push_back(f);
-  }
-  w.last.nx = w.last.nz = 1;
-  w.last.vx = w.last.vz = w.last.speed = w.last.count = w.last.solid_fraction = {0.0};
-  w.vx_sum = w.vz_sum = w.samples_with_discs = {0.0};
+  const double L = 3.0;
+  load_both_walls(w, L, 1500.0);
+  leave_the_field_empty(w);
   FilledReference filled;
   filled.surface_height = 2.0;
   filled.mean_cg.z = {0.0, L};
@@ -220,26 +232,14 @@ TEST(DischargeRecord, AnInstantsVerticalStressIsTheSliceEquilibriumOfItsDiscs) {
   InstantWindow w;
   w.t = 1.0;
   w.samples = 1;
-  const double L = 3.0, ds = 0.025;
-  for (auto* wall : {&w.walls.left, &w.walls.right}) {
-    WallForces f;
-    f.length = L;
-    for (double z = 0.5 * ds; z < L; z += ds) {
-      f.s.push_back(z);
-      f.z.push_back(z);
-      f.normal.push_back(1500.0 * ds);
-      f.shear.push_back(0.0);
-    }
-    wall->push_back(f);
-  }
+  const double L = 3.0;
+  load_both_walls(w, L, 1500.0);
   for (int row = 0; row < 30; ++row)
     for (int i = 0; i < 10; ++i) w.discs.add(-0.9 + 0.2 * i, 0.05 + 0.1 * row, 0.04, 1000.0);
   const double disc_weight = 1000.0 * std::numbers::pi * 0.02 * 0.02 * o.engine.gravity;  // add() takes the diameter
   w.extent.bulk_unit_weight = 300.0 * disc_weight / (2.0 * 3.0);
   w.extent.surface.mean_height = 3.0;
-  w.last.nx = w.last.nz = 1;
-  w.last.vx = w.last.vz = w.last.speed = w.last.count = w.last.solid_fraction = {0.0};
-  w.vx_sum = w.vz_sum = w.samples_with_discs = {0.0};
+  leave_the_field_empty(w);
   const InstantReport r = reduce_instant(w, DischargeSeries{}, FilledReference{}, DischargeRunOptions{}, o);
   const WallPressureProfile& mean = r.walls.mean_cg;
   ASSERT_EQ(mean.vertical.size(), mean.size());
