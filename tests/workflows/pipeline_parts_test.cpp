@@ -72,6 +72,7 @@ TEST(PipelineVariants, AMalformedVariantOrAnUnknownKeyIsRefusedBeforeAnythingRun
   EXPECT_EQ(a.exit_code, 2) << a.output;
   EXPECT_NE(a.output.find("pipeline.quick.fem_fill_variants"), std::string::npos) << a.output;
   EXPECT_NE(a.output.find("a-z, 0-9 and _"), std::string::npos) << a.output;
+  EXPECT_FALSE(fs::exists(dir / "a")) << "a refused pipeline left its output folder behind";
   const fs::path typo =
       write_fem_pipeline(dir, "typo", "ex1a_fem.toml", "fem_fill_variants = [\"smooth: fem.base.conditon=smooth\"]\n");
   const Outcome b = run_silo("pipeline " + typo.string() + " -o " + (dir / "b").string());
@@ -140,7 +141,7 @@ TEST(PipelineParts, WrongPartsAreRefusedNamingTheKey) {
     const Outcome o = run_silo("pipeline " + f.string() + " -o " + (dir / name).string());
     EXPECT_EQ(o.exit_code, 2) << name << ":\n" << o.output;
     EXPECT_NE(o.output.find(expected), std::string::npos) << name << ":\n" << o.output;
-    EXPECT_FALSE(fs::exists(dir / name / "one" / "fem_fill.h5")) << name << ": a part ran";
+    EXPECT_FALSE(fs::exists(dir / name)) << name << ": a refused pipeline left its output folder behind";
   };
   refused("missing", "parts = [\"one.toml\", \"nowhere.toml\"]\n", "pipeline.parts: 'nowhere.toml' not found");
   refused("pair", "parts = [\"one.toml\"]\nscale_pair = [\"one\", \"two\"]\n",

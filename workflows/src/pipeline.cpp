@@ -771,8 +771,9 @@ void share_cache(const fs::path& part_out) {
 
 // Runs every part; a part that fails is named, the others still run, and the report says which.
 int run_parts(const Scene& pipe, const std::string& origin, const fs::path& file, const std::string& profile,
-              const PipelineOptions& opt, const fs::path& out, std::ostream& log) {
+              const PipelineOptions& opt, std::ostream& log) {
   const std::vector<Part> parts = read_parts(pipe, origin, file, profile);
+  const fs::path out = output_folder(pipe, opt);  // only once every part has been read and checked
   log << fmt::format("pipeline {} ({} profile): {} parts into {}\n", pipe.string("scene.name"), profile, parts.size(),
                      out.string());
   WallClock total;
@@ -816,7 +817,6 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   if (profile != "quick" && profile != "full")
     throw InputError(fmt::format("--profile {}: allowed: quick, full", profile));
   const bool same_material = pipe.string("pipeline.validation") == "same_material";
-  const fs::path out = output_folder(pipe, opt);
   if (!pipe.string_list("pipeline.parts").empty()) {
     for (const auto& st : stage_specs())
       if (!pipe.string(fmt::format("pipeline.{}.{}", profile, st.name)).empty())
@@ -824,7 +824,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
             fmt::format("{}: pipeline.parts and pipeline.{}.{} both set: a pipeline runs parts or "
                         "stages, not both",
                         origin, profile, st.name));
-    return run_parts(pipe, origin, file, profile, opt, out, log);
+    return run_parts(pipe, origin, file, profile, opt, log);
   }
 
   std::vector<ParsedStage> parsed = parse_stages(pipe, profile, file, file.empty());
@@ -832,6 +832,9 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     throw InputError(
         fmt::format("{}: profile '{}' names no stage scene (pipeline.{}.<stage>)", origin, profile, profile));
   if (same_material) link_scenes(parsed, log);
+  // The output folder only once every stage's scene has been read and checked: a refused pipeline
+  // leaves nothing behind.
+  const fs::path out = output_folder(pipe, opt);
   const bool discs = hands_discs_over(parsed, same_material);
   StagePlanner planner(pipe, profile, opt, out, same_material, discs, log);
   std::vector<Stage> stages;
