@@ -73,7 +73,7 @@ void DischargeRecorder::record(const Engine& engine, const DischargeSample& samp
 
 // The centre-line cell's downward speed at each probe height (0 where it holds no disc).
 void DischargeRecorder::record_centre_descent(const VelocityField& field) {
-  const int ic = std::min(field.nx - 1, std::max(0, static_cast<int>(std::floor(-field.x0 / field.cell))));
+  const int ic = centre_column(field, -0.5 * silo_.width, 0.5 * silo_.width);
   for (std::size_t j = 0; j < series_.probe_heights.size(); ++j) {
     const int iz = static_cast<int>(std::floor((series_.probe_heights[j] - field.z0) / field.cell));
     double v = 0.0;

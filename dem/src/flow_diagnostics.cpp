@@ -45,12 +45,12 @@ VelocityField velocity_field(const Particles& p, double x0, double z0, double ce
   return f;
 }
 
-namespace {
-
 int centre_column(const VelocityField& f, double wall_left, double wall_right) {
   return std::min(f.nx - 1,
                   std::max(0, static_cast<int>(std::floor((0.5 * (wall_left + wall_right) - f.x0) / f.cell))));
 }
+
+namespace {
 
 std::size_t cell_index(const VelocityField& f, int ix, int iz) {
   return static_cast<std::size_t>(iz) * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(ix);

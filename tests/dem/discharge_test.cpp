@@ -10,29 +10,12 @@
 #include "silo/dem/engine.hpp"
 #include "silo/dem/filling.hpp"
 #include "silo/dem/size_distribution.hpp"
+#include "small_silo_fixture.hpp"
 
 namespace silo::dem {
 namespace {
 
 constexpr double kRho = 1190.0;
-
-// Table 2 rods in a small silo 0.12 m wide (12 diameters), as in silo_fill_test.
-EngineConfig small_config() {
-  EngineConfig c;
-  c.pp.kn = 1e6;
-  c.pp.ks = 1e5;
-  c.pp.mu = 0.43;
-  c.pp.cn = 150.0;
-  c.pw.kn = 1.5e6;
-  c.pw.ks = 1.5e5;
-  c.pw.mu = 0.33;
-  c.pw.cn = 380.0;
-  const SizeDistribution sd{0.01, 0.05, 2.0};
-  const double m_min = kRho * std::numbers::pi * std::pow(sd.min_diameter(), 2) / 4.0;
-  c.dt = 0.15 * critical_time_step(c, m_min, 0.5 * sd.min_diameter());
-  c.skin = 0.3 * sd.mean_diameter;
-  return c;
-}
 
 // A settled fill of `n` discs in a silo with a closed gate of width `outlet`.
 Engine filled_small_silo(double outlet, std::size_t n, std::uint64_t seed) {
@@ -40,7 +23,7 @@ Engine filled_small_silo(double outlet, std::size_t n, std::uint64_t seed) {
   g.width = 0.12;
   g.height = 0.5;
   g.outlet_width = outlet;
-  Engine eng(small_config(), build_silo_walls(g));
+  Engine eng(testing::table2_rod_config(), build_silo_walls(g));
   FillOptions f;
   f.slot_width = 0.3 * g.width;
   f.slot_height = g.height;
@@ -102,7 +85,7 @@ TEST(Discharge, RemovalKeepsTheOthersAndTheirContactHistory) {
   SiloGeometry g;
   g.width = 0.12;
   g.height = 0.5;
-  Engine a(small_config(), build_silo_walls(g)), b(small_config(), build_silo_walls(g));
+  Engine a(testing::table2_rod_config(), build_silo_walls(g)), b(testing::table2_rod_config(), build_silo_walls(g));
   const std::size_t mid = p.size() / 2;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (i == mid) a.add_particle(0.0, 0.45, 0.01, kRho);
@@ -219,7 +202,7 @@ TEST(Discharge, StallTimeShorterThanTheFallOffTheOutletIsRefused) {
 }
 
 TEST(Discharge, ClosedSiloIsRefused) {
-  Engine eng(small_config(), build_silo_walls(SiloGeometry{0.12, 0.5, 0.0, 0.0}));
+  Engine eng(testing::table2_rod_config(), build_silo_walls(SiloGeometry{0.12, 0.5, 0.0, 0.0}));
   DischargeOptions d;
   d.outlet_width = 0.05;
   EXPECT_THROW(discharge(eng, d, nullptr, nullptr), InputError);

@@ -17,9 +17,6 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import report  # noqa: E402  (workflows/plots/report.py, written beside this script)
 from report import fmt, html_table, md_table, np, plt, verdict_class  # noqa: E402
 
-G = 9.81  # m/s^2, the engines' gravity (core/include/silo/core/units.hpp)
-
-
 class PartResults:
     """The stage results and the consistency file of one part's output folder."""
 
@@ -57,7 +54,7 @@ def dem_unit_weight(result):
 
 
 def fem_unit_weight(result):
-    return effective_scene(result).get("solid", {}).get("density", float("nan")) * G
+    return result.scalars.get("unit_weight", float("nan"))  # the gamma the FEM ran with
 
 
 def silo_width(result):
@@ -160,7 +157,7 @@ def scale_section(pair, figs_dir):
             "Plane Janssen theory depends on z/W alone, so a scale-free solid gives the same p/(gamma W) at the same "
             "z/W in both; the departures measure the scale effect (the DEM's d/W and contact stiffness against "
             "the weight, the FEM's stress-dependent Janbu stiffness). gamma is each model's own unit weight (the "
-            "DEM's measured bulk unit weight, the FEM's density x g).</p>")
+            "DEM's measured bulk unit weight, the FEM's own unit_weight).</p>")
     return ("Scale effect: " + " against ".join(p.name for p in pair),
             note + report.embed(figs_dir, "scale_effect.png", img) + html_table(cols, rows),
             ["![scale effect](report/scale_effect.png)", ""] + md_table(cols, rows))

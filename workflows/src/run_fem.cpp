@@ -114,8 +114,11 @@ Provenance start_provenance(const Scene& scene, const RunContext& ctx) {
 
 // ---- the filled state ---------------------------------------------------------------------
 
-void write_fill_scalars(ResultWriter& out, const fem::FillResult& r) {
+void write_fill_scalars(ResultWriter& out, const fem::FillOptions& o, const fem::FillResult& r) {
   out.write_scalar("converged", {r.converged ? 1.0 : 0.0, "", "1: every load step converged"});
+  out.write_scalar("unit_weight", {o.unit_weight, "N/m^3",
+                                   "the solid's unit weight gamma (solid.unit_weight, or "
+                                   "solid.density x g)"});
   out.write_scalar("equilibrium_error", {r.equilibrium_error, "", "|weight - base force - wall support| / weight"});
   out.write_scalar("weight", {r.weight, "N/m", r.half ? "weight of the modelled half" : "weight of the fill"});
   out.write_scalar("base_force", {r.base_force, "N/m", "vertical force on the base (modelled part)"});
@@ -507,7 +510,7 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
 
   ResultWriter out(ctx.output);
   write_scene_group(out, scene);
-  write_fill_scalars(out, r);
+  write_fill_scalars(out, o, r);
   write_fill_profiles(out, o, r, log);
   write_step_series(out, r);
   const fem::FillWallFigures figures = fem::fill_wall_figures(r, o.mesh);

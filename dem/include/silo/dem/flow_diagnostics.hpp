@@ -47,6 +47,10 @@ struct FlowChannel {
   double stagnant_area = 0.0;           ///< area of the stagnant cells (discs, not flowing), m^2 per m
 };
 
+/// The column of cells holding the centre line, midway between the walls at `wall_left` and
+/// `wall_right` (m), clamped to the grid.
+int centre_column(const VelocityField& f, double wall_left, double wall_right);
+
 /// `wall_left`, `wall_right`: x of the vertical walls (m); a channel touches a wall when its
 /// edge lies within one cell of it.
 FlowChannel flow_channel(const VelocityField& f, double flowing_speed, double wall_left, double wall_right);
