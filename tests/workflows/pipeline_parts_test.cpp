@@ -79,6 +79,10 @@ TEST(PipelineVariants, AMalformedVariantOrAnUnknownKeyIsRefusedBeforeAnythingRun
   EXPECT_EQ(b.exit_code, 2) << b.output;
   EXPECT_NE(b.output.find("fem.base.conditon"), std::string::npos) << b.output;
   EXPECT_FALSE(fs::exists(dir / "b" / "fem_fill.h5")) << "a stage ran before the variant was checked";
+  const fs::path empty = write_fem_pipeline(dir, "empty", "ex1a_fem.toml", "fem_fill_variants = [\"same:\"]\n");
+  const Outcome c = run_silo("pipeline " + empty.string() + " -o " + (dir / "c").string());
+  EXPECT_EQ(c.exit_code, 2) << c.output;
+  EXPECT_NE(c.output.find("variant 'same' sets no KEY=VALUE"), std::string::npos) << c.output;
 }
 
 TEST(PipelineParts, PartsRunIntoTheirFoldersWithOneCacheAndOneReportWithTheScaleComparison) {

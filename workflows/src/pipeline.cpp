@@ -387,8 +387,12 @@ std::vector<ParsedStage> fem_fill_variants(const Scene& pipe, const std::string&
     if (std::any_of(out.begin(), out.end(), [&](const ParsedStage& q) { return q.name == p.name; }))
       throw InputError(fmt::format("{}: {}: variant '{}' is named twice", file.string(), key, name));
     std::stringstream rest(entry.substr(colon + 1));
+    const std::size_t inherited = p.overrides.size();
     for (std::string item; std::getline(rest, item, ';');)
       if (!trim(item).empty()) p.overrides.push_back(trim(item));
+    if (p.overrides.size() == inherited)
+      throw InputError(
+          fmt::format("{}: {}: variant '{}' sets no KEY=VALUE; it would run fem_fill again", file.string(), key, name));
     p.origin = fill.origin + " (variant " + name + " of " + key + ")";
     p.scene = parse_and_check(p);
     out.push_back(std::move(p));
