@@ -96,17 +96,7 @@ TEST(FeedHopper, WallsRiseFromTheSlotEdges) {
 // leave the hopper's span 3 cm beside the slot) bounce off its walls and all leave through the
 // slot: no centre is ever outside a wall, and every centre crossing the slot level lies within it.
 TEST(FeedHopper, DiscsThrownSidewaysLeaveThroughTheSlot) {
-  EngineConfig c;
-  c.pp.kn = 1e6;
-  c.pp.ks = 1e5;
-  c.pp.mu = 0.43;
-  c.pp.cn = 150.0;
-  c.pw.kn = 1.5e6;
-  c.pw.ks = 1.5e5;
-  c.pw.mu = 0.33;
-  c.pw.cn = 380.0;
-  const double m = 1190.0 * std::numbers::pi * 0.01 * 0.01 / 4.0;
-  c.dt = 0.15 * critical_time_step(c, m, 0.005);
+  EngineConfig c = testing::table2_rod_config();
   c.skin = 0.003;
   auto walls = build_silo_walls(SiloGeometry{0.12, kSlotZ, 0.0, 0.0});
   const auto feed = build_feed_hopper_walls(0.0, kSlot, kSlotZ, kHopperH, kAngle);
