@@ -19,6 +19,7 @@ add_library(silo_core
   src/macro_material_io.cpp
   src/student_t.cpp
   src/number_table.cpp
+  src/text_file.cpp
   src/consistency.cpp)
 add_library(silo::core ALIAS silo_core)
 add_dependencies(silo_core silo_git_commit)

@@ -19,11 +19,10 @@
 
 #include "least_squares.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/units.hpp"
 
 namespace silo::calibration {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct LineResidual {
   double x, y, scale;

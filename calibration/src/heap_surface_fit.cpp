@@ -20,7 +20,7 @@
 namespace silo::calibration {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 
 struct Line {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -61,7 +61,7 @@ HeapAngle fit_heap_angle(const HeapSurface& s, HeapFitMethod method, double lo, 
     for (int b = 0; b < nb; ++b)
       if (in_band(b)) l.add(std::abs(b - apex) * s.bin_width, top[b]);
     if (l.n < 4) throw RunError(fmt::format("DEM heap: only {} surface bins on the flanks (need 4)", l.n));
-    out.angle_deg = out.left_deg = out.right_deg = std::atan(-l.slope()) * kDeg;
+    out.angle_deg = out.left_deg = out.right_deg = std::atan(-l.slope()) * kDegreesPerRadian;
     out.bins = l.n;
     return out;
   }
@@ -75,8 +75,8 @@ HeapAngle fit_heap_angle(const HeapSurface& s, HeapFitMethod method, double lo, 
   if (left.n < 3 || right.n < 3)
     throw RunError(
         fmt::format("DEM heap: {} and {} surface bins on the left and right flanks (need 3 each)", left.n, right.n));
-  out.left_deg = std::atan(left.slope()) * kDeg;
-  out.right_deg = std::atan(-right.slope()) * kDeg;
+  out.left_deg = std::atan(left.slope()) * kDegreesPerRadian;
+  out.right_deg = std::atan(-right.slope()) * kDegreesPerRadian;
   out.angle_deg = 0.5 * (out.left_deg + out.right_deg);
   out.bins = left.n + right.n;
   return out;

@@ -31,6 +31,7 @@
 #include "silo/calibration/seed_averaged_objective.hpp"
 #include "silo/calibration/sequential_confirmation.hpp"
 #include "silo/core/assert.hpp"
+#include "silo/core/enum_names.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/random.hpp"
 
@@ -649,26 +650,13 @@ nlopt::algorithm nlopt_algorithm(LocalMethod m, int dims) {
 
 }  // namespace
 
-std::string_view local_method_name(LocalMethod m) {
-  switch (m) {
-    case LocalMethod::kBobyqa:
-      return "bobyqa";
-    case LocalMethod::kNelderMead:
-      return "neldermead";
-    case LocalMethod::kSbplx:
-      return "sbplx";
-    case LocalMethod::kCobyla:
-      return "cobyla";
-    case LocalMethod::kResponseSurface:
-      return "response_surface";
-  }
-  return "bobyqa";
-}
+constexpr std::array<std::string_view, 5> kLocalMethodNames{"bobyqa", "neldermead", "sbplx", "cobyla",
+                                                            "response_surface"};
+
+std::string_view local_method_name(LocalMethod m) { return enum_name(kLocalMethodNames, m); }
 
 LocalMethod parse_local_method(std::string_view name) {
-  for (auto m : {LocalMethod::kBobyqa, LocalMethod::kNelderMead, LocalMethod::kSbplx, LocalMethod::kCobyla,
-                 LocalMethod::kResponseSurface})
-    if (local_method_name(m) == name) return m;
+  if (const auto m = enum_value<LocalMethod>(kLocalMethodNames, name)) return *m;
   throw InputError(
       fmt::format("calibration.local_method = \"{}\" (allowed: one of bobyqa, neldermead, sbplx, cobyla, "
                   "response_surface)",

@@ -4,15 +4,13 @@
 
 #include <fmt/format.h>
 
-#include <unistd.h>
-#include <fstream>
 #include <functional>
 #include <limits>
-#include <sstream>
 
 #include "silo/calibration/macro_fit.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/macro_material_io.hpp"
+#include "silo/core/text_file.hpp"
 
 namespace silo::calibration {
 namespace {
@@ -64,16 +62,7 @@ std::string macro_material_toml(const MacroMaterial& m, const MacroFitSummary* f
 
 void write_macro_material_toml(const std::filesystem::path& path, const MacroMaterial& m, const MacroFitSummary* fits,
                                const MaterialKeyNotes& notes) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const auto tmp = path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream f(tmp);
-    if (!f) throw RunError("macro material: cannot write " + tmp.string());
-    f << macro_material_toml(m, fits, notes);
-    f.flush();
-    if (!f) throw RunError("macro material: write failed for " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  write_text_file_atomically(path, macro_material_toml(m, fits, notes), "macro material");
 }
 
 void write_macro_material(ResultWriter& w, const MacroMaterial& m, const MacroFitSummary* fits,

@@ -14,11 +14,10 @@
 
 #include "least_squares.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/units.hpp"
 
 namespace silo::calibration {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct EnvelopeResidual {
   double s, t, scale;

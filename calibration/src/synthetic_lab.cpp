@@ -11,11 +11,10 @@
 
 #include "silo/calibration/synthetic_models.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/units.hpp"
 
 namespace silo::calibration {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Noise draw for point i of a curve identified by `tag` (stress and test kind).
 double draw(std::uint64_t seed, double tag, std::size_t i, std::uint64_t stream) {

@@ -11,6 +11,7 @@
 
 #include "silo/core/error.hpp"
 #include "silo/core/random.hpp"
+#include "silo/core/units.hpp"
 
 namespace silo::calibration {
 namespace {
@@ -21,8 +22,6 @@ std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 }  // namespace
 

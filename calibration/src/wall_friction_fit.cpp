@@ -14,11 +14,10 @@
 #include "curve_tail.hpp"
 #include "least_squares.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/units.hpp"
 
 namespace silo::calibration {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct CoulombResidual {
   double sn, tau, scale;

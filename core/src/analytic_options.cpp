@@ -14,8 +14,6 @@
 namespace silo {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 void read_geometry(const Scene& s, AnalyticOptions& o) {
   o.axisymmetric = s.string("geometry.shape") == "axisymmetric";
   o.width = s.number("geometry.width");

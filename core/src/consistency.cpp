@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "silo/core/enum_names.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/student_t.hpp"
 
@@ -41,15 +42,8 @@ double sample_sd(const std::vector<double>& v, double mean) {
 }  // namespace
 
 std::string to_string(ConsistencyVerdict v) {
-  switch (v) {
-    case ConsistencyVerdict::kConsistent:
-      return "consistent";
-    case ConsistencyVerdict::kInconsistent:
-      return "inconsistent";
-    case ConsistencyVerdict::kUndecided:
-      return "undecided";
-  }
-  return "undecided";
+  static constexpr std::array<std::string_view, 3> kNames{"consistent", "inconsistent", "undecided"};
+  return std::string(enum_name(kNames, v));
 }
 
 double interpolate(const ProfileSamples& c, double z) {

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "silo/core/enum_names.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/janssen.hpp"
 
@@ -58,17 +59,8 @@ void check(const EnGeometry& g) {
 }  // namespace
 
 std::string slenderness_name(SlendernessClass c) {
-  switch (c) {
-    case SlendernessClass::kSlender:
-      return "slender";
-    case SlendernessClass::kIntermediate:
-      return "intermediate";
-    case SlendernessClass::kSquat:
-      return "squat";
-    case SlendernessClass::kRetaining:
-      return "retaining";
-  }
-  return "unknown";
+  static constexpr std::array<std::string_view, 4> kNames{"slender", "intermediate", "squat", "retaining"};
+  return std::string(enum_name(kNames, c));
 }
 
 SlendernessClass classify_slenderness(double h_c, double d_c) {

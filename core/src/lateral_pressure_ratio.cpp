@@ -1,13 +1,10 @@
 #include "silo/core/lateral_pressure_ratio.hpp"
+#include "silo/core/units.hpp"
 
 #include <cmath>
 #include <numbers>
 
 namespace silo {
-namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
-}  // namespace
-
 double en_lateral_pressure_ratio(double phi_i_deg) { return 1.1 * (1.0 - std::sin(phi_i_deg * kDeg)); }
 
 LateralPressureRatio lateral_pressure_ratio(const MacroMaterial& m) {

@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "silo/core/assert.hpp"
+#include "silo/core/text_file.hpp"
 
 namespace silo {
 namespace {
@@ -401,14 +402,12 @@ void add_defaults(const Schema& schema, const SceneKindSpec& kind, std::map<std:
 
 Scene Scene::from_file(const std::filesystem::path& file, const Schema& schema,
                        const std::vector<std::string>& overrides) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  const auto text = read_text_file(file);
+  if (!text) {
     throw InputError(fmt::format("cannot read scene file '{}': {}", file.string(),
                                  std::filesystem::exists(file) ? "permission denied or not a file" : "no such file"));
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return from_text(ss.str(), file.string(), schema, overrides);
+  return from_text(*text, file.string(), schema, overrides);
 }
 
 Scene Scene::from_text(const std::string& text, const std::string& origin, const Schema& schema,

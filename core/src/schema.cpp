@@ -8,25 +8,14 @@
 #include <fmt/format.h>
 
 #include "silo/core/assert.hpp"
+#include "silo/core/enum_names.hpp"
 
 namespace silo {
 
 std::string_view value_type_name(ValueType t) {
-  switch (t) {
-    case ValueType::kNumber:
-      return "number";
-    case ValueType::kInteger:
-      return "integer";
-    case ValueType::kBool:
-      return "boolean";
-    case ValueType::kString:
-      return "string";
-    case ValueType::kNumberList:
-      return "list of numbers";
-    case ValueType::kStringList:
-      return "list of strings";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 6> kNames{"number", "integer",         "boolean",
+                                                          "string", "list of numbers", "list of strings"};
+  return enum_name(kNames, t);
 }
 
 namespace {

@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "silo/core/enum_names.hpp"
+
 namespace silo {
 namespace {
 
@@ -49,37 +51,10 @@ std::vector<UnitRow> rows(Dimension d) {
 }  // namespace
 
 std::string_view dimension_name(Dimension d) {
-  switch (d) {
-    case Dimension::kNone:
-      return "dimensionless";
-    case Dimension::kLength:
-      return "length";
-    case Dimension::kTime:
-      return "time";
-    case Dimension::kVelocity:
-      return "velocity";
-    case Dimension::kAcceleration:
-      return "acceleration";
-    case Dimension::kAngle:
-      return "angle";
-    case Dimension::kDensity:
-      return "density";
-    case Dimension::kUnitWeight:
-      return "unit_weight";
-    case Dimension::kPressure:
-      return "pressure";
-    case Dimension::kStiffness:
-      return "stiffness";
-    case Dimension::kDamping:
-      return "damping";
-    case Dimension::kMassRate:
-      return "mass_rate";
-    case Dimension::kForce:
-      return "force";
-    case Dimension::kTorque:
-      return "torque";
-  }
-  return "?";
+  static constexpr std::array<std::string_view, 14> kNames{
+      "dimensionless", "length",   "time",      "velocity", "acceleration", "angle", "density",
+      "unit_weight",   "pressure", "stiffness", "damping",  "mass_rate",    "force", "torque"};
+  return enum_name(kNames, d);
 }
 
 std::string_view si_unit(Dimension d) {

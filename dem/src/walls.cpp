@@ -2,30 +2,15 @@
 
 #include <cmath>
 
+#include "silo/core/enum_names.hpp"
 #include "silo/core/error.hpp"
 
 namespace silo::dem {
 
 std::string wall_tag_name(WallTag t) {
-  switch (t) {
-    case WallTag::kLeft:
-      return "left";
-    case WallTag::kRight:
-      return "right";
-    case WallTag::kBase:
-      return "base";
-    case WallTag::kHopperLeft:
-      return "hopper_left";
-    case WallTag::kHopperRight:
-      return "hopper_right";
-    case WallTag::kGate:
-      return "gate";
-    case WallTag::kFeed:
-      return "feed";
-    case WallTag::kOther:
-      return "other";
-  }
-  return "other";
+  static constexpr std::array<std::string_view, 8> kNames{"left",         "right", "base", "hopper_left",
+                                                          "hopper_right", "gate",  "feed", "other"};
+  return std::string(enum_name(kNames, t));
 }
 
 std::vector<WallSegment> polyline(const std::vector<Point2>& p, WallTag tag) {

@@ -226,7 +226,6 @@ void check_fill_test_source(const Scene& s, const FillOptions& o) {
 }
 
 void apply_macro_material(const MacroMaterial& m, FillOptions& o) {
-  constexpr double kDeg = std::numbers::pi / 180.0;
   o.unit_weight = m.density * kGravity;
   o.phi = m.phi_deg * kDeg;
   o.psi = m.psi_deg * kDeg;

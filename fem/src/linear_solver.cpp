@@ -11,6 +11,8 @@
 #include <Eigen/KLUSupport>
 #endif
 
+#include "silo/core/enum_names.hpp"
+
 namespace silo::fem {
 
 namespace {
@@ -35,14 +37,9 @@ LinearBackend resolve(LinearBackend b) {
 }
 
 std::string name_of(LinearBackend b) {
-  switch (b) {
-    case LinearBackend::kKlu:
-      return "klu";
-    case LinearBackend::kUmfpack:
-      return "umfpack";
-    default:
-      return "eigen_sparse_lu";
-  }
+  // kAuto is resolved before a solver is made (resolve()); the names are the ones result files carry.
+  static constexpr std::array<std::string_view, 4> kNames{"auto", "klu", "umfpack", "eigen_sparse_lu"};
+  return std::string(enum_name(kNames, b));
 }
 
 // One interface over the Eigen solver classes (each does analyzePattern once).

@@ -17,6 +17,7 @@
 
 #include "mpi_farm.hpp"
 #include "silo/core/error.hpp"
+#include "silo/core/text_file.hpp"
 
 extern char** environ;
 
@@ -68,10 +69,7 @@ pid_t spawn_silo(const std::vector<std::string>& args, const std::filesystem::pa
 }
 
 std::string log_tail(const std::filesystem::path& log_file, std::size_t max_chars) {
-  std::ifstream in(log_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string s = ss.str();
+  const std::string s = read_text_file(log_file).value_or("");
   return s.size() > max_chars ? "..." + s.substr(s.size() - max_chars) : s;
 }
 

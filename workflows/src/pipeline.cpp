@@ -25,6 +25,7 @@
 #include "silo/core/error.hpp"
 #include "silo/core/provenance.hpp"
 #include "silo/core/scene.hpp"
+#include "silo/core/text_file.hpp"
 #include "silo/embedded.hpp"
 
 namespace fs = std::filesystem;
@@ -141,14 +142,12 @@ std::string stage_scene_text(const std::string& ref, const fs::path& pipeline_fi
                              std::string* origin) {
   if (!embedded) {
     const fs::path p = pipeline_file.parent_path() / ref;
-    std::ifstream in(p);
-    if (!in)
+    const auto text = read_text_file(p);
+    if (!text)
       throw InputError(
           fmt::format("{}: stage scene '{}' not found (looked for {})", pipeline_file.string(), ref, p.string()));
-    std::stringstream ss;
-    ss << in.rdbuf();
     *origin = p.string();
-    return ss.str();
+    return *text;
   }
   const std::string rel = (fs::path("pipelines") / ref).lexically_normal().string();
   for (const auto& [path, text] : embedded::data_files) {
@@ -473,11 +472,9 @@ Scene read_pipeline_scene(const fs::path& file, std::string* origin) {
   if (file.empty()) {
     text = stage_scene_text("default.toml", "", true, origin);
   } else {
-    std::ifstream in(file);
-    if (!in) throw InputError("cannot read pipeline file '" + file.string() + "'");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
+    const auto read = read_text_file(file);
+    if (!read) throw InputError("cannot read pipeline file '" + file.string() + "'");
+    text = *read;
     *origin = file.string();
   }
   Scene pipe = Scene::from_text(text, *origin, full_schema());
@@ -688,10 +685,7 @@ void write_report(const std::vector<Stage>& stages, const std::vector<std::strin
   const fs::path report_log = out / "logs" / "report.log";
   cmd += " > '" + report_log.string() + "' 2>&1";
   if (std::system(cmd.c_str()) != 0) {
-    std::ifstream in(report_log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    throw RunError("pipeline: the report failed:\n" + ss.str());
+    throw RunError("pipeline: the report failed:\n" + read_text_file(report_log).value_or(""));
   }
   log << "wrote " << (out / "report.html").string() << " and " << (out / "summary.md").string() << "\n";
 }

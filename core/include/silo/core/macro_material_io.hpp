@@ -10,21 +10,14 @@
 #include <vector>
 
 #include "silo/core/macro_material.hpp"
+#include "silo/core/number_table.hpp"
 #include "silo/core/result_store.hpp"
 
 namespace silo {
 
 /// One numeric key of the material table, declared once for the reader, the writers and the
 /// range checks.
-struct MacroMaterialKey {
-  const char* key;
-  double MacroMaterial::*field;
-  double min, max;
-  bool max_inclusive;
-  const char* unit;  ///< "" dimensionless
-  const char* help;
-  std::string range_text() const;
-};
+using MacroMaterialKey = NumberKey<MacroMaterial>;
 const std::vector<MacroMaterialKey>& macro_material_keys();
 
 /// Parses a `[material]` table from TOML text. Keys not given keep the MacroMaterial defaults.

@@ -2,6 +2,7 @@
 /// Physical dimensions of scene keys and the unit names accepted for each. Inside the
 /// program everything is SI per metre of thickness (docs/architecture.md, core/); files
 /// may name other units, converted once here. Angles are degrees in files, radians inside.
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +11,9 @@ namespace silo {
 
 /// Standard gravity, m/s^2: the benchmark's g and every engine's default.
 inline constexpr double kGravity = 9.81;
+
+/// One degree in radians: angle_rad = angle_deg * kDeg (angles are degrees in files, radians inside).
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 enum class Dimension {
   kNone,          ///< dimensionless (ratios, coefficients, counts)

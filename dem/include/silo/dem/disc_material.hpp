@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "silo/core/number_table.hpp"
 #include "silo/dem/engine.hpp"
 #include "silo/dem/size_distribution.hpp"
 
@@ -44,14 +45,7 @@ struct DiscMaterial {
 
 /// One numeric key of the `[discs]` table: declared once for the reader, the writer and the
 /// range checks.
-struct DiscMaterialKey {
-  const char* key;
-  double DiscMaterial::*field;
-  double min, max;  ///< allowed: min <= value <= max (min > 0 written as 0 < value when exclusive)
-  bool min_exclusive;
-  const char* unit;
-  const char* help;
-};
+using DiscMaterialKey = NumberKey<DiscMaterial>;
 const std::vector<DiscMaterialKey>& disc_material_keys();
 
 /// Throws InputError naming `origin`, the line, the key, the value and the allowed range.
