@@ -67,6 +67,15 @@ add_custom_target(silo_git_commit
           -P ${CMAKE_SOURCE_DIR}/core/git_commit.cmake
   BYPRODUCTS ${SILO_GENERATED_DIR}/silo/git_commit.hpp)
 
+# A module library silo_<name>, its alias silo::<name> and its public headers under
+# <name>/include (docs/architecture.md "Modules").
+function(silo_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  add_library(silo_${name} ${ARG_SOURCES})
+  add_library(silo::${name} ALIAS silo_${name})
+  target_include_directories(silo_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(dem)
 add_subdirectory(fem)

@@ -1,6 +1,6 @@
 # silo_calibration: see docs/architecture.md "Modules". Sources are listed explicitly.
 # Ceres and NLopt stay private: no public header includes them (docs/architecture.md).
-add_library(silo_calibration
+silo_add_module(calibration SOURCES
   src/least_squares.cpp
   src/mohr_coulomb_fit.cpp
   src/dilatancy_fit.cpp
@@ -25,8 +25,6 @@ add_library(silo_calibration
   src/heap_surface_fit.cpp
   src/fill_loading.cpp
   src/dem_virtual_lab.cpp)
-add_library(silo::calibration ALIAS silo_calibration)
-target_include_directories(silo_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)
 target_link_libraries(silo_calibration
   PUBLIC silo::core silo::dem

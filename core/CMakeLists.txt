@@ -1,4 +1,4 @@
-add_library(silo_core
+silo_add_module(core SOURCES
   src/units.cpp
   src/schema.cpp
   src/core_schema.cpp
@@ -21,10 +21,8 @@ add_library(silo_core
   src/number_table.cpp
   src/text_file.cpp
   src/consistency.cpp)
-add_library(silo::core ALIAS silo_core)
 add_dependencies(silo_core silo_git_commit)
-target_include_directories(silo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                           PRIVATE ${SILO_GENERATED_DIR})
+target_include_directories(silo_core PRIVATE ${SILO_GENERATED_DIR})
 target_compile_definitions(silo_core PRIVATE SILO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(silo_core
   PUBLIC Eigen3::Eigen

@@ -1,5 +1,5 @@
 # silo_dem: see docs/architecture.md "Modules". Sources are listed explicitly.
-add_library(silo_dem
+silo_add_module(dem SOURCES
   src/dem_schema.cpp
   src/dem_options.cpp
   src/particles.cpp
@@ -22,8 +22,6 @@ add_library(silo_dem
   src/filled_walls.cpp
   src/discharge_run_options.cpp
   src/discharge_record.cpp)
-add_library(silo::dem ALIAS silo_dem)
-target_include_directories(silo_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings fmt::fmt)
 # sqrt without the errno fallback branch: results are unchanged (no negative arguments occur).
 target_compile_options(silo_dem PRIVATE -fno-math-errno)

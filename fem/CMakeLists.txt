@@ -1,6 +1,6 @@
 # silo_fem: see docs/architecture.md "Modules". Sources are listed explicitly.
 # Eigen's sparse solvers live in src/linear_solver.cpp only (they are slow to compile).
-add_library(silo_fem
+silo_add_module(fem SOURCES
   src/fem_schema.cpp
   src/elastic_law.cpp
   src/mohr_coulomb.cpp
@@ -27,8 +27,6 @@ add_library(silo_fem
   src/layer_ripple.cpp
   src/fill_figures.cpp
   src/fem_scene.cpp)
-add_library(silo::fem ALIAS silo_fem)
-target_include_directories(silo_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(silo_fem PUBLIC silo::core Eigen3::Eigen
                       PRIVATE silo_warnings OpenMP::OpenMP_CXX SUNDIALS::kinsol SUNDIALS::nvecserial)
 # KLU and UMFPACK (SuiteSparse, which Debian's libceres-dev brings) when present; Eigen's

@@ -976,8 +976,7 @@ DemLabOptions dem_lab_options_from_scene(const Scene& sc, const SceneLoader& loa
   const auto& name = sc.string("calibration.dem_scene");
   if (!name.empty()) {
     if (!load) throw sc.error("calibration.dem_scene", "empty (this caller cannot load a DEM scene)");
-    std::filesystem::path p(name);
-    if (p.is_relative()) p = std::filesystem::path(sc.origin()).parent_path() / p;
+    const std::filesystem::path p = sc.file_path("calibration.dem_scene");
     if (!std::filesystem::exists(p))
       throw sc.error("calibration.dem_scene", fmt::format("an existing DEM scene file ({} not found)", p.string()));
     apply_dem_scene(load(p), o);

@@ -90,12 +90,7 @@ DilatancyFit fit_dilatancy(const BiaxialCurve& c, const DilatancyFitOptions& o) 
   out.slope = {m, std::abs(2.0 * std::cos(psi) / ((1.0 - sp) * (1.0 - sp))) * sol.se(1)};
   out.window_min = lo;
   out.window_max = hi;
-  out.info.ok = sol.ok;
-  out.info.points = static_cast<int>(x.size());
-  out.info.parameters = 2;
-  out.info.iterations = sol.iterations;
-  out.info.rms = scale * std::sqrt(sol.rss / static_cast<double>(x.size()));
-  out.info.message = sol.message;
+  out.info = detail::fit_info(sol, x.size(), 2, scale);
   return out;
 }
 

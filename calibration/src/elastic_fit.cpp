@@ -82,15 +82,6 @@ void check_sizes(const BiaxialCurve& c, const char* who) {
   throw InputError(os.str());
 }
 
-void fill_info(FitInfo& info, const detail::SolveOutcome& s, std::size_t n, double scale) {
-  info.ok = s.ok;
-  info.points = static_cast<int>(n);
-  info.parameters = 2;
-  info.iterations = s.iterations;
-  info.rms = scale * std::sqrt(s.rss / static_cast<double>(n));
-  info.message = s.message;
-}
-
 // E, nu from the three initial slopes (the equations at the top of the file).
 struct ElasticFromSlopes {
   double nu = 0.0, e = 0.0, compliance = 0.0;  // compliance: A = (1 - nu^2)/E
@@ -175,7 +166,7 @@ InitialStiffnessFit fit_initial_stiffness(const BiaxialCurve& c, const InitialSt
     const auto s = detail::solve_with_covariance(problem, {&a, &b}, static_cast<int>(eh.size()));
     out.deviator_slope = {e_ref * a, e_ref * s.se(0)};
     out.q_ultimate = {d_peak * b, d_peak * s.se(1)};
-    fill_info(out.deviator_info, s, eh.size(), d_peak);
+    out.deviator_info = detail::fit_info(s, eh.size(), 2, d_peak);
   }
   // Initial slope of a series by y = slope x + curv x^2 over the volumetric window.
   auto initial_slope = [&](const std::vector<double>& y, FitInfo& info) {
@@ -189,7 +180,7 @@ InitialStiffnessFit fit_initial_stiffness(const BiaxialCurve& c, const InitialSt
           new ceres::AutoDiffCostFunction<QuadraticResidual, 1, 1, 1>(new QuadraticResidual{ev[i], y[i], scale}),
           nullptr, &slope, &curv);
     const auto s = detail::solve_with_covariance(problem, {&slope, &curv}, static_cast<int>(ev.size()));
-    fill_info(info, s, ev.size(), scale);
+    info = detail::fit_info(s, ev.size(), 2, scale);
     return Estimate{slope, s.se(0)};
   };
   out.volumetric_slope = initial_slope(vv, out.volumetric_info);
@@ -268,7 +259,7 @@ JanbuFit fit_janbu(const std::vector<double>& sigma3, const std::vector<double>&
   out.modulus_number = {big_n, big_n * s.se(0)};  // delta method: se(N) = N se(ln N)
   out.exponent = {n, s.se(1)};
   if (s.ok && s.se(0) > 0 && s.se(1) > 0) out.correlation = s.cov[1] / (s.se(0) * s.se(1));
-  fill_info(out.info, s, sigma3.size(), 1.0);
+  out.info = detail::fit_info(s, sigma3.size(), 2, 1.0);
   return out;
 }
 

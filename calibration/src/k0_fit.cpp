@@ -60,15 +60,6 @@ detail::SolveOutcome fit_line(const std::vector<double>& x, const std::vector<do
   return detail::solve_with_covariance(problem, {&a, &b}, static_cast<int>(at.size()));
 }
 
-void fill(FitInfo& info, const detail::SolveOutcome& s, std::size_t n, int p, double scale) {
-  info.ok = s.ok;
-  info.points = static_cast<int>(n);
-  info.parameters = p;
-  info.iterations = s.iterations;
-  info.rms = scale * std::sqrt(s.rss / static_cast<double>(n));
-  info.message = s.message;
-}
-
 }  // namespace
 
 K0Fit fit_k0(const OedometerCurve& c, const K0FitOptions& o) {
@@ -113,7 +104,7 @@ K0Fit fit_k0(const OedometerCurve& c, const K0FitOptions& o) {
                                nullptr, &k);
     const auto s = detail::solve_with_covariance(problem, {&k}, static_cast<int>(load.size()));
     out.k0_loading = {k, s.se(0)};
-    fill(out.loading_info, s, load.size(), 1, sv_max);
+    out.loading_info = detail::fit_info(s, load.size(), 1, sv_max);
   }
   if (!c.axial_strain.empty()) {
     double a = 0.0, m = c.sigma_v[load.back()] / std::max(c.axial_strain[load.back()], 1e-300);
@@ -138,7 +129,7 @@ K0Fit fit_k0(const OedometerCurve& c, const K0FitOptions& o) {
                           nullptr, &alpha);
     const auto sm = detail::solve_with_covariance(mk, {&alpha}, static_cast<int>(unload.size()));
     out.mayne_kulhawy_alpha = {alpha, sm.se(0)};
-    fill(out.unloading_info, sm, unload.size(), 1, sv_max);
+    out.unloading_info = detail::fit_info(sm, unload.size(), 1, sv_max);
     out.k0_unloaded_end = c.sigma_h[unload.back()] / c.sigma_v[unload.back()];
   }
   return out;

@@ -2,6 +2,7 @@
 #include "least_squares.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace silo::calibration::detail {
 
@@ -56,6 +57,29 @@ SolveOutcome solve_with_covariance(ceres::Problem& problem, const std::vector<do
   out.message = summary.BriefReport();
   if (dof <= 0) out.message += " (no residual degrees of freedom: standard errors are 0)";
   return out;
+}
+
+SolveOutcome solve_friction_line(ceres::Problem& problem, double* angle, double* intercept, bool fit_intercept,
+                                 int n_residuals) {
+  problem.SetParameterLowerBound(angle, 0, 0.0);
+  problem.SetParameterUpperBound(angle, 0, 0.5 * std::numbers::pi - 1e-6);
+  std::vector<double*> free = {angle};
+  if (fit_intercept)
+    free.push_back(intercept);
+  else
+    problem.SetParameterBlockConstant(intercept);
+  return solve_with_covariance(problem, free, n_residuals);
+}
+
+FitInfo fit_info(const SolveOutcome& s, std::size_t points, int parameters, double residual_scale) {
+  FitInfo info;
+  info.ok = s.ok;
+  info.points = static_cast<int>(points);
+  info.parameters = parameters;
+  info.iterations = s.iterations;
+  info.rms = residual_scale * std::sqrt(s.rss / static_cast<double>(points));
+  info.message = s.message;
+  return info;
 }
 
 }  // namespace silo::calibration::detail

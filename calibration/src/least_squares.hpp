@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "silo/calibration/fit_types.hpp"
+
 namespace silo::calibration::detail {
 
 struct SolveOutcome {
@@ -26,5 +28,15 @@ struct SolveOutcome {
 // number of scalar residuals. Throws nothing; a failure is reported in the outcome.
 SolveOutcome solve_with_covariance(ceres::Problem& problem, const std::vector<double*>& params, int n_residuals,
                                    int max_iterations = 200);
+
+// A friction line's fit: an angle held in [0, pi/2) and an intercept (a cohesion, an adhesion)
+// fitted only when `fit_intercept`, else held at its start value. The angle is parameter 0 of the
+// outcome, the intercept parameter 1 when fitted.
+SolveOutcome solve_friction_line(ceres::Problem& problem, double* angle, double* intercept, bool fit_intercept,
+                                 int n_residuals);
+
+// The fit's report from the solver's outcome: `points` residuals, `parameters` estimated, the
+// residuals scaled by 1 / `residual_scale` in the problem (so the rms is in their own unit).
+FitInfo fit_info(const SolveOutcome& s, std::size_t points, int parameters, double residual_scale);
 
 }  // namespace silo::calibration::detail

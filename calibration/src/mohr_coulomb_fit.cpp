@@ -65,27 +65,14 @@ MohrCoulombFit fit_mohr_coulomb(const std::vector<StressState>& states, const Mo
                                  0.5 * (st.sigma1 + st.sigma3), 0.5 * (st.sigma1 - st.sigma3), t_max}),
                              nullptr, &phi, &c);
   }
-  problem.SetParameterLowerBound(&phi, 0, 0.0);
-  problem.SetParameterUpperBound(&phi, 0, 0.5 * std::numbers::pi - 1e-6);
-  std::vector<double*> free = {&phi};
-  if (o.fit_cohesion) {
-    free.push_back(&c);
-  } else {
-    problem.SetParameterBlockConstant(&c);
-  }
-  const auto sol = detail::solve_with_covariance(problem, free, static_cast<int>(states.size()));
+  const auto sol = detail::solve_friction_line(problem, &phi, &c, o.fit_cohesion, static_cast<int>(states.size()));
   MohrCoulombFit out;
   out.phi_deg = {phi / kDeg, sol.se(0) / kDeg};
   // Residuals and c were divided by t_max to keep the problem well scaled.
   out.cohesion = {c * t_max, o.fit_cohesion ? sol.se(1) * t_max : 0.0};
   if (o.fit_cohesion && sol.ok && sol.se(0) > 0 && sol.se(1) > 0)
     out.correlation = sol.cov[1] / (sol.se(0) * sol.se(1));
-  out.info.ok = sol.ok;
-  out.info.points = static_cast<int>(states.size());
-  out.info.parameters = static_cast<int>(free.size());
-  out.info.iterations = sol.iterations;
-  out.info.rms = t_max * std::sqrt(sol.rss / static_cast<double>(states.size()));
-  out.info.message = sol.message;
+  out.info = detail::fit_info(sol, states.size(), o.fit_cohesion ? 2 : 1, t_max);
   return out;
 }
 

@@ -60,24 +60,11 @@ WallFrictionLine fit_wall_friction_line(const std::vector<double>& sn, const std
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<CoulombResidual, 1, 1, 1>(new CoulombResidual{sn[i], tau[i], scale}), nullptr,
         &phi, &a);
-  problem.SetParameterLowerBound(&phi, 0, 0.0);
-  problem.SetParameterUpperBound(&phi, 0, 0.5 * std::numbers::pi - 1e-6);
-  std::vector<double*> free = {&phi};
-  if (fit_adhesion) {
-    free.push_back(&a);
-  } else {
-    problem.SetParameterBlockConstant(&a);
-  }
-  const auto s = detail::solve_with_covariance(problem, free, static_cast<int>(sn.size()));
+  const auto s = detail::solve_friction_line(problem, &phi, &a, fit_adhesion, static_cast<int>(sn.size()));
   WallFrictionLine out;
   out.phi_wall_deg = {phi / kDeg, s.se(0) / kDeg};
   out.adhesion = {a * scale, fit_adhesion ? s.se(1) * scale : 0.0};
-  out.info.ok = s.ok;
-  out.info.points = static_cast<int>(sn.size());
-  out.info.parameters = static_cast<int>(free.size());
-  out.info.iterations = s.iterations;
-  out.info.rms = scale * std::sqrt(s.rss / static_cast<double>(sn.size()));
-  out.info.message = s.message;
+  out.info = detail::fit_info(s, sn.size(), fit_adhesion ? 2 : 1, scale);
   return out;
 }
 

@@ -62,9 +62,8 @@ void read_solid(const Scene& s, AnalyticOptions& o) {
 
 // A calibrated macro material replaces the scene's solid, so that the analytic reference of a
 // pipeline describes the same material as its FEM stages (fem.material_file does the same there).
-void apply_material_file(const Scene& s, const std::string& file, AnalyticOptions& o) {
-  std::filesystem::path p(file);
-  if (p.is_relative()) p = std::filesystem::path(s.origin()).parent_path() / p;
+void apply_material_file(const Scene& s, AnalyticOptions& o) {
+  const std::filesystem::path p = s.file_path("analytic.material_file");
   if (!std::filesystem::exists(p))
     throw s.error("analytic.material_file",
                   "no such material file (" + p.string() +
@@ -123,7 +122,7 @@ AnalyticOptions analytic_options(const Scene& s) {
   AnalyticOptions o;
   read_geometry(s, o);
   read_solid(s, o);
-  if (const std::string& file = s.string("analytic.material_file"); !file.empty()) apply_material_file(s, file, o);
+  if (!s.string("analytic.material_file").empty()) apply_material_file(s, o);
   read_theory_settings(s, o);
   check_theory_preconditions(s, o);
   return o;

@@ -213,46 +213,41 @@ void write_numeric(hid_t file_group, const std::string& name, hid_t mem_type, co
   H5Sclose(space);
   if (!ok) throw RunError("HDF5: writing dataset " + full + " failed");
 }
-}  // namespace
 
-void ResultWriter::write_vector(const std::string& path, const std::vector<double>& values, const std::string& unit) {
+// The dataset at `path` written into its group (opened, or created, by `open_group`), which is
+// closed again whatever happens.
+template <class OpenGroup>
+void write_numeric_at(OpenGroup&& open_group, const std::string& path, hid_t mem_type, const void* data,
+                      const std::vector<hsize_t>& dims) {
   const auto [parent, name] = split_parent(path);
-  hid_t g = ensure_group(parent);
+  const hid_t g = open_group(parent);
   try {
-    write_numeric(g, name, H5T_NATIVE_DOUBLE, values.data(), {values.size()}, path);
+    write_numeric(g, name, mem_type, data, dims, path);
   } catch (...) {
     H5Gclose(g);
     throw;
   }
   H5Gclose(g);
+}
+}  // namespace
+
+void ResultWriter::write_vector(const std::string& path, const std::vector<double>& values, const std::string& unit) {
+  write_numeric_at([this](const std::string& g) { return static_cast<hid_t>(ensure_group(g)); }, path,
+                   H5T_NATIVE_DOUBLE, values.data(), {values.size()});
   if (!unit.empty()) set_attribute(path, "unit", unit);
 }
 
 void ResultWriter::write_int_vector(const std::string& path, const std::vector<std::int64_t>& values) {
-  const auto [parent, name] = split_parent(path);
-  hid_t g = ensure_group(parent);
-  try {
-    write_numeric(g, name, H5T_NATIVE_INT64, values.data(), {values.size()}, path);
-  } catch (...) {
-    H5Gclose(g);
-    throw;
-  }
-  H5Gclose(g);
+  write_numeric_at([this](const std::string& g) { return static_cast<hid_t>(ensure_group(g)); }, path, H5T_NATIVE_INT64,
+                   values.data(), {values.size()});
 }
 
 void ResultWriter::write_matrix(const std::string& path, std::size_t rows, std::size_t cols,
                                 const std::vector<double>& row_major, const std::string& unit) {
   SILO_ASSERT(row_major.size() == rows * cols,
               fmt::format("write_matrix {}: {} values for {}x{}", path, row_major.size(), rows, cols));
-  const auto [parent, name] = split_parent(path);
-  hid_t g = ensure_group(parent);
-  try {
-    write_numeric(g, name, H5T_NATIVE_DOUBLE, row_major.data(), {rows, cols}, path);
-  } catch (...) {
-    H5Gclose(g);
-    throw;
-  }
-  H5Gclose(g);
+  write_numeric_at([this](const std::string& g) { return static_cast<hid_t>(ensure_group(g)); }, path,
+                   H5T_NATIVE_DOUBLE, row_major.data(), {rows, cols});
   if (!unit.empty()) set_attribute(path, "unit", unit);
 }
 

@@ -450,6 +450,12 @@ const std::vector<std::string>& Scene::string_list(const std::string& key) const
 }
 double Scene::angle_rad(const std::string& key) const { return number(key) * std::numbers::pi / 180.0; }
 
+std::filesystem::path Scene::file_path(const std::string& key) const {
+  std::filesystem::path p = string(key);
+  if (!p.empty() && p.is_relative()) p = std::filesystem::path(origin_).parent_path() / p;
+  return p;
+}
+
 InputError Scene::error(const std::string& key, const std::string& what_is_allowed) const {
   const auto it = entries_.find(key);
   const int line = it == entries_.end() ? 0 : it->second.line;

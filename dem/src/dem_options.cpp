@@ -57,9 +57,8 @@ void read_pair(const Scene& s, const std::string& t, ContactLaw law, const std::
 
 // The scene's particles and contacts replaced by a disc material file (dem.discs_file): the law
 // of the virtual lab, linear with per-pair restitution (disc_material.hpp).
-void apply_disc_material(const Scene& s, const std::string& file, DemOptions& o) {
-  std::filesystem::path p(file);
-  if (p.is_relative()) p = std::filesystem::path(s.origin()).parent_path() / p;
+void apply_disc_material(const Scene& s, DemOptions& o) {
+  const std::filesystem::path p = s.file_path("dem.discs_file");
   if (!std::filesystem::exists(p))
     throw s.error("dem.discs_file", "an existing discs file ([discs] table, as silo calibrate writes); " + p.string() +
                                         " does not exist");
@@ -128,8 +127,8 @@ DemOptions dem_options(const Scene& s) {
   EngineConfig& e = o.engine;
   e.gravity = s.number("dem.gravity");
   // A discs file replaces the scene's contact keys, so they are not read (nor required) then.
-  if (const std::string& file = s.string("dem.discs_file"); !file.empty())
-    apply_disc_material(s, file, o);
+  if (!s.string("dem.discs_file").empty())
+    apply_disc_material(s, o);
   else
     read_scene_contacts(s, o);
   o.pp_contact_duration =
@@ -180,18 +179,14 @@ DemOptions dem_options(const Scene& s) {
   if (o.source == FillSource::kCheckpoint) {
     if (s.string("dem.fill.checkpoint_file").empty())
       throw s.error("dem.fill.source", "a dem.fill.checkpoint_file with source = \"checkpoint\"");
-    std::filesystem::path f = s.string("dem.fill.checkpoint_file");
-    if (f.is_relative()) f = std::filesystem::path(s.origin()).parent_path() / f;
-    o.checkpoint_file = f;
+    o.checkpoint_file = s.file_path("dem.fill.checkpoint_file");
   }
   o.snapshot_interval = s.number("dem.output.snapshot_interval");
   o.write_checkpoint = s.boolean("dem.output.checkpoint");
   if (o.source == FillSource::kPacking) {
     if (s.string("dem.fill.packing_file").empty())
       throw s.error("dem.fill.source", "a dem.fill.packing_file with source = \"packing\"");
-    std::filesystem::path f = s.string("dem.fill.packing_file");
-    if (f.is_relative()) f = std::filesystem::path(s.origin()).parent_path() / f;
-    o.packing_file = f;
+    o.packing_file = s.file_path("dem.fill.packing_file");
   }
   FillOptions& f = o.fill;
   f.slot_width = s.number("dem.fill.slot_fraction") * o.silo.width;

@@ -4,23 +4,6 @@
 #include <cmath>
 
 namespace silo::fem {
-namespace {
-
-// Area of a quadrilateral element by the shoelace formula, m^2 (the Gauss weights are not kept
-// with the state).
-double quad_area(const Mesh& mesh, std::size_t e) {
-  const auto& el = mesh.elements[e];
-  double a = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    const auto& p = mesh.nodes[el[i]];
-    const auto& q = mesh.nodes[el[(i + 1) % 4]];
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * std::abs(a);
-}
-
-}  // namespace
-
 double wall_abscissa(const SiloMeshOptions& m, double z) {
   if (!m.hopper || z >= m.hopper_height) return 0.5 * m.width;
   const double t = std::max(0.0, z) / m.hopper_height;
@@ -45,7 +28,7 @@ ElementFlow element_flow(const SolidModel& model, const Eigen::VectorXd& v, cons
     f.flowing[e] = f.ratio[e] >= threshold;
     for (int q = 0; q < 4; ++q)
       if (model.states()[4 * e + q].status != MaterialStatus::kElastic) f.plastic_rate[e] = 1;
-    if (!f.flowing[e]) f.stagnant_area += quad_area(mesh, e);
+    if (!f.flowing[e]) f.stagnant_area += std::abs(mesh.signed_area(e));  // the Gauss weights are not kept with the state
   }
   return f;
 }

@@ -153,12 +153,11 @@ FillOptions fill_options(const Scene& s) {
   o.solver.max_iterations = static_cast<int>(s.integer("fem.solver.max_iterations"));
   o.solver.watchdog = static_cast<int>(s.integer("fem.solver.watchdog"));
   o.solver.fallback_iterations = static_cast<int>(s.integer("fem.solver.fallback_iterations"));
-  if (const std::string& file = s.string("fem.material_file"); !file.empty()) {
+  if (!s.string("fem.material_file").empty()) {
     // A calibrated macro material replaces the scene's solid and material keys unchanged;
     // the scene's cohesion stays as a floor, since it is the numerical cohesion that layered
     // filling needs (see the exercise scenes).
-    std::filesystem::path p(file);
-    if (p.is_relative()) p = std::filesystem::path(s.origin()).parent_path() / p;
+    const std::filesystem::path p = s.file_path("fem.material_file");
     if (!std::filesystem::exists(p))
       throw s.error("fem.material_file", "no such material file (" + p.string() +
                                              "); allowed: a TOML file "

@@ -14,6 +14,17 @@ Eigen::Vector2d Mesh::centroid(int e) const {
   return 0.25 * c;
 }
 
+double Mesh::signed_area(std::size_t e) const {
+  const auto& q = elements[e];
+  double area2 = 0.0;
+  for (int a = 0; a < 4; ++a) {
+    const auto& p = nodes[q[a]];
+    const auto& r = nodes[q[(a + 1) % 4]];
+    area2 += p.x() * r.y() - r.x() * p.y();
+  }
+  return 0.5 * area2;
+}
+
 double silo_bottom(const SiloMeshOptions& o, double x) {
   if (!o.hopper) return 0.0;
   const double ax = std::abs(x);
@@ -94,16 +105,8 @@ Mesh make_silo_mesh(const SiloMeshOptions& o) {
   for (int i = 0; i + 1 < m.node_columns; ++i)
     for (int j = 0; j < o.ny; ++j)
       m.elements.push_back({m.node(i, j), m.node(i + 1, j), m.node(i + 1, j + 1), m.node(i, j + 1)});
-  for (std::size_t e = 0; e < m.elements.size(); ++e) {
-    const auto& q = m.elements[e];
-    double area2 = 0.0;
-    for (int a = 0; a < 4; ++a) {
-      const auto& p = m.nodes[q[a]];
-      const auto& r = m.nodes[q[(a + 1) % 4]];
-      area2 += p.x() * r.y() - r.x() * p.y();
-    }
-    if (area2 <= 0.0) throw InputError("mesh element " + std::to_string(e) + " has no area");
-  }
+  for (std::size_t e = 0; e < m.elements.size(); ++e)
+    if (m.signed_area(e) <= 0.0) throw InputError("mesh element " + std::to_string(e) + " has no area");
   return m;
 }
 

@@ -3,5 +3,5 @@ silo_add_test_executable(silo_core_tests
           janssen_test.cpp en1991_4_test.cpp hopper_test.cpp slice_method_test.cpp
           janssen_fit_test.cpp beverloo_fit_test.cpp student_t_test.cpp
           consistency_test.cpp lateral_pressure_ratio_test.cpp analytic_options_test.cpp
-          slice_equilibrium_test.cpp assert_test.cpp
+          slice_equilibrium_test.cpp assert_test.cpp enum_names_test.cpp number_table_test.cpp
   LIBRARIES silo::core)

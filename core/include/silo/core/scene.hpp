@@ -40,6 +40,9 @@ class Scene {
   const std::vector<std::string>& string_list(const std::string& key) const;
   /// Angle key in radians (files hold degrees).
   double angle_rad(const std::string& key) const;
+  /// The file a string key names, a relative path taken from the folder of the scene file, so
+  /// that a scene and the files it names move together. Empty if the key is empty.
+  std::filesystem::path file_path(const std::string& key) const;
 
   /// An InputError for a cross-key check ("fill height exceeds the silo height"), naming the
   /// file, the key's line, the value and what is allowed.

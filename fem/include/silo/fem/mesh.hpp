@@ -16,6 +16,8 @@ struct Mesh {
   int node(int i, int j) const { return i * node_rows + j; }
   /// Centroid of element e, m.
   Eigen::Vector2d centroid(int e) const;
+  /// Signed area of element e by the shoelace formula, m^2: positive when counter-clockwise.
+  double signed_area(std::size_t e) const;
 };
 
 struct SiloMeshOptions {
