@@ -25,6 +25,7 @@ FillOptions fill_test_column_options(const FillOptions& silo, const FillTestColu
   c.mesh.nx = std::max(4, static_cast<int>(std::lround(silo.mesh.nx * test.width / silo.mesh.width)));
   if (!c.mesh.half && c.mesh.nx % 2 != 0) ++c.mesh.nx;
   c.mesh.width = test.width;
+  c.mesh.section = Section::kPlaneStrain;  // the lab's fill test is a plane column of discs
   c.mesh.mean_fill_height = test.height;
   c.mesh.hopper = false;
   c.mesh.repose = 0.0;

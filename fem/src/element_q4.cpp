@@ -1,8 +1,11 @@
 #include "silo/fem/element_q4.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Dense>
+
+#include "silo/core/assert.hpp"
 
 namespace silo::fem {
 
@@ -17,7 +20,8 @@ Eigen::Vector4d q4_shape(double xi, double eta) {
   return n;
 }
 
-std::array<Q4Point, 4> q4_points(const std::array<Eigen::Vector2d, 4>& x, bool bbar) {
+std::array<Q4Point, 4> q4_points(const std::array<Eigen::Vector2d, 4>& x, bool bbar, Section section) {
+  const bool axisymmetric = section == Section::kAxisymmetric;
   const double g = 1.0 / std::sqrt(3.0);
   std::array<Q4Point, 4> pts;
   Eigen::Matrix<double, 1, 8> vol_mean = Eigen::Matrix<double, 1, 8>::Zero();
@@ -42,6 +46,10 @@ std::array<Q4Point, 4> q4_points(const std::array<Eigen::Vector2d, 4>& x, bool b
     const Eigen::Matrix<double, 2, 4> dx = jac.transpose().inverse() * dn;
     Q4Point& p = pts[q];
     p.weight = jac.determinant();
+    if (axisymmetric) {
+      SILO_ASSERT(pos.x() > 0.0, "an axisymmetric Gauss point at r <= 0 (an element across the axis)");
+      p.weight *= 2.0 * std::numbers::pi * pos.x();
+    }
     p.shape = n;
     p.x = pos;
     p.b.setZero();
@@ -52,6 +60,11 @@ std::array<Q4Point, 4> q4_points(const std::array<Eigen::Vector2d, 4>& x, bool b
       p.b(3, 2 * a + 1) = dx(0, a);
       vol[q](0, 2 * a) = dx(0, a);
       vol[q](0, 2 * a + 1) = dx(1, a);
+      if (axisymmetric) {
+        // Hoop strain u_r / r, in the trace too.
+        p.b(2, 2 * a) = n(a) / pos.x();
+        vol[q](0, 2 * a) += n(a) / pos.x();
+      }
     }
     vol_mean += p.weight * vol[q];
     area += p.weight;

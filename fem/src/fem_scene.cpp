@@ -68,8 +68,18 @@ FillOptions fill_options(const Scene& s) {
   o.mesh.hopper = s.string("geometry.bottom") == "hopper";
   o.mesh.hopper_height = s.number("geometry.hopper_height");
   o.mesh.outlet_width = s.number("geometry.outlet_width");
-  if (s.string("geometry.shape") != "plane")
-    throw s.error("geometry.shape", "the FEM is plane strain (allowed: \"plane\")");
+  // A circular silo is modelled by its meridian half-plane, the axis on the left (section.hpp).
+  if (s.string("geometry.shape") == "axisymmetric") {
+    o.mesh.section = Section::kAxisymmetric;
+    if (s.string("fem.mesh.symmetry") == "full")
+      throw s.error("fem.mesh.symmetry",
+                    "\"auto\" or \"half\" with geometry.shape = \"axisymmetric\" (the model is "
+                    "the meridian half-plane 0 <= r <= width/2, the axis held at u_r = 0)");
+    if (s.string("fem.analysis") != "fill")
+      throw s.error("geometry.shape", "\"plane\" with fem.analysis = \"" + s.string("fem.analysis") +
+                                          "\" (the axisymmetric FEM fills only; allowed with \"axisymmetric\": "
+                                          "fem.analysis = \"fill\")");
+  }
   if (o.mesh.outlet_width >= o.mesh.width)
     throw s.error("geometry.outlet_width", "0 <= outlet_width < width = " + num(o.mesh.width) + " m");
   if (o.mesh.hopper) {

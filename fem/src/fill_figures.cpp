@@ -58,7 +58,8 @@ FillWallFigures fill_wall_figures(const FillResult& r, const SiloMeshOptions& m)
 JanssenFitOptions janssen_fit_options(const FillOptions& o) {
   JanssenFitOptions jo;
   jo.unit_weight = o.unit_weight;
-  jo.hydraulic_radius = 0.5 * o.mesh.width;
+  // A/U: W/2 for a plane silo (two walls per metre of thickness), D/4 = R/2 for a circular one.
+  jo.hydraulic_radius = o.mesh.section == Section::kAxisymmetric ? 0.25 * o.mesh.width : 0.5 * o.mesh.width;
   jo.h0 = o.mesh.mean_fill_height;
   jo.mu_initial = o.wall_mu;
   return jo;

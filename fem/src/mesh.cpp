@@ -23,9 +23,11 @@ double silo_bottom(const SiloMeshOptions& o, double x) {
 }
 
 double silo_top(const SiloMeshOptions& o, double x) {
-  // Heap with slope tan(repose) and apex at x = 0; the mean of |x| over [-W/2, W/2] is W/4.
+  // Heap with slope tan(repose) and apex at x = 0; the mean of |x| over [-W/2, W/2] is W/4, the
+  // mean of r over a disc of radius W/2 (weight 2 pi r dr) is (2/3)(W/2) = W/3.
   const double t = std::tan(o.repose);
-  return o.mean_fill_height + 0.25 * o.width * t - std::abs(x) * t;
+  const double mean_distance = o.section == Section::kAxisymmetric ? o.width / 3.0 : 0.25 * o.width;
+  return o.mean_fill_height + mean_distance * t - std::abs(x) * t;
 }
 
 namespace {
@@ -51,6 +53,10 @@ std::vector<double> graded(double length, int n, double grading) {
 
 Mesh make_silo_mesh(const SiloMeshOptions& o) {
   if (o.nx < 1 || o.ny < 1) throw InputError("fem.mesh.nx and fem.mesh.ny must be at least 1");
+  if (o.section == Section::kAxisymmetric && !o.half)
+    throw InputError(
+        "fem.mesh.symmetry = \"full\" with geometry.shape = \"axisymmetric\" (allowed: \"auto\", "
+        "\"half\": the meridian half-plane 0 <= r <= W/2 is the model)");
   if (!o.half && o.nx % 2 != 0)
     throw InputError("fem.mesh.nx = " + std::to_string(o.nx) +
                      " must be even for a full model (the mesh is symmetric about x = 0)");

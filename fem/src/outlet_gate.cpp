@@ -79,6 +79,7 @@ OutletGate open_outlet_gate(SolidModel& model, const std::vector<int>& nodes, bo
       c.normal = {0.0, -1.0};
       c.tangent = {1.0, 0.0};
       c.weight = w[k];
+      c.length = w[k];
       c.mu = 0.0;
       c.normal_stiffness = c.tangential_stiffness = normal_stiffness;
       c.kind = WallKind::kBase;

@@ -62,14 +62,17 @@ struct WallLine {
   double elastic_slip = 0.0;  ///< m; 0: rigid stick
 };
 
+// Axisymmetric, a node stands for the ring of radius r: its weight is 2 pi r times its length.
 void add_wall_line(SolidModel& model, const Mesh& mesh, const std::vector<int>& line, const WallLine& wall, double kn) {
   const auto w = tributary(mesh, line);
+  const bool ring = model.section() == Section::kAxisymmetric;
   for (std::size_t k = 0; k < line.size(); ++k) {
     WallContact c;
     c.node = line[k];
     c.normal = wall.normal;
     c.tangent = wall.tangent;
-    c.weight = w[k];
+    c.length = w[k];
+    c.weight = ring ? 2.0 * M_PI * mesh.nodes[line[k]].x() * w[k] : w[k];
     c.mu = wall.mu;
     c.normal_stiffness = kn;
     c.tangential_stiffness = kn;
@@ -81,7 +84,8 @@ void add_wall_line(SolidModel& model, const Mesh& mesh, const std::vector<int>& 
 }
 
 // Vertical walls (for a hopper they start at the transition, the top of the bottom row); a
-// half model holds u_x = 0 on its symmetry line instead of a left wall.
+// half model holds u_x = 0 on its symmetry line instead of a left wall (in a circular silo the
+// axis, where u_r = 0 by symmetry).
 void add_vertical_walls(SolidModel& model, const Mesh& mesh, const FillOptions& o, double kn) {
   const int cols = mesh.node_columns, rows = mesh.node_rows;
   std::vector<int> right, left;
@@ -336,7 +340,8 @@ FillResult run_fill_session(const FillOptions& options, std::ostream* log, FillS
   }
   res.half = o.mesh.half;
   Mesh mesh = make_silo_mesh(o.mesh);
-  auto model_ptr = std::make_unique<SolidModel>(mesh, make_material(o), o.bbar);
+  res.section = o.mesh.section;
+  auto model_ptr = std::make_unique<SolidModel>(mesh, make_material(o), o.bbar, o.mesh.section);
   SolidModel& model = *model_ptr;
   const double kn = wall_penalty(o, mesh);
   res.normal_stiffness = kn;
@@ -348,7 +353,10 @@ FillResult run_fill_session(const FillOptions& options, std::ostream* log, FillS
   if (log) {
     warn_if_layer_steps_may_fall(o, *log);
     *log << "fem: " << mesh.elements.size() << " B-bar Q4 elements, " << model.dof_count() << " dofs, "
-         << (o.mesh.half ? "half model (the scene is symmetric about x = 0: u_x = 0 there)" : "full model")
+         << (o.mesh.section == Section::kAxisymmetric
+                 ? "axisymmetric (0 <= r <= W/2, u_r = 0 on the axis; forces on the whole ring, N)"
+             : o.mesh.half ? "half model (the scene is symmetric about x = 0: u_x = 0 there)"
+                           : "full model")
          << ", wall penalty " << kn << " Pa/m, linear solver " << lin.backend() << ", nonlinear solver "
          << method_name(o.solver.method) << "\n";
   }
@@ -404,7 +412,7 @@ void collect_state(SolidModel& model, FillResult& res) {
     s.kind = wc.kind;
     s.side = wc.side;
     s.slipping = cs.slipping;
-    s.length = wc.weight;
+    s.length = wc.length;
     res.wall.push_back(s);
   }
   res.equilibrium_error = std::abs(res.weight - res.base_force - res.wall_force) / res.weight;
@@ -432,11 +440,13 @@ std::vector<WallSample> wall_profile(const FillResult& r, int side, bool include
 
 double mean_vertical_stress(const FillResult& r, double z) {
   // Per element column (structured mesh): -sigma_yy interpolated linearly between the centroids
-  // of the elements above and below z (second-order accurate), weighted by the column width.
+  // of the elements above and below z (second-order accurate), weighted by the column's share of
+  // the cross-section: its width (plane), the annulus pi (r1^2 - r0^2) (axisymmetric).
   const int ny = r.mesh.node_rows - 1;
   double sum = 0.0, len = 0.0;
   for (int i = 0; i + 1 < r.mesh.node_columns; ++i) {
-    const double width = r.mesh.nodes[r.mesh.node(i + 1, 0)].x() - r.mesh.nodes[r.mesh.node(i, 0)].x();
+    const double x0 = r.mesh.nodes[r.mesh.node(i, 0)].x(), x1 = r.mesh.nodes[r.mesh.node(i + 1, 0)].x();
+    const double width = r.section == Section::kAxisymmetric ? M_PI * (x1 * x1 - x0 * x0) : x1 - x0;
     int below = -1;
     for (int j = 0; j < ny; ++j) {
       const int e = i * ny + j;

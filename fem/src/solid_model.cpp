@@ -8,8 +8,8 @@
 
 namespace silo::fem {
 
-SolidModel::SolidModel(Mesh mesh, std::shared_ptr<const Material> material, bool bbar)
-    : mesh_(std::move(mesh)), material_(std::move(material)), bbar_(bbar) {
+SolidModel::SolidModel(Mesh mesh, std::shared_ptr<const Material> material, bool bbar, Section section)
+    : mesh_(std::move(mesh)), material_(std::move(material)), bbar_(bbar), section_(section) {
   const int n = dof_count();
   const std::size_t ne = mesh_.elements.size();
   held_.assign(n, 0);
@@ -27,7 +27,7 @@ SolidModel::SolidModel(Mesh mesh, std::shared_ptr<const Material> material, bool
   for (std::size_t e = 0; e < ne; ++e) {
     std::array<Eigen::Vector2d, 4> x;
     for (int a = 0; a < 4; ++a) x[a] = mesh_.nodes[mesh_.elements[e][a]];
-    const auto pts = q4_points(x, bbar_);
+    const auto pts = q4_points(x, bbar_, section_);
     elem_nodal_area_[e].setZero();
     for (int q = 0; q < 4; ++q) {
       elem_b_[4 * e + q] = pts[q].b;

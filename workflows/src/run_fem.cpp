@@ -120,9 +120,14 @@ void write_fill_scalars(ResultWriter& out, const fem::FillOptions& o, const fem:
                                    "the solid's unit weight gamma (solid.unit_weight, or "
                                    "solid.density x g)"});
   out.write_scalar("equilibrium_error", {r.equilibrium_error, "", "|weight - base force - wall support| / weight"});
-  out.write_scalar("weight", {r.weight, "N/m", r.half ? "weight of the modelled half" : "weight of the fill"});
-  out.write_scalar("base_force", {r.base_force, "N/m", "vertical force on the base (modelled part)"});
-  out.write_scalar("wall_force", {r.wall_force, "N/m", "vertical support by the walls and hopper (modelled part)"});
+  const bool ring = r.section == fem::Section::kAxisymmetric;  // a circular silo: whole-ring forces
+  const char* force = fem::force_unit(r.section);
+  out.write_scalar("weight", {r.weight, force,
+                              ring     ? "weight of the fill (circular silo)"
+                              : r.half ? "weight of the modelled half"
+                                       : "weight of the fill"});
+  out.write_scalar("base_force", {r.base_force, force, "vertical force on the base (modelled part)"});
+  out.write_scalar("wall_force", {r.wall_force, force, "vertical support by the walls and hopper (modelled part)"});
   out.write_scalar("newton_iterations",
                    {static_cast<double>(r.newton_iterations), "", "nonlinear iterations, all steps"});
   out.write_scalar("factorizations", {static_cast<double>(r.factorizations), "", "sparse LU factorisations"});
@@ -157,7 +162,7 @@ void write_fill_profiles(ResultWriter& out, const fem::FillOptions& o, const fem
 void write_step_series(ResultWriter& out, const fem::FillResult& r) {
   for (std::size_t k = 0; k < r.stages.size(); ++k) {
     const std::string g = fmt::format("/series/steps/{:04d}", k);
-    out.write_vector(g + "/residual", r.stages[k].summary.history, "N/m");
+    out.write_vector(g + "/residual", r.stages[k].summary.history, fem::force_unit(r.section));
     out.set_attribute(g, "name", r.stages[k].name);
     out.set_attribute(g, "iterations", static_cast<std::int64_t>(r.stages[k].summary.iterations));
     out.set_attribute(g, "converged", static_cast<std::int64_t>(r.stages[k].summary.converged ? 1 : 0));

@@ -34,9 +34,9 @@ struct FillWallFigures {
 /// The figures of the filled state r, whose mesh is described by m.
 FillWallFigures fill_wall_figures(const FillResult& r, const SiloMeshOptions& m);
 
-/// The Janssen fit's parameters for a plane silo filled as o: its unit weight, the hydraulic
-/// radius A/U = W/2 of a plane silo (per unit thickness, two walls), the mean fill height as
-/// the surface, and the wall friction as the start of mu.
+/// The Janssen fit's parameters for a silo filled as o: its unit weight, the hydraulic radius
+/// A/U (W/2 of a plane silo, per unit thickness and two walls; D/4 of a circular one), the mean
+/// fill height as the surface, and the wall friction as the start of mu.
 JanssenFitOptions janssen_fit_options(const FillOptions& o);
 
 /// The ripple of a layered filling on the vertical wall.

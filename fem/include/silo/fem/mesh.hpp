@@ -1,10 +1,13 @@
 #pragma once
-/// Structured quadrilateral meshes of a plane silo fill (flat bottom or the plane hopper of
-/// exercise 3), columns graded towards the walls, top surface flat or at the angle of repose.
+/// Structured quadrilateral meshes of a silo fill (flat bottom or the plane hopper of exercise 3;
+/// for a circular silo the meridian half-plane 0 <= r <= R = W/2 with the axis on the left, a
+/// cone for a hopper), columns graded towards the walls, top surface flat or at the angle of repose.
 #include <array>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "silo/fem/section.hpp"
 
 namespace silo::fem {
 
@@ -19,24 +22,26 @@ struct Mesh {
 };
 
 struct SiloMeshOptions {
-  double width = 5.0;              ///< W, m
-  bool hopper = false;             ///< plane hopper from (+-W/2, h_t) to (+-B/2, 0)
-  double hopper_height = 8.0;      ///< h_t, m
-  double outlet_width = 1.0;       ///< B, m (closed during filling)
-  double mean_fill_height = 18.6;  ///< mean height of the top surface above z = 0, m
-  double repose = 0.0;             ///< slope of the top surface, rad (0: flat top); apex at x = 0
-  bool half = true;                ///< model x in [0, W/2] only (symmetry about x = 0)
-  int nx = 20;                     ///< elements across the modelled width (full: even)
-  int ny = 50;                     ///< elements from the bottom to the top surface
-  double grading = 1.0;            ///< widest / narrowest column (narrowest at the walls), >= 1
-  bool outlet_column = false;      ///< discharge: max(2, nx/4) uniform columns across the outlet
-                                   ///< (edge on a node), the rest graded towards the wall
+  double width = 5.0;                       ///< W, m (the diameter of a circular silo)
+  Section section = Section::kPlaneStrain;  ///< axisymmetric: a half model only (x = r >= 0)
+  bool hopper = false;                      ///< plane hopper from (+-W/2, h_t) to (+-B/2, 0)
+  double hopper_height = 8.0;               ///< h_t, m
+  double outlet_width = 1.0;                ///< B, m (closed during filling)
+  double mean_fill_height = 18.6;           ///< mean height of the top surface above z = 0, m
+  double repose = 0.0;                      ///< slope of the top surface, rad (0: flat top); apex at x = 0
+  bool half = true;                         ///< model x in [0, W/2] only (symmetry about x = 0)
+  int nx = 20;                              ///< elements across the modelled width (full: even)
+  int ny = 50;                              ///< elements from the bottom to the top surface
+  double grading = 1.0;                     ///< widest / narrowest column (narrowest at the walls), >= 1
+  bool outlet_column = false;               ///< discharge: max(2, nx/4) uniform columns across the outlet
+                                            ///< (edge on a node), the rest graded towards the wall
 };
 
 /// Height of the bottom (flat base or hopper wall) at abscissa x, m.
 double silo_bottom(const SiloMeshOptions& o, double x);
 /// Height of the top surface at x, m: flat at the mean height, or a symmetric heap with the
-/// slope `repose` whose mean over the cross-section equals mean_fill_height.
+/// slope `repose` whose mean over the cross-section equals mean_fill_height (the mean over the
+/// width of a plane silo, over the circle's area for a cone in a circular one).
 double silo_top(const SiloMeshOptions& o, double x);
 
 /// Column abscissae and node rows mapped between silo_bottom and silo_top. For a hopper one

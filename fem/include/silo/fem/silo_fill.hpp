@@ -1,5 +1,7 @@
 #pragma once
-/// Filling of a plane silo (exercises 1A, 1B, 2, 3): incremented gravity over the whole body, or
+/// Filling of a plane silo (exercises 1A, 1B, 2, 3) or of a circular one (o.mesh.section
+/// axisymmetric: forces on the whole ring in N where a plane silo's are in N/m per metre of
+/// thickness; pressures in Pa either way): incremented gravity over the whole body, or
 /// progressive filling in N layers, each placed stress-free on the current surface with its top
 /// at the angle of repose, each converged before the next (docs/benchmark.md "FEM filling").
 #include <iosfwd>
@@ -81,7 +83,8 @@ struct WallSample {
   int side = 1;  ///< +1 right, -1 left, 0 base
   bool slipping = false;
   double length = 0.0;  ///< tributary length of the node along the wall, m (its force is
-                        ///< pressure * length, the lumped interface of wall_interface.hpp)
+                        ///< pressure * length, the lumped interface of wall_interface.hpp, per
+                        ///< metre of thickness or, axisymmetric, per metre of circumference)
 };
 
 struct StageReport {
@@ -96,6 +99,7 @@ struct FillResult {
   bool converged = false;
   std::string message;
   bool half = true;
+  Section section = Section::kPlaneStrain;  ///< axisymmetric: the forces below are in N, not N/m
   int newton_iterations = 0;
   int factorizations = 0;
   double weight = 0.0;             ///< of the modelled part, N/m
@@ -123,7 +127,8 @@ FillResult run_fill(const FillOptions& o, std::ostream* log = nullptr);
 std::vector<WallSample> wall_profile(const FillResult& r, int side, bool include_hopper = true);
 
 /// Mean vertical stress -sigma_yy across the cross-section at height z, Pa: in each element
-/// column interpolated between element centroids, weighted by column width. 0 where no column
+/// column interpolated between element centroids, weighted by the column's part of the
+/// cross-section (its width, or its annulus' area in a circular silo). 0 where no column
 /// has active elements both below and above z.
 double mean_vertical_stress(const FillResult& r, double z);
 

@@ -1,6 +1,7 @@
 #pragma once
-/// The discrete plane-strain problem: a mesh of B-bar quads of one material, held degrees of
-/// freedom, wall contacts, gravity. Residual and consistent tangent are assembled into a
+/// The discrete plane-strain or axisymmetric problem (section.hpp): a mesh of B-bar quads of one
+/// material, held degrees of freedom, wall contacts, gravity. Axisymmetric, every volume and force
+/// is that of the whole ring (element_q4.hpp), so "N/m" below reads "N". Residual and consistent tangent are assembled into a
 /// sparsity pattern built once (compressed columns, all elements and contacts included, so that
 /// activating layers never changes it); the element loop runs in parallel (OpenMP) into
 /// per-element buffers that are then scattered serially (no atomics).
@@ -12,6 +13,7 @@
 
 #include "silo/fem/material.hpp"
 #include "silo/fem/mesh.hpp"
+#include "silo/fem/section.hpp"
 #include "silo/fem/wall_interface.hpp"
 
 namespace silo::fem {
@@ -25,9 +27,11 @@ struct CscPattern {
 
 class SolidModel {
  public:
-  SolidModel(Mesh mesh, std::shared_ptr<const Material> material, bool bbar = true);
+  SolidModel(Mesh mesh, std::shared_ptr<const Material> material, bool bbar = true,
+             Section section = Section::kPlaneStrain);
 
   const Mesh& mesh() const { return mesh_; }
+  Section section() const { return section_; }
   int dof_count() const { return static_cast<int>(2 * mesh_.nodes.size()); }
   const Material& material() const { return *material_; }
   /// Replace the material law between stages (all history is in the states, which are kept).
@@ -96,6 +100,7 @@ class SolidModel {
   Mesh mesh_;
   std::shared_ptr<const Material> material_;
   bool bbar_;
+  Section section_;
   std::vector<char> held_, active_, node_active_;
   std::vector<WallContact> contacts_;
   std::vector<ContactState> contact_states_, contact_trial_;
@@ -104,9 +109,9 @@ class SolidModel {
   Eigen::VectorXd extra_;
   Eigen::VectorXd u_, r_full_;
   std::vector<MaterialState> states_, trial_;
-  std::vector<double> elem_weight_;                  // 4 per element (Gauss weight * det J)
+  std::vector<double> elem_weight_;                  // 4 per element (Gauss weight * det J [* 2 pi r])
   std::vector<Eigen::Matrix<double, 4, 8>> elem_b_;  // 4 per element
-  std::vector<Eigen::Vector4d> elem_nodal_area_;     // integral of N_a per element
+  std::vector<Eigen::Vector4d> elem_nodal_area_;     // integral of N_a per element (over its volume)
   CscPattern pattern_;
   std::vector<double> values_;
   std::vector<int> elem_pos_;  // 64 per element: positions in values_

@@ -15,7 +15,12 @@ struct WallContact {
   int node = 0;
   Eigen::Vector2d normal{1.0, 0.0};   ///< unit normal from the solid into the wall
   Eigen::Vector2d tangent{0.0, 1.0};  ///< unit tangent along the wall (upward, or +x on a base)
-  double weight = 0.0;                ///< tributary length of the node, m
+  /// Integration weight of the node: its tributary length, m (plane strain), or the area of the
+  /// ring it stands for, 2 pi r times that length, m^2 (axisymmetric, section.hpp): the
+  /// Newton-Cotes (nodal) rule of the interface, exact for the ring's area since r is linear
+  /// along a straight wall.
+  double weight = 0.0;
+  double length = 0.0;                ///< tributary length of the node along the wall, m (in either section)
   double mu = 0.0;                    ///< Coulomb coefficient tan(phi_w)
   double normal_stiffness = 1e9;      ///< penalty k_n, Pa/m; typical 100 E / h
   double tangential_stiffness = 1e9;  ///< penalty k_t for stick, Pa/m (when elastic_slip = 0)
