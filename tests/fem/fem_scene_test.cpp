@@ -142,6 +142,28 @@ TEST(FemScene, DischargeKeysAreChecked) {
   EXPECT_FALSE(discharge_requested(Scene::from_text(kBase, "test", schema)));
 }
 
+TEST(FemScene, AxisymmetricFillIsAcceptedItsDischargeAndAFullModelAreRefused) {
+  // A circular silo is its meridian half-plane (fem/include/silo/fem/section.hpp): the fill runs,
+  // the discharge is not implemented and a full model has no meaning; both refused by key.
+  const Schema schema = fem_schema();
+  std::string text = kBase;
+  text.replace(text.find("[geometry]"), 10, "[geometry]\nshape = \"axisymmetric\"");
+  const FillOptions o = fill_options(Scene::from_text(text, "test", schema));
+  EXPECT_EQ(o.mesh.section, Section::kAxisymmetric);
+  EXPECT_TRUE(o.mesh.half);
+  EXPECT_EQ(fill_options(Scene::from_text(kBase, "test", schema)).mesh.section, Section::kPlaneStrain);
+  auto fails_with = [&](const std::string& extra, const std::string& key) {
+    try {
+      fill_options(Scene::from_text(text + extra, "test", schema));
+      ADD_FAILURE() << "accepted: " << extra;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  fails_with("[fem.mesh]\nsymmetry = \"full\"\n", "fem.mesh.symmetry");
+  fails_with("[fem]\nanalysis = \"fill_discharge\"\n", "geometry.shape");
+}
+
 TEST(FemScene, MacroMaterialIsReadUnchanged) {
   FillOptions o = fill_options(Scene::from_text(kBase, "test", fem_schema()));
   MacroMaterial m;
