@@ -221,7 +221,8 @@ class StageRunner {
     *log_ << "  " << st.name << ": " << (ok ? "converged" : "NOT converged") << ", " << st.summary.iterations
           << " iterations";
     if (st.cutbacks > 0) *log_ << " (" << st.substeps << " sub-steps, " << st.cutbacks << " cut-backs)";
-    *log_ << ", residual " << st.summary.final_residual << " / " << st.summary.force_scale << " N/m\n";
+    *log_ << ", residual " << st.summary.final_residual << " / " << st.summary.force_scale << " "
+          << force_unit(model_.section()) << "\n";
   }
 
   SolidModel& model_;
@@ -371,9 +372,9 @@ FillResult run_fill_session(const FillOptions& options, std::ostream* log, FillS
   res.mesh = std::move(mesh);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (log) {
-    *log << "fem: weight " << res.weight << " N/m = base " << res.base_force << " + walls " << res.wall_force
-         << " (relative error " << res.equilibrium_error << "), " << res.newton_iterations << " iterations, "
-         << res.wall_time_s << " s\n";
+    *log << "fem: weight " << res.weight << " " << force_unit(res.section) << " = base " << res.base_force
+         << " + walls " << res.wall_force << " (relative error " << res.equilibrium_error << "), "
+         << res.newton_iterations << " iterations, " << res.wall_time_s << " s\n";
   }
   if (keep) {
     keep->model = std::move(model_ptr);
