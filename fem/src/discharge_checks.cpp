@@ -17,6 +17,16 @@ void check_discharge_options(const FillOptions& fill, const DischargeOptions& o)
     throw InputError("fem.discharge.pressure_window = " + std::to_string(o.pressure_window) + ": must be > 0 m");
   if (fill.mesh.outlet_width <= 0.0)
     throw InputError("geometry.outlet_width = 0: a discharge needs an outlet (0 < outlet_width < width)");
+  // Measured (bench/fem_axisym_results.md, "The discharge"): in a circular silo the held gate's
+  // trapdoor leaves the solid standing as a dome over the outlet, only the bottom row over the
+  // gate follows it, and a 14 deg cone reads as funnel flow where Jenike's conical limit
+  // (37.9 deg) predicts mass flow; lower cohesion does not converge. Refused until that is
+  // understood.
+  if (fill.mesh.section == Section::kAxisymmetric)
+    throw InputError(
+        "geometry.shape = \"axisymmetric\" with fem.analysis = \"fill_discharge\": the FEM discharge of a "
+        "circular silo is not verified (its solid hangs as a dome over the gate, bench/fem_axisym_results.md); "
+        "allowed: fem.analysis = \"fill\", or geometry.shape = \"plane\"");
   if (fill.base == BaseCondition::kFrictional)
     throw InputError("fem.base.condition = \"frictional\": the discharge lowers a held gate; allowed: rough, smooth");
 }

@@ -27,7 +27,12 @@ double wall_abscissa(const SiloMeshOptions& m, double z) {
   return 0.5 * m.outlet_width + t * 0.5 * (m.width - m.outlet_width);
 }
 
-double continuity_mean_speed(const SiloMeshOptions& m, double z) { return 0.5 * m.outlet_width / wall_abscissa(m, z); }
+double continuity_mean_speed(const SiloMeshOptions& m, double z) {
+  // The flux through the outlet crosses every section: B/2 over x_wall per unit thickness, the
+  // disc's area pi (B/2)^2 over pi r_wall^2 in a circular silo.
+  const double ratio = 0.5 * m.outlet_width / wall_abscissa(m, z);
+  return m.section == Section::kAxisymmetric ? ratio * ratio : ratio;
+}
 
 ElementFlow element_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
                          double threshold) {

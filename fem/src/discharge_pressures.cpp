@@ -111,8 +111,11 @@ DischargePressures discharge_pressures(const FillResult& filled, const FillResul
   DischargePressures out;
   const auto pf = wall_profile(filled, 1), pd = wall_profile(discharged, 1);
   if (pf.size() != pd.size() || pf.empty()) return out;
-  // A ratio needs a filled pressure that is not noise: 1% of the mean weight per height.
-  const double floor = 0.01 * filled.weight / m.mean_fill_height;
+  // A ratio needs a filled pressure that is not noise: 1% of the mean weight per height and per
+  // metre of thickness, gamma W/2 on a half model; gamma R in a circular silo, whose weight is
+  // the whole ring's, gamma pi R^2 per metre of height.
+  const double plane_floor = 0.01 * filled.weight / m.mean_fill_height;
+  const double floor = m.section == Section::kAxisymmetric ? plane_floor / (M_PI * 0.5 * m.width) : plane_floor;
   pointwise_figures(pf, pd, floor, out);
   // Window means and resultants (wall_windows.hpp).
   out.window = window;

@@ -71,14 +71,15 @@ FillOptions fill_options(const Scene& s) {
   // A circular silo is modelled by its meridian half-plane, the axis on the left (section.hpp).
   if (s.string("geometry.shape") == "axisymmetric") {
     o.mesh.section = Section::kAxisymmetric;
+    if (s.string("fem.analysis") != "fill")
+      throw s.error("geometry.shape",
+                    "\"plane\" with fem.analysis = \"" + s.string("fem.analysis") +
+                        "\" (the FEM discharge of a circular silo is not verified: its solid hangs as a dome over the "
+                        "gate, bench/fem_axisym_results.md; allowed with \"axisymmetric\": fem.analysis = \"fill\")");
     if (s.string("fem.mesh.symmetry") == "full")
       throw s.error("fem.mesh.symmetry",
                     "\"auto\" or \"half\" with geometry.shape = \"axisymmetric\" (the model is "
                     "the meridian half-plane 0 <= r <= width/2, the axis held at u_r = 0)");
-    if (s.string("fem.analysis") != "fill")
-      throw s.error("geometry.shape", "\"plane\" with fem.analysis = \"" + s.string("fem.analysis") +
-                                          "\" (the axisymmetric FEM fills only; allowed with \"axisymmetric\": "
-                                          "fem.analysis = \"fill\")");
   }
   if (o.mesh.outlet_width >= o.mesh.width)
     throw s.error("geometry.outlet_width", "0 <= outlet_width < width = " + num(o.mesh.width) + " m");

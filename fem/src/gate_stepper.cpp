@@ -130,15 +130,16 @@ bool GateStepper::stops_on_cycle(Attempts& at, const SolveSummary& s, double tar
   const double needed = std::log2(newton_best / tol);
   if (!(needed > o_.max_cutbacks - cutbacks)) return false;
   cycle_detected_ = true;
+  const std::string unit = force_unit(model_.section());
   failure_ = "gate displacement " + std::to_string(target) +
              " m: the Newton residual falls in proportion to "
              "the increment (" +
-             std::to_string(at.failed_residual) + " N/m at " + std::to_string(at.failed_increment) + " m, " +
-             std::to_string(newton_best) +
-             " N/m at half of it, and so at the halving before) and the fallbacks failed too: the "
+             std::to_string(at.failed_residual) + " " + unit + " at " + std::to_string(at.failed_increment) + " m, " +
+             std::to_string(newton_best) + " " + unit +
+             " at half of it, and so at the halving before) and the fallbacks failed too: the "
              "iterates cycle between plastic (or contact) states, a rate problem without a unique solution; "
              "the tolerance " +
-             std::to_string(tol) + " N/m needs about " + std::to_string(static_cast<int>(std::ceil(needed))) +
+             std::to_string(tol) + " " + unit + " needs about " + std::to_string(static_cast<int>(std::ceil(needed))) +
              " more halvings, more than the " + std::to_string(o_.max_cutbacks - cutbacks) +
              " cut-backs left: stopped early (a dilatancy psi > 0 during the discharge, "
              "fem.discharge.psi, restored uniqueness on the exercise hopper)";
@@ -202,25 +203,26 @@ bool record_gate_step(SolidModel& model, const OutletGate& gate, double lowered,
                       const DischargeOptions& o, DischargeResult& res, std::ostream* log) {
   FillResult cur;
   collect_state(model, cur);
+  const std::string unit = force_unit(model.section());
   st.displacement = lowered;
   st.reaction = gate_reaction(model, gate);
   st.equilibrium_error = cur.equilibrium_error;
   res.steps.push_back(st);
   if (log)
-    *log << "  gate lowered " << lowered << " m: reaction " << st.reaction << " N/m, " << st.iterations << " iterations"
-         << (st.cutbacks ? " (" + std::to_string(st.cutbacks) + " cut-backs)" : std::string()) << ", equilibrium error "
-         << st.equilibrium_error << "\n";
+    *log << "  gate lowered " << lowered << " m: reaction " << st.reaction << " " << unit << ", " << st.iterations
+         << " iterations" << (st.cutbacks ? " (" + std::to_string(st.cutbacks) + " cut-backs)" : std::string())
+         << ", equilibrium error " << st.equilibrium_error << "\n";
   if (!(-st.reaction > res.gate_pull_limit)) return true;
   if (!res.gate_tension_exceeded && log)
-    *log << "fem discharge: WARNING: the held gate pulls the solid down by " << -st.reaction
-         << " N/m, more than its tensile strength c cot(phi) carries over the gate (" << res.gate_pull_limit
-         << " N/m); fem.discharge.stop_on_gate_tension = true stops here\n";
+    *log << "fem discharge: WARNING: the held gate pulls the solid down by " << -st.reaction << " " << unit
+         << ", more than its tensile strength c cot(phi) carries over the gate (" << res.gate_pull_limit << " " << unit
+         << "); fem.discharge.stop_on_gate_tension = true stops here\n";
   res.gate_tension_exceeded = true;
   if (!o.stop_on_gate_tension) return true;
   res.message = "gate displacement " + std::to_string(lowered) + " m: the held gate pulls the solid down by " +
-                std::to_string(-st.reaction) +
-                " N/m, more than its tensile strength c cot(phi) can carry over the gate (" +
-                std::to_string(res.gate_pull_limit) + " N/m): the solid would tear off the gate";
+                std::to_string(-st.reaction) + " " + unit +
+                ", more than its tensile strength c cot(phi) can carry over the gate (" +
+                std::to_string(res.gate_pull_limit) + " " + unit + "): the solid would tear off the gate";
   return false;
 }
 

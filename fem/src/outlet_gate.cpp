@@ -47,12 +47,14 @@ double gate_pull_limit(const FillOptions& fill, const DischargeOptions& o) {
   // (Chen & Han 1988, Plasticity for Structural Engineers, sec. 5.3), over the gate (B/2 on the
   // half model). A larger pull is a solid held up by a tension it cannot carry: it would tear
   // off the gate, which a held gate cannot represent (and the released gate has no static
-  // solution, see silo_discharge.hpp).
+  // solution, see silo_discharge.hpp). A circular silo's gate is the disc pi (B/2)^2.
   const double half_b = 0.5 * fill.mesh.outlet_width;
   const double c_dis = std::isnan(o.cohesion) ? fill.cohesion : o.cohesion;
-  return fill.model == MaterialModel::kElastic || fill.phi <= 0.0
-             ? std::numeric_limits<double>::infinity()
-             : c_dis / std::tan(fill.phi) * (fill.mesh.half ? half_b : 2.0 * half_b);
+  const double gate = fill.mesh.section == Section::kAxisymmetric ? M_PI * half_b * half_b
+                      : fill.mesh.half                            ? half_b
+                                                                  : 2.0 * half_b;
+  return fill.model == MaterialModel::kElastic || fill.phi <= 0.0 ? std::numeric_limits<double>::infinity()
+                                                                  : c_dis / std::tan(fill.phi) * gate;
 }
 
 double held_gate_reaction(const SolidModel& model, const std::vector<int>& nodes) {
@@ -73,12 +75,13 @@ OutletGate open_outlet_gate(SolidModel& model, const std::vector<int>& nodes, bo
     std::vector<double> xs;
     for (int nd : nodes) xs.push_back(mesh.nodes[nd].x());
     const std::vector<double> w = gate_tributary_lengths(xs, 0.5 * m.outlet_width, m.half);
+    const bool ring = m.section == Section::kAxisymmetric;  // a node's ring: 2 pi r times its length
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       WallContact c;
       c.node = nodes[k];
       c.normal = {0.0, -1.0};
       c.tangent = {1.0, 0.0};
-      c.weight = w[k];
+      c.weight = ring ? 2.0 * M_PI * xs[k] * w[k] : w[k];
       c.length = w[k];
       c.mu = 0.0;
       c.normal_stiffness = c.tangential_stiffness = normal_stiffness;

@@ -87,7 +87,9 @@ Clock::time_point discharge_filled(FillSession& session, const FillOptions& fill
   const double r0 = held_gate_reaction(model, nodes);
   res.steps.push_back({0.0, r0, res.filled.equilibrium_error, 0, 0});
   const OutletGate gate = open_outlet_gate(model, nodes, o.unilateral_gate, res.filled.normal_stiffness, fill.mesh);
-  if (log) *log << "fem discharge: gate of " << nodes.size() << " nodes carries " << r0 << " N/m\n";
+  if (log)
+    *log << "fem discharge: gate of " << nodes.size() << " nodes carries " << r0 << " " << force_unit(model.section())
+         << "\n";
   GateStepper stepper(model, *session.lin, gate, fill, o, log);
   const bool ok = lower_gate_in_steps(stepper, model, gate, o, res, log);
 
@@ -131,8 +133,8 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
   res.wall_time_s = seconds_between(t0, t2);
   if (log) {
     *log << "fem discharge: " << (res.converged ? "converged" : "NOT converged: " + res.message) << ", gate reaction "
-         << res.steps.front().reaction << " -> " << res.steps.back().reaction << " N/m, flow "
-         << (res.flow_initiated ? "initiated" : "not initiated") << ", "
+         << res.steps.front().reaction << " -> " << res.steps.back().reaction << " " << force_unit(res.filled.section)
+         << ", flow " << (res.flow_initiated ? "initiated" : "not initiated") << ", "
          << (res.mass_flow ? "mass flow" : "funnel flow") << ", effective transition "
          << res.effective_transition_height << " m, stagnant area " << res.stagnant_area << " m^2, "
          << res.discharge_time_s << " s\n";

@@ -387,6 +387,7 @@ FillResult run_fill_session(const FillOptions& options, std::ostream* log, FillS
 void collect_state(SolidModel& model, FillResult& res) {
   const Mesh& mesh = model.mesh();
   const std::size_t ne = mesh.elements.size();
+  res.section = model.section();
   res.base_force = res.wall_force = 0.0;
   res.wall.clear();
   // Supports: held y-dofs and contacts (see solid_model.hpp for the sign of the residual).

@@ -143,8 +143,9 @@ TEST(FemScene, DischargeKeysAreChecked) {
 }
 
 TEST(FemScene, AxisymmetricFillIsAcceptedItsDischargeAndAFullModelAreRefused) {
-  // A circular silo is its meridian half-plane (fem/include/silo/fem/section.hpp): the fill runs,
-  // the discharge is not implemented and a full model has no meaning; both refused by key.
+  // A circular silo is its meridian half-plane (fem/include/silo/fem/section.hpp): the fill runs;
+  // the discharge is not verified (bench/fem_axisym_results.md) and a full model has no
+  // meaning: both refused by key.
   const Schema schema = fem_schema();
   std::string text = kBase;
   text.replace(text.find("[geometry]"), 10, "[geometry]\nshape = \"axisymmetric\"");

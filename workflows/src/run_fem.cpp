@@ -263,10 +263,10 @@ void write_discharge_scalars(ResultWriter& out, const fem::DischargeResult& dr) 
                    {dr.effective_transition_height, "m",
                     "height where the flow channel meets the wall (0: mass flow, NaN: flow does not reach the wall)"});
   out.write_scalar("stagnant_area", {dr.stagnant_area, "m^2", "area of the non-flowing solid (modelled part)"});
-  out.write_scalar("gate_reaction_filled",
-                   {dr.steps.front().reaction, "N/m", "outlet gate load in the filled state (modelled part)"});
-  out.write_scalar("gate_reaction_residual",
-                   {dr.steps.back().reaction, "N/m", "outlet gate reaction at the last step"});
+  out.write_scalar("gate_reaction_filled", {dr.steps.front().reaction, fem::force_unit(dr.filled.section),
+                                            "outlet gate load in the filled state (modelled part)"});
+  out.write_scalar("gate_reaction_residual", {dr.steps.back().reaction, fem::force_unit(dr.filled.section),
+                                              "outlet gate reaction at the last step"});
   out.write_scalar("discharge_equilibrium_error",
                    {dr.discharged.equilibrium_error, "", "|weight - base - gate - walls| / weight at the last step"});
   out.write_scalar("discharge_time_s", {dr.discharge_time_s, "s", "time in the discharge stages"});
@@ -408,7 +408,7 @@ void write_gate_series(ResultWriter& out, const fem::DischargeResult& dr) {
   }
   out.write_vector("/series/outlet/t", t, "m");
   out.write_vector("/series/outlet/u", t, "m");
-  out.write_vector("/series/outlet/reaction", reaction, "N/m");
+  out.write_vector("/series/outlet/reaction", reaction, fem::force_unit(dr.filled.section));
   out.write_vector("/series/outlet/equilibrium_error", eq);
   out.write_vector("/series/outlet/iterations", iters);
   out.set_attribute(
@@ -480,8 +480,9 @@ int exit_status(const Scene& scene, const FemRun& run, std::ostream& log) {
   }
   if (run.discharge && dr.gate_tension_exceeded && !dr.converged) {
     log << "fem: the discharge stopped: " << dr.message << " (result written with discharge_converged = 0); limit: "
-        << "the gate may pull at most c cot(solid.phi_i) over the gate = " << dr.gate_pull_limit
-        << " N/m (solid.phi_i = " << scene.number("solid.phi_i") << " deg, fem.material.cohesion); the held gate "
+        << "the gate may pull at most c cot(solid.phi_i) over the gate = " << dr.gate_pull_limit << " "
+        << fem::force_unit(dr.filled.section) << " (solid.phi_i = " << scene.number("solid.phi_i")
+        << " deg, fem.material.cohesion); the held gate "
         << "of fem/silo_discharge.hpp is not valid for this solid\n";
     return 1;
   }

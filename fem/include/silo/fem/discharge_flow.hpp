@@ -7,7 +7,8 @@
 ///
 /// Speeds are compared with the continuity mean speed: a plane flow that leaves through the
 /// outlet at the gate speed crosses the section at height z, of half-width x_wall(z), at
-/// (B/2) v_gate / x_wall(z). A solid moving at a fraction `threshold` of that or more flows
+/// (B/2) v_gate / x_wall(z); an axisymmetric one crosses the disc of radius r_wall(z) at
+/// (B/2)^2 v_gate / r_wall(z)^2. A solid moving at a fraction `threshold` of that or more flows
 /// (DischargeOptions::flow_threshold).
 #include <limits>
 #include <vector>
@@ -32,7 +33,8 @@ struct WallFlow {
 /// Half-width of the silo at height z: the vertical wall, or the hopper wall below h_t, m.
 double wall_abscissa(const SiloMeshOptions& m, double z);
 
-/// The continuity mean speed at height z per unit gate speed, (B/2) / x_wall(z), -.
+/// The continuity mean speed at height z per unit gate speed, (B/2) / x_wall(z) (plane) or
+/// ((B/2) / r_wall(z))^2 (axisymmetric), -.
 double continuity_mean_speed(const SiloMeshOptions& m, double z);
 
 /// Per element of the model's mesh.
@@ -42,7 +44,8 @@ struct ElementFlow {
   std::vector<double> ratio;
   std::vector<char> flowing;       ///< ratio >= threshold
   std::vector<char> plastic_rate;  ///< a point of the element is not elastic (it yielded in the last increment)
-  double stagnant_area = 0.0;      ///< area of the non-flowing elements, m^2 (modelled part)
+  double stagnant_area = 0.0;      ///< area of the non-flowing elements, m^2 (modelled part; the
+                                   ///< meridian half-plane's in a circular silo)
 };
 
 /// `v`: velocity per unit gate speed, 2 per node; `m`: the mesh options of the model's mesh.
