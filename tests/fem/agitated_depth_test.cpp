@@ -91,6 +91,14 @@ TEST(AgitatedDepth, IdentificationRecoversTheDepthOfAColumnWithinALayer) {
   EXPECT_LE(fit.trial_depths.size(), 12u);
 }
 
+TEST(AgitatedDepth, TheFillTestColumnOfACircularSiloIsPlane) {
+  // The lab's fill test is a plane column of discs (calibration/dem_virtual_lab.hpp), whatever
+  // silo it is used for: a circular silo's column is identified in plane strain.
+  FillOptions silo = column(12.0, 60);
+  silo.mesh.section = Section::kAxisymmetric;
+  EXPECT_EQ(fill_test_column_options(silo, {5.0, 4.0, 0.1}).mesh.section, Section::kPlaneStrain);
+}
+
 TEST(AgitatedDepth, TargetsOutsideTheReachAreClampedAndSaid) {
   const FillOptions silo = column(12.0, 60);
   const AgitatedDepthFit rough = identify_agitated_depth(silo, {5.0, 4.0, 0.9});  // above the wall's own tan(phi_w)

@@ -169,7 +169,7 @@ TEST(AxisymmetricColumn, UniaxialStrainUnderGravityIsExactAtTheCentroids) {
 // Lame (plane strain along the axis, eps_zz = 0 held): a thick cylinder a <= r <= b under an
 // internal pressure p has u_r = (1 + nu)/E ((1 - 2 nu) A r + B / r) with A = p a^2 / (b^2 - a^2),
 // B = p a^2 b^2 / (b^2 - a^2) (Timoshenko S.P., Goodier J.N. 1970, *Theory of Elasticity*, 3rd
-// ed., sec. 28). Returns the relative L2 error of u_r over the ring on n elements across.
+// ed., ch. 4, the thick-walled cylinder). Returns the relative L2 error of u_r over the ring on n elements across.
 double lame_error(int n, double nu, bool bbar) {
   const double a = 1.0, b = 2.0, p = 1e5, e = 2e7, len = 0.25;
   Mesh mesh = make_rectangle_mesh(a, b, 0.0, len, n, 1);
@@ -201,10 +201,10 @@ double lame_error(int n, double nu, bool bbar) {
 }
 
 TEST(AxisymmetricLame, ThickCylinderConvergesAtSecondOrder) {
-  // Bilinear elements converge at O(h^2) in the L2 norm of displacement (Strang G., Fix G.J.
-  // 1973, *An Analysis of the Finite Element Method*, sec. 3.2); the hoop term is of lower order
+  // Bilinear elements converge at O(h^2) in the L2 norm of displacement (e.g. Hughes 2000,
+  // "The Finite Element Method", sec. 4.1, as tests/fem/element_test.cpp); the hoop term is of lower order
   // in the derivatives and does not change the rate. The rate between the finer pairs must be
-  // 2 within 0.15, as the plane-strain test of tests/fem/element_test.cpp asks.
+  // 2 within 0.15, as the plane-strain test asks.
   for (bool bbar : {true, false}) {
     double prev = 0.0;
     for (int n : {4, 8, 16, 32}) {

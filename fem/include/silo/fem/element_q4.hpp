@@ -8,7 +8,7 @@
 ///
 /// Axisymmetric (section.hpp): x = r, y = z, the strain (rr, zz, theta-theta, rz) in the same
 /// slots, the hoop row N_a / r on the radial degrees of freedom (Zienkiewicz and Taylor 2000,
-/// vol. 1, eq. 5.6), the volumetric row dN_a/dr + N_a/r, dN_a/dz averaged over the element's
+/// vol. 1, ch. 5), the volumetric row dN_a/dr + N_a/r, dN_a/dz averaged over the element's
 /// volume (Hughes 1980 holds for any strain whose trace is linear in u, the hoop term included),
 /// and the weight 2 pi r det J w: the volume of the whole ring, so that forces are those on the
 /// full circumference. Gauss points lie off the axis (r > 0 inside an element), so the hoop

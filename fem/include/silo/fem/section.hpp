@@ -1,6 +1,6 @@
 #pragma once
 /// Which cross-section the 2D model stands for (Zienkiewicz O.C., Taylor R.L. 2000, *The Finite
-/// Element Method*, 5th ed., vol. 1, sec. 5.1 and 6.2): a plane silo per metre of thickness, or a
+/// Element Method*, 5th ed., vol. 1, ch. 4 and 5): a plane silo per metre of thickness, or a
 /// circular silo by its meridian half-plane, x = r the radius from the axis (x = 0) and y = z the
 /// height. The strain and stress slots (xx, yy, zz, xy) then hold (rr, zz, theta-theta, rz), so
 /// every material law reads the hoop strain u_r / r where plane strain has eps_zz = 0.
