@@ -13,7 +13,7 @@ void add_core_schema(Schema& s) {
 
       string_key("geometry.shape", "plane", {"plane", "axisymmetric"},
                  "plane: 2D silo between two walls (per metre of thickness); axisymmetric: circular silo "
-                 "(analytic theories only), width is the diameter"),
+                 "(analytic theories and the FEM fill; the DEM is plane), width is the diameter"),
       number_key("geometry.width", 5.0, D::kLength, "(0, 1000]",
                  "inner width W of the vertical section (diameter if axisymmetric); exercises 2-3: 5 m"),
       number_key("geometry.height", 25.0, D::kLength, "(0, 10000]",
