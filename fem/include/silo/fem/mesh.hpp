@@ -22,19 +22,21 @@ struct Mesh {
 };
 
 struct SiloMeshOptions {
-  double width = 5.0;                       ///< W, m (the diameter of a circular silo)
-  Section section = Section::kPlaneStrain;  ///< axisymmetric: a half model only (x = r >= 0)
-  bool hopper = false;                      ///< plane hopper from (+-W/2, h_t) to (+-B/2, 0)
-  double hopper_height = 8.0;               ///< h_t, m
-  double outlet_width = 1.0;                ///< B, m (closed during filling)
-  double mean_fill_height = 18.6;           ///< mean height of the top surface above z = 0, m
-  double repose = 0.0;                      ///< slope of the top surface, rad (0: flat top); apex at x = 0
-  bool half = true;                         ///< model x in [0, W/2] only (symmetry about x = 0)
-  int nx = 20;                              ///< elements across the modelled width (full: even)
-  int ny = 50;                              ///< elements from the bottom to the top surface
-  double grading = 1.0;                     ///< widest / narrowest column (narrowest at the walls), >= 1
-  bool outlet_column = false;               ///< discharge: max(2, nx/4) uniform columns across the outlet
-                                            ///< (edge on a node), the rest graded towards the wall
+  /// Plane strain, or axisymmetric (section.hpp): a circular silo of diameter `width`, modelled
+  /// on the half-plane x = r >= 0 only (half), a hopper being a cone.
+  Section section = Section::kPlaneStrain;
+  double width = 5.0;              ///< W, m
+  bool hopper = false;             ///< plane hopper from (+-W/2, h_t) to (+-B/2, 0)
+  double hopper_height = 8.0;      ///< h_t, m
+  double outlet_width = 1.0;       ///< B, m (closed during filling)
+  double mean_fill_height = 18.6;  ///< mean height of the top surface above z = 0, m
+  double repose = 0.0;             ///< slope of the top surface, rad (0: flat top); apex at x = 0
+  bool half = true;                ///< model x in [0, W/2] only (symmetry about x = 0)
+  int nx = 20;                     ///< elements across the modelled width (full: even)
+  int ny = 50;                     ///< elements from the bottom to the top surface
+  double grading = 1.0;            ///< widest / narrowest column (narrowest at the walls), >= 1
+  bool outlet_column = false;      ///< discharge: max(2, nx/4) uniform columns across the outlet
+                                   ///< (edge on a node), the rest graded towards the wall
 };
 
 /// Height of the bottom (flat base or hopper wall) at abscissa x, m.

@@ -1,10 +1,11 @@
 #pragma once
 /// The discrete plane-strain or axisymmetric problem (section.hpp): a mesh of B-bar quads of one
-/// material, held degrees of freedom, wall contacts, gravity. Axisymmetric, every volume and force
-/// is that of the whole ring (element_q4.hpp), so "N/m" below reads "N". Residual and consistent tangent are assembled into a
-/// sparsity pattern built once (compressed columns, all elements and contacts included, so that
-/// activating layers never changes it); the element loop runs in parallel (OpenMP) into
-/// per-element buffers that are then scattered serially (no atomics).
+/// material, held degrees of freedom, wall contacts, gravity. Axisymmetric, every volume and
+/// force is that of the whole ring (element_q4.hpp), so "N/m" below reads "N". Residual and
+/// consistent tangent are assembled into a sparsity pattern built once (compressed columns, all
+/// elements and contacts included, so that activating layers never changes it); the element loop
+/// runs in parallel (OpenMP) into per-element buffers that are then scattered serially (no
+/// atomics).
 #include <memory>
 #include <utility>
 #include <vector>
