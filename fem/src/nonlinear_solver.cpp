@@ -108,7 +108,8 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
   s.factorizations = lin.factorizations() - start;
   if (!s.converged && s.message.empty())
     s.message = "no convergence in " + std::to_string(o.max_iterations) + " iterations, residual " +
-                std::to_string(norm) + " N/m against " + std::to_string(target);
+                std::to_string(norm) + " " + std::string(force_unit(model.section())) + " against " +
+                std::to_string(target);
   return s;
 }
 
@@ -278,7 +279,8 @@ SolveSummary solve_step_pseudo_transient(SolidModel& model, SparseDirectSolver& 
   s.factorizations = lin.factorizations() - start;
   if (!s.converged && s.message.empty())
     s.message = "pseudo-transient continuation: no convergence in " + std::to_string(o.fallback_iterations) +
-                " iterations, residual " + std::to_string(norm) + " N/m against " + std::to_string(target);
+                " iterations, residual " + std::to_string(norm) + " " + std::string(force_unit(model.section())) +
+                " against " + std::to_string(target);
   return s;
 }
 
