@@ -33,7 +33,8 @@ ElementFlow element_flow(const SolidModel& model, const Eigen::VectorXd& v, cons
     f.flowing[e] = f.ratio[e] >= threshold;
     for (int q = 0; q < 4; ++q)
       if (model.states()[4 * e + q].status != MaterialStatus::kElastic) f.plastic_rate[e] = 1;
-    if (!f.flowing[e]) f.stagnant_area += std::abs(mesh.signed_area(e));  // the Gauss weights are not kept with the state
+    if (!f.flowing[e])
+      f.stagnant_area += std::abs(mesh.signed_area(e));  // the Gauss weights are not kept with the state
   }
   return f;
 }
