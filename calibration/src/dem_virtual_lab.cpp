@@ -30,16 +30,7 @@ struct Micro {
 };
 
 Micro micro_of(const std::vector<double>& v) {
-  if (v.size() != 4)
-    throw InputError(
-        fmt::format("DEM virtual lab: {} micro parameters (allowed: 4, friction, "
-                    "wall_friction, rolling_resistance, stiffness)",
-                    v.size()));
-  if (!(v[0] >= 0.0) || !(v[1] >= 0.0) || !(v[2] >= 0.0) || !(v[3] > 0.0))
-    throw InputError(
-        fmt::format("DEM virtual lab: micro parameters ({}, {}, {}, {}) (allowed: "
-                    "friction, wall_friction, rolling_resistance >= 0, stiffness > 0)",
-                    v[0], v[1], v[2], v[3]));
+  check_disc_micro_parameters(v, "DEM virtual lab");
   return {v[0], v[1], v[2], v[3]};
 }
 
@@ -388,9 +379,7 @@ std::string DemVirtualLab::identity() const {
       o_.fill_load_steps, o_.fill_in_flight ? "in_flight" : "raised");
 }
 
-std::vector<std::string> DemVirtualLab::parameter_names() const {
-  return {"friction", "wall_friction", "rolling_resistance", "stiffness"};
-}
+std::vector<std::string> DemVirtualLab::parameter_names() const { return disc_micro_parameter_names(); }
 
 BiaxialCurve DemVirtualLab::biaxial(const std::vector<double>& micro, double sigma3, std::uint64_t seed) {
   if (!(sigma3 > 0.0)) throw InputError(fmt::format("DEM biaxial: sigma3 = {} Pa (allowed: > 0)", sigma3));

@@ -21,19 +21,6 @@ double draw(std::uint64_t seed, double tag, std::size_t i, std::uint64_t stream)
   return synthetic_normal({tag, static_cast<double>(i)}, seed, stream);
 }
 
-void check_micro(const std::vector<double>& x) {
-  if (x.size() != 4)
-    throw InputError(
-        fmt::format("synthetic lab: {} micro parameters (allowed: 4: friction, "
-                    "wall_friction, rolling_resistance, stiffness)",
-                    x.size()));
-  if (!(x[0] >= 0 && x[1] >= 0 && x[2] >= 0 && x[3] > 0))
-    throw InputError(
-        fmt::format("synthetic lab: micro parameters ({}, {}, {}, {}) (allowed: >= 0, "
-                    "stiffness > 0)",
-                    x[0], x[1], x[2], x[3]));
-}
-
 }  // namespace
 
 double failure_deviator(double s3, double phi_deg, double c) {
@@ -132,12 +119,10 @@ std::string SyntheticVirtualLab::identity() const {
   return fmt::format("synthetic-lab/1 noise={} points={}", noise_, points_);
 }
 
-std::vector<std::string> SyntheticVirtualLab::parameter_names() const {
-  return {"friction", "wall_friction", "rolling_resistance", "stiffness"};
-}
+std::vector<std::string> SyntheticVirtualLab::parameter_names() const { return disc_micro_parameter_names(); }
 
 SyntheticMaterial SyntheticVirtualLab::material(const std::vector<double>& x) {
-  check_micro(x);
+  check_disc_micro_parameters(x, "synthetic lab");
   const double mu = x[0], mu_w = x[1], mu_r = x[2], kn = x[3];
   const double s0 = std::sin(6.0 * kDeg);
   const double s_sat =

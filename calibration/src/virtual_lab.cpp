@@ -15,6 +15,21 @@
 #include "silo/core/error.hpp"
 
 namespace silo::calibration {
+
+std::vector<std::string> disc_micro_parameter_names() {
+  return {"friction", "wall_friction", "rolling_resistance", "stiffness"};
+}
+
+void check_disc_micro_parameters(const std::vector<double>& v, const std::string& lab) {
+  if (v.size() != 4)
+    throw InputError(fmt::format(
+        "{}: {} micro parameters (allowed: 4, friction, wall_friction, rolling_resistance, stiffness)", lab, v.size()));
+  if (!(v[0] >= 0.0) || !(v[1] >= 0.0) || !(v[2] >= 0.0) || !(v[3] > 0.0))
+    throw InputError(
+        fmt::format("{}: micro parameters ({}, {}, {}, {}) (allowed: friction, wall_friction, rolling_resistance >= 0, "
+                    "stiffness > 0)",
+                    lab, v[0], v[1], v[2], v[3]));
+}
 namespace {
 
 void note_inertia(MacroFitSummary& s, const VirtualLabPlan& plan, double inertial, const std::string& what) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "silo/core/assert.hpp"
+
 namespace silo::fem {
 namespace {
 
@@ -94,14 +96,21 @@ void hopper_figures(const std::vector<WallSample>& pf, const std::vector<WallSam
   out.outlet_pressure_discharge = outlet_pressure(pd, m);
 }
 
-// p_discharge - p_filled and p_discharge / p_filled (0 where p_filled <= 0).
-void normal_change(const std::vector<double>& p_filled, const std::vector<double>& p_discharge, WallPressureChange& c) {
-  c.normal_change.resize(p_filled.size());
-  c.ratio.resize(p_filled.size());
-  for (std::size_t k = 0; k < p_filled.size(); ++k) {
-    c.normal_change[k] = p_discharge[k] - p_filled[k];
-    c.ratio[k] = p_filled[k] > 0.0 ? p_discharge[k] / p_filled[k] : 0.0;
+// The change of the wall normal pressure from `filled` to `discharged` (both sampled at the same
+// sites: wall samples or windows), at the height z(site), with p(site) the pressure there: the
+// change p_discharge - p_filled and the ratio p_discharge / p_filled (0 where p_filled <= 0).
+template <class Site, class Height, class Pressure>
+WallPressureChange normal_change(const std::vector<Site>& filled, const std::vector<Site>& discharged, Height z,
+                                 Pressure p) {
+  SILO_ASSERT(filled.size() == discharged.size(), "filled and discharged pressures at different sites");
+  WallPressureChange c;
+  for (std::size_t k = 0; k < discharged.size(); ++k) {
+    const double p_filled = p(filled[k]), p_discharge = p(discharged[k]);
+    c.z.push_back(z(discharged[k]));
+    c.normal_change.push_back(p_discharge - p_filled);
+    c.ratio.push_back(p_filled > 0.0 ? p_discharge / p_filled : 0.0);
   }
+  return c;
 }
 
 }  // namespace
@@ -130,29 +139,17 @@ DischargePressures discharge_pressures(const FillResult& filled, const FillResul
 
 WallPressureChange wall_pressure_change(const std::vector<WallSample>& filled,
                                         const std::vector<WallSample>& discharged) {
-  WallPressureChange c;
-  std::vector<double> p_filled, p_discharge;
-  for (std::size_t k = 0; k < discharged.size(); ++k) {
-    c.z.push_back(discharged[k].z);
-    p_filled.push_back(filled[k].pressure);
-    p_discharge.push_back(discharged[k].pressure);
-    c.shear_change.push_back(discharged[k].shear - filled[k].shear);
-  }
-  normal_change(p_filled, p_discharge, c);
+  WallPressureChange c = normal_change(
+      filled, discharged, [](const WallSample& w) { return w.z; }, [](const WallSample& w) { return w.pressure; });
+  for (std::size_t k = 0; k < discharged.size(); ++k) c.shear_change.push_back(discharged[k].shear - filled[k].shear);
   return c;
 }
 
 WallPressureChange window_pressure_change(const std::vector<WallWindow>& filled,
                                           const std::vector<WallWindow>& discharged) {
-  WallPressureChange c;
-  std::vector<double> p_filled, p_discharge;
-  for (std::size_t k = 0; k < filled.size(); ++k) {
-    c.z.push_back(0.5 * (discharged[k].z0 + discharged[k].z1));
-    p_filled.push_back(filled[k].pressure());
-    p_discharge.push_back(discharged[k].pressure());
-  }
-  normal_change(p_filled, p_discharge, c);
-  return c;
+  return normal_change(
+      filled, discharged, [](const WallWindow& w) { return 0.5 * (w.z0 + w.z1); },
+      [](const WallWindow& w) { return w.pressure(); });
 }
 
 }  // namespace silo::fem

@@ -17,6 +17,26 @@ std::string method_name(NonlinearMethod m) { return m == NonlinearMethod::kNewto
 
 namespace {
 
+// The end of an iteration: converged if the last residual is within the target; if not, and
+// `back_to_best`, the iterate goes back to the best point known (its trial states re-evaluated),
+// and the summary says which `method` did not converge in how many `iterations`.
+void end_iteration(SolidModel& model, const SparseDirectSolver& lin, int start_factorizations, Eigen::VectorXd& u,
+                   Eigen::VectorXd& r, double& norm, double target, bool back_to_best, const Eigen::VectorXd& best_u,
+                   double best_norm, const std::string& method, int iterations, SolveSummary& s) {
+  if (!s.converged && norm <= target) s.converged = true;
+  if (!s.converged && back_to_best) {
+    u = best_u;
+    model.evaluate(u, r, false);
+    norm = best_norm;
+  }
+  s.final_residual = norm;
+  s.factorizations = lin.factorizations() - start_factorizations;
+  if (!s.converged && s.message.empty())
+    s.message = method + "no convergence in " + std::to_string(iterations) + " iterations, residual " +
+                std::to_string(norm) + " " + std::string(force_unit(model.section())) + " against " +
+                std::to_string(target);
+}
+
 SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd& u, const NonlinearOptions& o) {
   // Newton-Raphson on the consistent tangent with a backtracking line search on ||r||
   // (e.g. Wriggers 2008, "Nonlinear Finite Element Methods", sec. 5.1 and 5.1.4), guarded by a
@@ -97,19 +117,9 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
       break;
     }
   }
-  if (!s.converged && norm <= target) s.converged = true;
-  if (!s.converged && watched > 0 && norm > norm_watch) {
-    // End on the best point known: the watch point (its trial states are re-evaluated).
-    u = u_watch;
-    model.evaluate(u, r, false);
-    norm = norm_watch;
-  }
-  s.final_residual = norm;
-  s.factorizations = lin.factorizations() - start;
-  if (!s.converged && s.message.empty())
-    s.message = "no convergence in " + std::to_string(o.max_iterations) + " iterations, residual " +
-                std::to_string(norm) + " " + std::string(force_unit(model.section())) + " against " +
-                std::to_string(target);
+  // The best point known is the watch point.
+  end_iteration(model, lin, start, u, r, norm, target, watched > 0 && norm > norm_watch, u_watch, norm_watch, "",
+                o.max_iterations, s);
   return s;
 }
 
@@ -269,18 +279,8 @@ SolveSummary solve_step_pseudo_transient(SolidModel& model, SparseDirectSolver& 
     }
     dt = std::min(dt * prev / norm, 1e12);
   }
-  if (!s.converged && norm <= target) s.converged = true;
-  if (!s.converged && !(norm <= best)) {
-    u = u_best;
-    model.evaluate(u, r, false);
-    norm = best;
-  }
-  s.final_residual = norm;
-  s.factorizations = lin.factorizations() - start;
-  if (!s.converged && s.message.empty())
-    s.message = "pseudo-transient continuation: no convergence in " + std::to_string(o.fallback_iterations) +
-                " iterations, residual " + std::to_string(norm) + " " + std::string(force_unit(model.section())) +
-                " against " + std::to_string(target);
+  end_iteration(model, lin, start, u, r, norm, target, !(norm <= best), u_best, best,
+                "pseudo-transient continuation: ", o.fallback_iterations, s);
   return s;
 }
 

@@ -17,6 +17,14 @@
 
 namespace silo::calibration {
 
+/// The micro parameters of a disc material, in the order the labs take them (the DEM lab and
+/// the synthetic lab that stands in for it in tests): Coulomb friction, wall friction, rolling
+/// resistance, normal stiffness.
+std::vector<std::string> disc_micro_parameter_names();
+/// Throws InputError naming `lab` unless `micro` holds those four, friction, wall friction and
+/// rolling resistance >= 0 and stiffness > 0.
+void check_disc_micro_parameters(const std::vector<double>& micro, const std::string& lab);
+
 /// The virtual tests.
 enum class LabTest { kBiaxial, kOedometer, kWallShear, kHeap, kFill };
 
