@@ -111,9 +111,21 @@ ProfileSamples ratio(const ProfileSamples& a, const ProfileSamples& b) {
   return out;
 }
 
-// The members' curves of an ensemble result (or the single run's own curve).
+// True if the DEM discharge under `prefix` (a member, or the single run) had jammed, an arch
+// over the outlet having stopped the flow, before time t after the gate opened.
+bool jammed_before(const ResultReader& r, const std::string& prefix, double t) {
+  const std::string jammed = prefix + "/scalars/jammed", jam_time = prefix + "/scalars/jam_time";
+  if (!r.exists(jammed) || !r.exists(jam_time)) return false;
+  const auto j = r.read_vector(jammed), tj = r.read_vector(jam_time);
+  return !j.empty() && j[0] > 0.5 && !tj.empty() && tj[0] < t;
+}
+
+// The members' curves of an ensemble result (or the single run's own curve). With
+// `flowing_at` >= 0 the members that had jammed before that time are left out: a jammed silo is
+// static, and the FEM it is compared with is at flow initiation. `left_out` counts them.
 std::vector<ProfileSamples> member_curves(const ResultReader& r, const std::string& group,
-                                          const std::string& divide_by = "") {
+                                          const std::string& divide_by = "", double flowing_at = -1.0,
+                                          int* left_out = nullptr) {
   std::vector<ProfileSamples> out;
   std::vector<std::string> prefixes;
   if (r.exists("/members"))
@@ -121,6 +133,10 @@ std::vector<ProfileSamples> member_curves(const ResultReader& r, const std::stri
   else
     prefixes.push_back("");
   for (const auto& p : prefixes) {
+    if (flowing_at >= 0.0 && jammed_before(r, p, flowing_at)) {
+      if (left_out) ++*left_out;
+      continue;
+    }
     auto c = curve(r, p + group);
     if (!c) continue;
     if (!divide_by.empty()) {
@@ -193,15 +209,32 @@ std::string write_consistency(const ConsistencyInputs& in, const fs::path& out, 
     if (!in.fem_discharge.empty() && !in.dem_discharge.empty()) {
       const ResultReader fd(in.fem_discharge), dd(in.dem_discharge);
       const auto fem_flow = curve(fd, "/profiles/discharge/fem_right");
-      for (const auto& [t, label] : {std::pair<std::string, std::string>{"t_0.2", "0.2"}, {"t_1", "1"}}) {
-        const std::string key = t == "t_0.2" ? "t0p2" : "t1";
-        compare("discharge_" + key, "FEM at flow initiation against the DEM at t = " + label + " s", fem_flow,
-                member_curves(dd, "/profiles/" + t + "/dem_mean_cg"));
+      struct Instant {
+        std::string group, key, label;
+        double t;
+      };
+      for (const auto& [t, key, label, seconds] :
+           {Instant{"t_0.2", "t0p2", "0.2", 0.2}, Instant{"t_1", "t1", "1", 1.0}}) {
+        int jammed = 0;
+        const auto members = member_curves(dd, "/profiles/" + t + "/dem_mean_cg", "", seconds, &jammed);
+        const auto member_ratios =
+            member_curves(dd, "/profiles/" + t + "/dem_mean_cg", "/profiles/filled/dem_mean_cg", seconds);
+        // Said in the comparison's name, so that the log, the result file and the report agree.
+        const std::string flowing = jammed == 0 ? ""
+                                                : fmt::format(" ({} DEM member{} jammed before t = {} s left out)",
+                                                              jammed, jammed == 1 ? "" : "s", label);
+        if (members.empty() && jammed > 0) {
+          log << fmt::format("consistency discharge_{}: not compared (every DEM member jammed before t = {} s)\n", key,
+                             label);
+          continue;
+        }
+        compare("discharge_" + key, "FEM at flow initiation against the DEM at t = " + label + " s" + flowing, fem_flow,
+                members);
         std::optional<ProfileSamples> fem_ratio;
         if (const auto ff = curve(fd, "/profiles/filled/fem_right"); fem_flow && ff) fem_ratio = ratio(*fem_flow, *ff);
         compare("discharge_ratio_" + key,
-                "discharge / filled pressure: FEM at flow initiation, DEM at t = " + label + " s", fem_ratio,
-                member_curves(dd, "/profiles/" + t + "/dem_mean_cg", "/profiles/filled/dem_mean_cg"));
+                "discharge / filled pressure: FEM at flow initiation, DEM at t = " + label + " s" + flowing, fem_ratio,
+                member_ratios);
       }
     }
     w.set_attribute("/consistency", "verdict", headline);
