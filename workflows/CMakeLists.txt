@@ -13,12 +13,13 @@ add_custom_command(
   OUTPUT ${SILO_EMBED_HEADER}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${SILO_EMBED_HEADER} -DDATA_DIR=${PROJECT_SOURCE_DIR}/data
           "-DDATA_FILES=${silo_embedded_list}"
-          "-DINPUTS=default_analytic_scene=${PROJECT_SOURCE_DIR}/data/exercises/ex2_analytic.toml\;plot_profiles_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_profiles.py\;report_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/report.py\;benchmark_report_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/benchmark_report.py\;study_plot_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/study_plot.py\;plot_discharge_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_discharge.py"
+          "-DINPUTS=default_analytic_scene=${PROJECT_SOURCE_DIR}/data/exercises/ex2_analytic.toml\;plot_profiles_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_profiles.py\;report_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/report.py\;benchmark_report_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/benchmark_report.py\;study_plot_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/study_plot.py\;plot_discharge_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_discharge.py\;design_report_py=${CMAKE_CURRENT_SOURCE_DIR}/plots/design_report.py"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
   DEPENDS ${silo_embedded_paths} ${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_profiles.py
           ${CMAKE_CURRENT_SOURCE_DIR}/plots/report.py ${CMAKE_CURRENT_SOURCE_DIR}/plots/benchmark_report.py
           ${CMAKE_CURRENT_SOURCE_DIR}/plots/study_plot.py
           ${CMAKE_CURRENT_SOURCE_DIR}/plots/plot_discharge.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/plots/design_report.py
           ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake)
 add_custom_target(silo_embedded DEPENDS ${SILO_EMBED_HEADER})
 
@@ -38,6 +39,13 @@ add_library(silo_workflows
   src/pipeline.cpp
   src/pipeline_links.cpp
   src/compare.cpp
+  src/design.cpp
+  src/design_jobs.cpp
+  src/design_loads.cpp
+  src/design_output.cpp
+  src/design_plan.cpp
+  src/design_schema.cpp
+  src/design_uncertainty.cpp
   src/stage_cache.cpp
   src/run_analytic.cpp
   src/run_calibration.cpp

@@ -1,3 +1,4 @@
+#include "design_schema.hpp"
 #include "pipeline.hpp"
 #include "runners.hpp"
 #include "silo/calibration/calibration_schema.hpp"
@@ -15,6 +16,7 @@ const Schema& full_schema() {
     fem::add_fem_schema(s);
     calibration::add_calibration_schema(s);
     add_pipeline_schema(s);
+    add_design_schema(s);
     return s;
   }();
   return schema;

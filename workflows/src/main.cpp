@@ -14,6 +14,7 @@
 
 #include "child_run.hpp"
 #include "compare.hpp"
+#include "design.hpp"
 #include "ensemble.hpp"
 #include "mpi_farm.hpp"
 #include "pipeline.hpp"
@@ -92,7 +93,7 @@ namespace {
 void wait_passively_on_a_busy_machine(int argc, char** argv) {
   if (argc < 2 || std::getenv("OMP_WAIT_POLICY") != nullptr) return;
   const std::string verb = argv[1];
-  if (verb != "run" && verb != "calibrate" && verb != "study" && verb != "pipeline") return;
+  if (verb != "run" && verb != "calibrate" && verb != "study" && verb != "pipeline" && verb != "design") return;
   double load = 0.0;
   const double cores = static_cast<double>(std::max(1u, std::thread::hardware_concurrency()));
   if (getloadavg(&load, 1) != 1 || load <= cores) return;
@@ -114,12 +115,14 @@ struct Invocation {
   std::uint64_t seed = 0;
   CLI::Option* seed_opt = nullptr;
   CLI::App *run = nullptr, *check = nullptr, *schema = nullptr, *show = nullptr, *analytic = nullptr,
-           *calibrate = nullptr, *study = nullptr, *pipeline = nullptr, *compare = nullptr;
+           *calibrate = nullptr, *study = nullptr, *pipeline = nullptr, *compare = nullptr, *design = nullptr;
   StudyOptions sopt;
   std::vector<std::string> sweeps;
   std::string study_dir, study_scene;
   PipelineOptions popt;
   std::string pipeline_path, out_dir;
+  DesignOptions dopt;
+  std::string design_path, design_dir;
   std::string cmp_fem, cmp_dem, cmp_fem_d, cmp_dem_d, cmp_out = "consistency.h5";
   bool cmp_two_materials = false;
 };
@@ -203,6 +206,21 @@ void declare_pipeline(CLI::App& app, Invocation& v) {
   v.popt.threads = 0;
 }
 
+void declare_design(CLI::App& app, Invocation& v) {
+  v.design = app.add_subcommand(
+      "design",
+      "design study of a family of silos with a calibrated material: FEM filling and discharge beside EN 1991-4\n"
+      "and the slice method for every case of the swept geometry, zone maxima, FEM/EN ratios, flow pattern, the\n"
+      "calibration's standard errors carried into the loads; design.csv, design.h5, design.html");
+  v.design->add_option("scene", v.design_path, "design scene (TOML, kind design)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  v.design->add_option("-o,--output-dir", v.design_dir, "folder of the table, figures, cache and logs");
+  v.design->add_option("--threads", v.dopt.parallel, "runs at once, each on one thread (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  v.dopt.parallel = 0;
+}
+
 void declare_compare(CLI::App& app, Invocation& v) {
   v.compare = app.add_subcommand(
       "compare",
@@ -246,7 +264,7 @@ int run_scene_verb(Invocation& v) {
 
 std::string verb_name(const Invocation& v) {
   for (const CLI::App* verb :
-       {v.run, v.check, v.schema, v.show, v.analytic, v.calibrate, v.study, v.pipeline, v.compare})
+       {v.run, v.check, v.schema, v.show, v.analytic, v.calibrate, v.study, v.pipeline, v.compare, v.design})
     if (*verb) return verb->get_name();
   return "";
 }
@@ -266,7 +284,7 @@ std::string why_rank_zero_only(const Invocation& v) {
 bool take_place_in_launch(Invocation& v) {
   const auto launch = farm::launch_place();
   if (!launch) return true;
-  const bool farms = (*v.run && v.ctx.seeds > 1) || *v.study;
+  const bool farms = (*v.run && v.ctx.seeds > 1) || *v.study || *v.design;
   v.ctx.farm_over_ranks = farms;
   const std::string of = launch->size ? fmt::format(" of {}", *launch->size) : "";
   if (farms || (launch->size && *launch->size == 1)) return true;
@@ -306,6 +324,14 @@ int run_verb(Invocation& v) {
     if (v.sopt.threads <= 0) v.sopt.threads = ctx.threads;
     return run_study(v.sopt, std::cerr);
   }
+  if (*v.design) {
+    v.dopt.scene = v.design_path;
+    v.dopt.output_dir = v.design_dir;
+    v.dopt.farm_over_ranks = ctx.farm_over_ranks;
+    v.dopt.command = ctx.command;
+    if (v.dopt.parallel <= 0) v.dopt.parallel = ctx.threads;
+    return run_design(v.dopt, std::cerr);
+  }
   if (*v.compare) {
     const CompareOptions copt{v.cmp_fem, v.cmp_dem, v.cmp_fem_d, v.cmp_dem_d, v.cmp_out, !v.cmp_two_materials};
     return run_compare(copt, std::cerr);
@@ -337,6 +363,7 @@ int main(int argc, char** argv) {
   declare_study(app, v);
   declare_pipeline(app, v);
   declare_compare(app, v);
+  declare_design(app, v);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,309 @@
+"""Figures and design.html of `silo design` from its design.h5 (workflows/src/design_output.hpp).
+
+Draws what the file holds; every number (maxima, ratios, standard errors, shares, the Jenike
+limit) comes from the C++ side. Usage: design_report.py DESIGN.h5 OUT_DIR
+"""
+import html
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+STATES = ("filled", "discharge")
+ZONES = ("wall", "transition", "hopper")
+STATE_TEXT = {"filled": "filling", "discharge": "discharge"}
+ZONE_TEXT = {"wall": "vertical wall", "transition": "transition", "hopper": "hopper"}
+PARAM_TEXT = {"phi_i": "phi_i", "phi_w": "phi_w", "k": "K", "janbu_number": "Janbu N"}
+
+
+def text_lines(f, path):
+    if path not in f:
+        return []
+    raw = f[path][()]
+    raw = raw.decode() if isinstance(raw, bytes) else str(raw)
+    return raw.split("\n")[:-1] if raw.endswith("\n") else raw.split("\n")
+
+
+def column(f, name):
+    return np.asarray(f["/cases/" + name][()]) if "/cases/" + name in f else None
+
+
+def bottom_text(beta):
+    return "flat bottom" if beta == 0 else "hopper %g deg" % beta
+
+
+def draw_envelopes(f, out, discharge):
+    """One figure per (width, outlet): rows slenderness, columns bottoms; p/(gamma R) against z/h."""
+    width, outlet = column(f, "width_m"), column(f, "outlet_width_m")
+    slender, beta = column(f, "slenderness_hc_over_dc"), column(f, "hopper_half_angle_deg")
+    hopper_h, fill_h = column(f, "hopper_height_m"), column(f, "fill_height_m")
+    files = []
+    for w in np.unique(width):
+        for b in np.unique(outlet):
+            pick = np.where((width == w) & (outlet == b))[0]
+            rows, cols = list(np.unique(slender[pick])), list(np.unique(beta[pick]))
+            fig, axes = plt.subplots(len(rows), len(cols), figsize=(3.6 * len(cols), 2.9 * len(rows)),
+                                     squeeze=False, sharey=True)
+            for i in pick:
+                ax = axes[rows.index(slender[i])][cols.index(beta[i])]
+                g = "/cases/case_%03d" % i
+                style = [("filled", "fem", "C0", "-", "FEM filling"), ("filled", "en", "C0", "--", "EN filling"),
+                         ("discharge", "fem", "C3", "-", "FEM discharge"),
+                         ("discharge", "en", "C3", "--", "EN discharge")]
+                scale = 0.0  # the x range: EN, the FEM's window means and its band, not a corner's peak
+                for state, src, colour, ls, label in style:
+                    if state == "discharge" and not discharge:
+                        continue
+                    path = "%s/%s/%s" % (g, state, src)
+                    if path + "/z_over_h" not in f:
+                        continue
+                    zh, ph = f[path + "/z_over_h"][()], f[path + "/p_over_gamma_r"][()]
+                    se = f[path + "/p_over_gamma_r_se"][()]
+                    win = "%s/%s/fem_windows" % (g, state)
+                    if src == "fem" and win + "/p_over_gamma_r" in f:
+                        ax.plot(ph, zh, color=colour, ls="-", lw=0.6, alpha=0.6)
+                        z0, z1 = f[win + "/z0_over_h"][()], f[win + "/z1_over_h"][()]
+                        pw = f[win + "/p_over_gamma_r"][()]
+                        for k in range(len(pw)):
+                            ax.plot([pw[k], pw[k]], [z0[k], z1[k]], color=colour, lw=2.2,
+                                    label=label + " (window means)" if k == 0 else None)
+                        scale = max(scale, float(np.max(pw)))
+                    else:
+                        ax.plot(ph, zh, color=colour, ls=ls, lw=1.4, label=label)
+                        scale = max(scale, float(np.nanmax(ph)))
+                    if src == "fem" and np.all(np.isfinite(se)):
+                        ax.fill_betweenx(zh, ph - se, ph + se, color=colour, alpha=0.2, lw=0,
+                                         label="FEM +-1 se (calibration)" if state == "filled" else None)
+                if beta[i] > 0:
+                    ax.axhline(hopper_h[i] / fill_h[i], color="0.5", lw=0.7, ls=":")
+                ax.set_title("h_c/d_c = %g, %s" % (slender[i], bottom_text(beta[i])), fontsize=9)
+                ax.grid(alpha=0.3)
+                ax.set_xlim(0, 1.25 * scale if scale > 0 else None)
+            for r in range(len(rows)):
+                axes[r][0].set_ylabel("height z / h [-]")
+            for c in range(len(cols)):
+                axes[-1][c].set_xlabel("wall normal pressure p / (gamma R) [-]")
+            handles, labels = axes[-1][-1].get_legend_handles_labels()
+            fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+            fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m. R = d_c/2; h: equivalent surface above "
+                         "the outlet; dotted: transition.\nThin FEM lines: pointwise pressures (a corner's peak runs "
+                         "off the scale); thick: means over windows of pi d_c/16 (EN 5.2.1.2)" % (w, b),
+                         fontsize=9, y=0.998)
+            fig.tight_layout(rect=(0, 0.04, 1, 0.965))
+            name = "envelopes_dc%g_B%g.png" % (w, b)
+            fig.savefig(os.path.join(out, name), dpi=110)
+            plt.close(fig)
+            files.append(name)
+    return files
+
+
+def draw_ratio_slenderness(f, out, states):
+    slender, beta, outlet = column(f, "slenderness_hc_over_dc"), column(f, "hopper_half_angle_deg"), column(
+        f, "outlet_width_m")
+    fig, axes = plt.subplots(1, len(states), figsize=(5.5 * len(states), 4.2), squeeze=False)
+    for k, state in enumerate(states):
+        ax = axes[0][k]
+        r = column(f, "ratio_fem_en_%s_wall" % state)
+        se = column(f, "ratio_fem_en_%s_wall_se" % state)
+        for j, b in enumerate(np.unique(beta)):
+            for m, o in enumerate(np.unique(outlet)):
+                pick = np.where((beta == b) & (outlet == o))[0]
+                pick = pick[np.argsort(slender[pick])]
+                ax.errorbar(slender[pick], r[pick], yerr=np.nan_to_num(se[pick]), color="C%d" % j,
+                            ls=["-", "--", ":"][m % 3], marker="os^"[m % 3], ms=4, capsize=2,
+                            label="%s, B = %g m" % (bottom_text(b), o))
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xlabel("slenderness h_c / d_c [-]")
+        ax.set_ylabel("FEM / EN maximum on the vertical wall [-]")
+        ax.set_title("%s: above 1, EN is on the unsafe side" % STATE_TEXT[state], fontsize=10)
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "ratio_slenderness.png"), dpi=110)
+    plt.close(fig)
+    return "ratio_slenderness.png"
+
+
+def draw_ratio_angle(f, out, states):
+    slender, beta = column(f, "slenderness_hc_over_dc"), column(f, "hopper_half_angle_deg")
+    outlet = column(f, "outlet_width_m")
+    hop = beta > 0
+    if not np.any(hop):
+        return None
+    fig, axes = plt.subplots(len(states), 2, figsize=(10, 3.8 * len(states)), squeeze=False)
+    for k, state in enumerate(states):
+        for c, zone in enumerate(("transition", "hopper")):
+            ax = axes[k][c]
+            r = column(f, "ratio_fem_en_%s_%s" % (state, zone))
+            se = column(f, "ratio_fem_en_%s_%s_se" % (state, zone))
+            for j, s in enumerate(np.unique(slender)):
+                for m, o in enumerate(np.unique(outlet)):
+                    pick = np.where(hop & (slender == s) & (outlet == o))[0]
+                    pick = pick[np.argsort(beta[pick])]
+                    ax.errorbar(beta[pick], r[pick], yerr=np.nan_to_num(se[pick]), color="C%d" % j,
+                                ls=["-", "--", ":"][m % 3], marker="os^"[m % 3], ms=4, capsize=2,
+                                label="h_c/d_c = %g, B = %g m" % (s, o))
+            ax.axhline(1.0, color="k", lw=0.8)
+            ax.set_xlabel("hopper half-angle beta [deg]")
+            ax.set_ylabel("FEM / EN maximum [-]")
+            ax.set_title("%s, %s zone" % (STATE_TEXT[state], ZONE_TEXT[zone]), fontsize=10)
+            ax.grid(alpha=0.3)
+    axes[0][1].legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "ratio_hopper_angle.png"), dpi=110)
+    plt.close(fig)
+    return "ratio_hopper_angle.png"
+
+
+def draw_flow_map(f, out):
+    phi_w, limit = f["/flow_map/phi_w_deg"][()], f["/flow_map/jenike_limit_deg"][()]
+    phi_i, phi_w0 = f["/flow_map"].attrs["phi_i_deg"], f["/flow_map"].attrs["phi_w_deg"]
+    var = f["/flow_map/variant_phi_w_deg"][()]
+    beta = column(f, "hopper_half_angle_deg")
+    fem = text_lines(f, "/cases/flow_pattern_fem")
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    ax.fill_betweenx(phi_w, 0, limit, color="C2", alpha=0.15, label="mass flow (Jenike, plane flow)")
+    ax.plot(limit, phi_w, color="C2", lw=1.5, label="Jenike plane-flow limit, phi_i = %.1f deg" % phi_i)
+    lo, hi = float(np.min(var)), float(np.max(var))
+    if hi > lo:
+        ax.axhspan(lo, hi, color="0.6", alpha=0.25, label="phi_w +-1 se")
+    for b in np.unique(beta[beta > 0]):
+        idx = [i for i in range(len(beta)) if beta[i] == b]
+        kinds = sorted(set(fem[i] for i in idx if fem[i]))
+        label = "FEM: " + "/".join(kinds) if kinds else "FEM: no discharge"
+        filled = kinds == ["mass"]
+        ax.plot([b], [phi_w0], marker="o", ms=9, color="C0", mfc="C0" if filled else "white", ls="none")
+        ax.annotate("%g deg: %s" % (b, label), (b, phi_w0), textcoords="offset points", xytext=(6, 8), fontsize=8)
+    ax.set_xlim(0, 90)
+    ax.set_ylim(0, float(np.max(phi_w)))
+    ax.set_xlabel("hopper half-angle beta [deg]")
+    ax.set_ylabel("wall friction angle phi_w [deg]")
+    ax.set_title("Flow pattern over the sweep (filled marker: the FEM discharge flows in mass flow;\n"
+                 "flat bottoms, beta = 90 deg, are funnel flow)", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "flow_map.png"), dpi=110)
+    plt.close(fig)
+    return "flow_map.png"
+
+
+def draw_shares(f, out, states):
+    params = text_lines(f, "/uncertainty/parameters")
+    if not params or "/uncertainty/mean_share" not in f:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    for ax, src in zip(axes, ("fem", "en")):
+        tags = ["%s_%s_%s" % (src, s, z) for s in states for z in ZONES]
+        tags = [t for t in tags if "/uncertainty/mean_share/" + t in f]
+        bottom = np.zeros(len(tags))
+        for k, p in enumerate(params):
+            v = np.array([f["/uncertainty/mean_share/" + t][()][k] for t in tags])
+            v = np.nan_to_num(v)
+            ax.bar(range(len(tags)), v, bottom=bottom, color="C%d" % k, label=PARAM_TEXT.get(p, p))
+            bottom += v
+        ax.set_xticks(range(len(tags)))
+        ax.set_xticklabels(["%s\n%s" % (STATE_TEXT[t.split("_")[1]], ZONE_TEXT[t.split("_")[2]]) for t in tags],
+                           fontsize=7)
+        ax.set_ylabel("share of the variance of the zone maximum [-]")
+        ax.set_title("%s: mean share of each parameter over the cases" % ("FEM" if src == "fem" else "EN 1991-4"),
+                     fontsize=10)
+        ax.set_ylim(0, 1.05)
+        ax.grid(alpha=0.3, axis="y")
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "uncertainty_shares.png"), dpi=110)
+    plt.close(fig)
+    return "uncertainty_shares.png"
+
+
+def cell(r, se):
+    if not np.isfinite(r):
+        return "<td class='na'>-</td>"
+    cls = "unsafe" if r > 1.0 else ""
+    if np.isfinite(se) and se > 0:
+        cls += " sure" if r - se > 1.0 else ""
+        text = "%.2f &plusmn; %.2f" % (r, se)
+    else:
+        text = "%.2f" % r
+    return "<td class='%s'>%s</td>" % (cls.strip(), text)
+
+
+def write_html(f, out, figures, states):
+    labels = text_lines(f, "/cases/label")
+    en_class = text_lines(f, "/cases/en_slenderness_class")
+    jen = text_lines(f, "/cases/flow_pattern_jenike")
+    fem = text_lines(f, "/cases/flow_pattern_fem")
+    notes = text_lines(f, "/cases/note")
+    exceeds = column(f, "fem_exceeds_en")
+    d = f["/design"].attrs
+    prov = f["/provenance"].attrs
+
+    def attr(a, k):
+        v = a[k] if k in a else ""
+        return v.decode() if isinstance(v, bytes) else str(v)
+
+    rows = []
+    for i, lab in enumerate(labels):
+        cells = ""
+        for s in states:
+            for z in ZONES:
+                cells += cell(column(f, "ratio_fem_en_%s_%s" % (s, z))[i], column(f, "ratio_fem_en_%s_%s_se" % (s, z))[i])
+        mark = " class='exceeds'" if exceeds[i] == 1 else ""
+        rows.append("<tr%s><td>%d</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>%s<td>%s</td></tr>" % (
+            mark, i, html.escape(lab), html.escape(en_class[i]), jen[i], fem[i] or "-", cells, html.escape(notes[i])))
+    head = "".join("<th>%s<br>%s</th>" % (STATE_TEXT[s], ZONE_TEXT[z]) for s in states for z in ZONES)
+    n_exceed = int(np.sum(exceeds == 1))
+    body = """<!DOCTYPE html><html><head><meta charset="utf-8"><title>silo design %(name)s</title>
+<style>body{font-family:sans-serif;margin:1.5em;max-width:1400px} table{border-collapse:collapse;font-size:12px}
+td,th{border:1px solid #bbb;padding:2px 6px;text-align:right} td:nth-child(2){text-align:left}
+tr.exceeds td:first-child{background:#f4c7c3} td.unsafe{background:#f9d6d2} td.unsafe.sure{background:#e8867b;font-weight:bold}
+td.na{color:#999} img{max-width:100%%;border:1px solid #ddd;margin:0.5em 0}</style></head><body>
+<h1>Design study %(name)s</h1>
+<p>Material <code>%(material)s</code> (%(mname)s, hash %(mhash)s); base FEM scene <code>%(fem)s</code>
+(hash %(fhash)s); mesh %(mesh)s, loading %(loading)s; %(runs)s runs (%(computed)s computed, %(cached)s
+from the cache, %(failed)s failed); silo %(version)s, commit %(commit)s, %(started)s.</p>
+<p><b>%(nexceed)d of %(ncases)d cases</b> have a zone where the FEM maximum exceeds EN 1991-4's (EN on the
+unsafe side): their number is shaded. Each cell is FEM maximum / EN maximum in the zone &plusmn; one standard
+error carried from the calibration (one-at-a-time runs at &plusmn;1 se); pink: above 1, red: above 1 by more
+than one standard error. Flow pattern: Jenike's plane-flow criterion for the material, and the FEM
+discharge's own classification (mass: every element beside the hopper wall flows).</p>
+<table><tr><th>case</th><th>geometry</th><th>EN class</th><th>flow (Jenike)</th><th>flow (FEM)</th>%(head)s<th>note</th></tr>
+%(rows)s</table>
+%(figures)s
+</body></html>""" % {
+        "name": html.escape(attr(f["/scene"].attrs, "name") if "name" in f["/scene"].attrs else ""),
+        "material": html.escape(attr(d, "material_file")), "mname": html.escape(attr(d, "material_name")),
+        "mhash": attr(d, "material_hash"), "fem": html.escape(attr(d, "fem_scene")),
+        "fhash": attr(d, "fem_scene_hash"), "mesh": attr(d, "mesh"), "loading": attr(d, "loading"),
+        "runs": attr(d, "runs"), "computed": attr(d, "runs_computed"), "cached": attr(d, "runs_cached"),
+        "failed": attr(d, "runs_failed"), "version": attr(prov, "version"), "commit": attr(prov, "git_commit"),
+        "started": attr(prov, "started_utc"), "nexceed": n_exceed, "ncases": len(labels), "head": head,
+        "rows": "\n".join(rows),
+        "figures": "\n".join("<h2>%s</h2><img src='%s' alt='%s'>" % (t, n, t) for t, n in figures if n)}
+    tmp = os.path.join(out, "design.html.partial")
+    with open(tmp, "w") as fh:
+        fh.write(body)
+    os.replace(tmp, os.path.join(out, "design.html"))
+
+
+def main():
+    path, out = sys.argv[1], sys.argv[2]
+    with h5py.File(path, "r") as f:
+        discharge = int(f["/design"].attrs["discharge"]) == 1
+        states = STATES if discharge else ("filled",)
+        figures = [("Pressure envelopes", n) for n in draw_envelopes(f, out, discharge)]
+        figures.append(("FEM / EN against slenderness", draw_ratio_slenderness(f, out, states)))
+        figures.append(("FEM / EN against the hopper half-angle", draw_ratio_angle(f, out, states)))
+        figures.append(("Flow pattern", draw_flow_map(f, out)))
+        figures.append(("Uncertainty of the calibrated parameters", draw_shares(f, out, states)))
+        write_html(f, out, figures, states)
+
+
+if __name__ == "__main__":
+    main()

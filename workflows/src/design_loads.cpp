@@ -1,0 +1,160 @@
+#include "design_loads.hpp"
+
+#include <algorithm>
+
+#include "silo/core/error.hpp"
+#include "silo/core/result_store.hpp"
+#include "silo/fem/silo_discharge.hpp"
+
+namespace fs = std::filesystem;
+
+namespace silo::cli {
+
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+PressureProfile read_profile(const ResultReader& r, const std::string& group) {
+  PressureProfile p;
+  if (!r.exists(group + "/z")) return p;
+  p.z = r.read_vector(group + "/z");
+  p.p = r.read_vector(group + "/normal");
+  return p;
+}
+
+// EN 1991-4's wall pressures as a designer takes them: at each height of the vertical wall the
+// largest of its three load cases (Table 3.1), then the hopper's from the transition down.
+PressureProfile en_envelope(const ResultReader& r, const std::string& state) {
+  PressureProfile env;
+  for (const char* c : {"max_normal_pressure", "max_wall_friction", "max_vertical_load"}) {
+    const PressureProfile p = read_profile(r, "/profiles/" + state + "/en1991_4_" + c);
+    if (p.empty()) continue;
+    if (env.empty()) {
+      env = p;
+      continue;
+    }
+    if (p.z.size() != env.z.size())
+      throw RunError("design: EN load cases on different heights in " + r.path().string());
+    for (std::size_t i = 0; i < p.p.size(); ++i) env.p[i] = std::max(env.p[i], p.p[i]);
+  }
+  const PressureProfile hopper = read_profile(r, "/profiles/" + state + "/en1991_4_hopper");
+  env.z.insert(env.z.end(), hopper.z.begin(), hopper.z.end());
+  env.p.insert(env.p.end(), hopper.p.begin(), hopper.p.end());
+  return env;
+}
+
+// The normal force of a profile on the vertical wall (z >= h_t), trapezoidal rule.
+double vertical_wall_force(const PressureProfile& p, double transition) {
+  double f = 0.0;
+  for (std::size_t i = 1; i < p.z.size(); ++i) {
+    const double a = std::max(p.z[i - 1], transition), b = std::max(p.z[i], transition);
+    if (a == b) continue;
+    f += 0.5 * (p.p[i - 1] + p.p[i]) * std::abs(a - b);
+  }
+  return f;
+}
+
+double scalar_or_nan(const ResultReader& r, const std::string& name) {
+  const auto& s = r.scalars();
+  const auto it = s.find(name);
+  return it == s.end() ? NAN : it->second.value;
+}
+
+WindowProfile read_windows(const ResultReader& r, const std::string& group) {
+  WindowProfile w;
+  if (!r.exists(group + "/normal")) return w;
+  w.z0 = r.read_vector(group + "/z0");
+  w.z1 = r.read_vector(group + "/z1");
+  w.p = r.read_vector(group + "/normal");
+  return w;
+}
+
+void read_state(const ResultReader& fem, const ResultReader& an, const std::string& state, const DesignCase& c,
+                double band, StateLoads& out) {
+  out.fem = read_profile(fem, "/profiles/" + state + "/fem_right");
+  out.en = en_envelope(an, state);
+  out.slice = read_profile(an, "/profiles/" + state + "/slice");
+  if (out.fem.empty() || out.en.empty())
+    throw RunError("no " + state + " FEM or EN profile in " + fem.path().string() + " / " + an.path().string());
+  out.fem_windows = read_windows(fem, "/profiles/" + state + "/fem_right_windows");
+  out.fem_peak = zone_maxima(out.fem, c, band);
+  out.fem_max = out.fem_windows.empty() ? out.fem_peak : zone_maxima(out.fem_windows, c, band);
+  out.en_max = zone_maxima(out.en, c, band);
+  out.slice_max = zone_maxima(out.slice, c, band);
+  out.fem_wall_force =
+      scalar_or_nan(fem, std::string("wall_resultant_vertical_normal_") + (state == "filled" ? "filled" : "discharge"));
+  out.en_wall_force = vertical_wall_force(out.en, c.hopper_height);
+}
+
+}  // namespace
+
+const char* zone_name(Zone z) {
+  switch (z) {
+    case Zone::kWall:
+      return "wall";
+    case Zone::kTransition:
+      return "transition";
+    case Zone::kHopper:
+      return "hopper";
+  }
+  return "?";
+}
+
+namespace {
+
+Zone zone_of(double z, const DesignCase& c, double band) {
+  const double half = band * c.width, t = c.hopper_height;
+  return !c.hopper() || z > t + half ? Zone::kWall : (z >= t - half ? Zone::kTransition : Zone::kHopper);
+}
+
+void raise(ZoneValues& out, Zone zone, double p) {
+  double& m = out[static_cast<std::size_t>(zone)];
+  if (std::isnan(m) || p > m) m = p;
+}
+
+}  // namespace
+
+ZoneValues zone_maxima(const PressureProfile& p, const DesignCase& c, double band) {
+  ZoneValues out = no_zone_values();
+  for (std::size_t i = 0; i < p.z.size(); ++i) raise(out, zone_of(p.z[i], c, band), p.p[i]);
+  return out;
+}
+
+ZoneValues zone_maxima(const WindowProfile& w, const DesignCase& c, double band) {
+  ZoneValues out = no_zone_values();
+  for (std::size_t i = 0; i < w.p.size(); ++i) raise(out, zone_of(0.5 * (w.z0[i] + w.z1[i]), c, band), w.p[i]);
+  return out;
+}
+
+CaseLoads read_case_loads(const fs::path& fem_result, const fs::path& analytic_result, const DesignCase& c, double band,
+                          bool discharge) {
+  CaseLoads out;
+  try {
+    const ResultReader fem(fem_result), an(analytic_result);
+    read_state(fem, an, "filled", c, band, out.filled);
+    if (discharge) read_state(fem, an, "discharge", c, band, out.discharge);
+    out.unit_weight = scalar_or_nan(fem, "unit_weight");
+    out.converged =
+        scalar_or_nan(fem, "converged") == 1.0 && (!discharge || scalar_or_nan(fem, "discharge_converged") == 1.0);
+    out.fem_mass_flow = discharge ? scalar_or_nan(fem, "mass_flow") : NAN;
+    out.fem_k = scalar_or_nan(fem, "k_global");
+    out.en_slenderness = an.has_attribute("/profiles/filled", "en_slenderness")
+                             ? an.string_attribute("/profiles/filled", "en_slenderness")
+                             : "";
+    out.ok = true;
+  } catch (const std::exception& e) {
+    out.note = e.what();
+  }
+  return out;
+}
+
+double jenike_plane_limit_deg(double phi_i_deg, double phi_w_deg) {
+  return fem::jenike_mass_flow_limit(phi_i_deg * kDegree, phi_w_deg * kDegree, true) / kDegree;
+}
+
+std::string predicted_flow_pattern(const DesignCase& c, double phi_i_deg, double phi_w_deg) {
+  if (!c.hopper()) return "funnel";
+  return c.half_angle <= jenike_plane_limit_deg(phi_i_deg, phi_w_deg) ? "mass" : "funnel";
+}
+
+}  // namespace silo::cli

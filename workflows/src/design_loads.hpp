@@ -1,0 +1,82 @@
+#pragma once
+/// What a design reads from one case's FEM and analytic results: the wall normal pressure
+/// profiles (FEM, EN 1991-4's envelope of its load cases, the slice method) after filling and
+/// in discharge, their maxima in each zone of the wall, and the flow pattern.
+///
+/// Zones (docs/design.md): the vertical wall above the transition band, the band of half-height
+/// design.transition_band x d_c around the hopper-to-wall junction, and the hopper below it; a
+/// flat-bottomed silo has the vertical wall only.
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "design_plan.hpp"
+
+namespace silo::cli {
+
+enum class Zone { kWall, kTransition, kHopper };
+inline constexpr std::array<Zone, 3> kZones = {Zone::kWall, Zone::kTransition, Zone::kHopper};
+const char* zone_name(Zone z);  ///< "wall", "transition", "hopper"
+
+/// A wall normal pressure profile, points from top to bottom as the result holds them.
+struct PressureProfile {
+  std::vector<double> z;  ///< height above the outlet, m
+  std::vector<double> p;  ///< normal pressure on the wall, Pa
+  bool empty() const { return z.empty(); }
+};
+
+/// The FEM's mesh-objective wall loads: the pressure averaged over windows of fixed length along
+/// the wall (fem/include/silo/fem/wall_windows.hpp says why a pointwise pressure next to the
+/// transition's corner or the outlet edge is not a design quantity).
+struct WindowProfile {
+  std::vector<double> z0, z1;  ///< heights of each window's ends, m
+  std::vector<double> p;       ///< mean normal pressure over the window, Pa
+  bool empty() const { return p.empty(); }
+};
+
+using ZoneValues = std::array<double, 3>;  ///< per Zone, NaN where the case has no such zone
+inline ZoneValues no_zone_values() { return {NAN, NAN, NAN}; }
+
+/// The largest pressure of `p` in each zone of case `c` (NaN for a zone with no point).
+ZoneValues zone_maxima(const PressureProfile& p, const DesignCase& c, double band);
+/// The same over the FEM's windows, each in the zone of its centre.
+ZoneValues zone_maxima(const WindowProfile& w, const DesignCase& c, double band);
+
+/// The profiles of one state (filled or discharge) of one case at one material.
+struct StateLoads {
+  PressureProfile fem, en, slice;
+  WindowProfile fem_windows;  ///< empty when the FEM wrote none (a filling-only run)
+  /// FEM: the largest window mean (the pointwise maximum when there are no windows); EN and the
+  /// slice method: pointwise (smooth closed forms).
+  ZoneValues fem_max = no_zone_values(), en_max = no_zone_values(), slice_max = no_zone_values();
+  ZoneValues fem_peak = no_zone_values();  ///< the FEM's pointwise maxima, mesh dependent at a corner
+  double fem_wall_force = NAN;             ///< normal force on one vertical wall, N/m (the FEM's resultant)
+  double en_wall_force = NAN;              ///< EN's envelope integrated over the vertical wall, N/m
+};
+
+struct CaseLoads {
+  bool ok = false;
+  std::string note;
+  StateLoads filled, discharge;
+  double unit_weight = NAN;    ///< gamma of the FEM run, N/m^3
+  bool converged = false;      ///< every FEM load step (and gate increment) converged
+  double fem_mass_flow = NAN;  ///< the FEM discharge's classification: 1 mass flow, 0 not, NaN no discharge
+  double fem_k = NAN;          ///< the FEM's own lateral ratio k_global (vertical wall, middle 80 %)
+  std::string en_slenderness;  ///< EN 1991-4 class of h_c/d_c
+};
+
+/// Reads a case's FEM and analytic results (nominal or varied material). A run that failed or a
+/// result without the expected profiles leaves ok false with the reason in note.
+CaseLoads read_case_loads(const std::filesystem::path& fem_result, const std::filesystem::path& analytic_result,
+                          const DesignCase& c, double band, bool discharge);
+
+/// The hopper half-angle, deg, below which Jenike's criterion predicts mass flow in a plane
+/// (wedge) hopper of this material (fem::jenike_mass_flow_limit).
+double jenike_plane_limit_deg(double phi_i_deg, double phi_w_deg);
+
+/// "mass" or "funnel": Jenike's prediction for the case (a flat bottom: funnel).
+std::string predicted_flow_pattern(const DesignCase& c, double phi_i_deg, double phi_w_deg);
+
+}  // namespace silo::cli
