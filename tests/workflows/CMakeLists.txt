@@ -1,6 +1,6 @@
 silo_add_test_executable(silo_cli_tests
   SOURCES cli_test.cpp ensemble_test.cpp ensemble_failure_test.cpp mpi_launch_test.cpp study_test.cpp
-          stage_cache_test.cpp pipeline_stop_test.cpp pipeline_parts_test.cpp
+          stage_cache_test.cpp pipeline_stop_test.cpp pipeline_parts_test.cpp design_test.cpp
   LIBRARIES silo_workflows nlohmann_json::nlohmann_json)
 target_compile_definitions(silo_cli_tests PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>")
 add_dependencies(silo_cli_tests silo)

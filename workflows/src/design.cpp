@@ -24,8 +24,8 @@ namespace silo::cli {
 
 namespace {
 
-Scene read_design_scene(const fs::path& file) {
-  const Scene s = Scene::from_file(file, full_schema());
+Scene read_design_scene(const fs::path& file, const std::vector<std::string>& overrides) {
+  const Scene s = Scene::from_file(file, full_schema(), overrides);
   if (s.kind() != "design")
     throw InputError(
         fmt::format("{}: silo design needs a scene of kind 'design', this one is '{}'", file.string(), s.kind()));
@@ -73,7 +73,7 @@ void write_report(const DesignPlan& p, std::ostream& log) {
 void check_design_scene(const Scene& scene) { read_design(scene, ""); }
 
 int run_design(const DesignOptions& opt, std::ostream& log) {
-  const Scene scene = read_design_scene(opt.scene);
+  const Scene scene = read_design_scene(opt.scene, opt.overrides);
   DesignPlan plan = read_design(scene, opt.output_dir);  // everything checked before a folder is made
   // Under MPI only rank 0 writes the folder; another rank (maybe on another node) writes what
   // its runs read into a folder of its own and sends its results to rank 0 (design_jobs.hpp).

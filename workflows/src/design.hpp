@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "silo/core/scene.hpp"
 
@@ -14,9 +15,10 @@ namespace silo::cli {
 
 struct DesignOptions {
   std::filesystem::path scene;
-  std::filesystem::path output_dir;  ///< empty: results/<scene.name>
-  int parallel = 2;                  ///< runs at once (child processes of one thread each)
-  bool farm_over_ranks = false;      ///< under mpirun / srun: the runs go to the ranks
+  std::filesystem::path output_dir;    ///< empty: results/<scene.name>
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE on the design scene
+  int parallel = 2;                    ///< runs at once (child processes of one thread each)
+  bool farm_over_ranks = false;        ///< under mpirun / srun: the runs go to the ranks
   std::string command;
 };
 

@@ -95,7 +95,11 @@ void load_columns(Table& t, const DesignPlan& p, const DesignCase& c, const std:
   }
   t.number("fem_exceeds_en").push_back(exceeds ? 1.0 : 0.0);
   t.number("converged").push_back(l.converged ? 1.0 : 0.0);
-  std::string note = l.ok ? "" : l.note;
+  std::string note = l.note;
+  for (std::size_t v = 1; v < per_variant.size(); ++v)
+    if (!per_variant[v].ok || !per_variant[v].converged)
+      note += fmt::format("{}the {} run failed: no se where its loads are missing", note.empty() ? "" : "; ",
+                          p.variants[v].name);
   std::replace(note.begin(), note.end(), '\n', ' ');  // one line a case in the table
   t.text("note").push_back(note);
 }

@@ -216,6 +216,7 @@ void declare_design(CLI::App& app, Invocation& v) {
       ->required()
       ->check(CLI::ExistingFile);
   v.design->add_option("-o,--output-dir", v.design_dir, "folder of the table, figures, cache and logs");
+  v.design->add_option("--set", v.dopt.overrides, kSetHelp)->take_all();
   v.design->add_option("--threads", v.dopt.parallel, "runs at once, each on one thread (default: all cores)")
       ->check(CLI::Range(1, 1024));
   v.dopt.parallel = 0;
