@@ -9,7 +9,7 @@ add_dependencies(silo_cli_tests silo)
 # which Open MPI refuses unless both of its run-as-root variables are set; a machine with fewer
 # cores than ranks needs --oversubscribe (Open MPI's mpirun(1)).
 if(SILO_WITH_MPI AND MPIEXEC_EXECUTABLE)
-  add_executable(silo_mpi_tests mpi_farm_test.cpp)
+  add_executable(silo_mpi_tests mpi_farm_test.cpp design_mpi_test.cpp)
   target_link_libraries(silo_mpi_tests PRIVATE silo::core silo_warnings GTest::gtest_main)
   if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
     set(silo_mpiexec_preflags "--oversubscribe")
