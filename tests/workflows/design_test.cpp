@@ -54,7 +54,7 @@ TEST(DesignArithmetic, ZoneMaximaSplitTheWallAtTheTransitionBand) {
   EXPECT_EQ(f[0], 30.0);
   EXPECT_TRUE(std::isnan(f[1]) && std::isnan(f[2]));
   // Windows go by their centre: [3.5, 4.5] is centred at 4 m, the band's upper end.
-  const WindowProfile w{{4.6, 3.5, 0.0}, {5.6, 4.5, 1.0}, {12.0, 40.0, 5.0}};
+  const WindowProfile w{{4.6, 3.5, 0.0}, {5.6, 4.5, 1.0}, {12.0, 40.0, 5.0}, {false, false, true}, {1.0, 1.0, 1.0}};
   const ZoneValues mw = zone_maxima(w, c, 0.25);
   EXPECT_EQ(mw[0], 12.0);
   EXPECT_EQ(mw[1], 40.0);

@@ -172,19 +172,21 @@ def draw_flow_map(f, out):
     lo, hi = float(np.min(var)), float(np.max(var))
     if hi > lo:
         ax.axhspan(lo, hi, color="0.6", alpha=0.25, label="phi_w +-1 se")
-    for b in np.unique(beta[beta > 0]):
+    for n, b in enumerate(np.unique(beta[beta > 0])):
         idx = [i for i in range(len(beta)) if beta[i] == b]
-        kinds = sorted(set(fem[i] for i in idx if fem[i]))
-        label = "FEM: " + "/".join(kinds) if kinds else "FEM: no discharge"
-        filled = kinds == ["mass"]
+        mass = sum(1 for i in idx if fem[i] == "mass")
+        known = sum(1 for i in idx if fem[i])
+        label = "FEM: mass flow in %d of %d cases" % (mass, known) if known else "FEM: no discharge"
+        filled = known > 0 and mass == known
         ax.plot([b], [phi_w0], marker="o", ms=9, color="C0", mfc="C0" if filled else "white", ls="none")
-        ax.annotate("%g deg: %s" % (b, label), (b, phi_w0), textcoords="offset points", xytext=(6, 8), fontsize=8)
+        ax.annotate("%g deg: %s" % (b, label), (b, phi_w0), textcoords="offset points",
+                    xytext=(6, 10 if n % 2 == 0 else -18), fontsize=8)
     ax.set_xlim(0, 90)
     ax.set_ylim(0, float(np.max(phi_w)))
     ax.set_xlabel("hopper half-angle beta [deg]")
     ax.set_ylabel("wall friction angle phi_w [deg]")
-    ax.set_title("Flow pattern over the sweep (filled marker: the FEM discharge flows in mass flow;\n"
-                 "flat bottoms, beta = 90 deg, are funnel flow)", fontsize=9)
+    ax.set_title("Flow pattern over the sweep (filled marker: the FEM discharge is in mass flow in every\n"
+                 "case of that half-angle; flat bottoms, beta = 90 deg, are funnel flow)", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
@@ -261,7 +263,8 @@ def write_html(f, out, figures, states):
     n_exceed = int(np.sum(exceeds == 1))
     body = """<!DOCTYPE html><html><head><meta charset="utf-8"><title>silo design %(name)s</title>
 <style>body{font-family:sans-serif;margin:1.5em;max-width:1400px} table{border-collapse:collapse;font-size:12px}
-td,th{border:1px solid #bbb;padding:2px 6px;text-align:right} td:nth-child(2){text-align:left}
+td,th{border:1px solid #bbb;padding:2px 6px;text-align:right} td:nth-child(2){text-align:left;white-space:nowrap}
+td:last-child{text-align:left;font-size:11px;max-width:28em;color:#555} td:nth-child(n+6):not(:last-child){white-space:nowrap} th{text-align:center}
 tr.exceeds td:first-child{background:#f4c7c3} td.unsafe{background:#f9d6d2} td.unsafe.sure{background:#e8867b;font-weight:bold}
 td.na{color:#999} img{max-width:100%%;border:1px solid #ddd;margin:0.5em 0}</style></head><body>
 <h1>Design study %(name)s</h1>

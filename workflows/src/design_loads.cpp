@@ -22,9 +22,9 @@ PressureProfile read_profile(const ResultReader& r, const std::string& group) {
   return p;
 }
 
-// EN 1991-4's wall pressures as a designer takes them: at each height of the vertical wall the
-// largest of its three load cases (Table 3.1), then the hopper's from the transition down.
-PressureProfile en_envelope(const ResultReader& r, const std::string& state) {
+// EN 1991-4 on the vertical wall as a designer takes it: at each height the largest of its
+// three load cases (Table 3.1).
+PressureProfile en_vertical_wall(const ResultReader& r, const std::string& state) {
   PressureProfile env;
   for (const char* c : {"max_normal_pressure", "max_wall_friction", "max_vertical_load"}) {
     const PressureProfile p = read_profile(r, "/profiles/" + state + "/en1991_4_" + c);
@@ -37,10 +37,38 @@ PressureProfile en_envelope(const ResultReader& r, const std::string& state) {
       throw RunError("design: EN load cases on different heights in " + r.path().string());
     for (std::size_t i = 0; i < p.p.size(); ++i) env.p[i] = std::max(env.p[i], p.p[i]);
   }
-  const PressureProfile hopper = read_profile(r, "/profiles/" + state + "/en1991_4_hopper");
-  env.z.insert(env.z.end(), hopper.z.begin(), hopper.z.end());
-  env.p.insert(env.p.end(), hopper.p.begin(), hopper.p.end());
   return env;
+}
+
+// The mean of a profile over heights [a, b] (trapezoidal rule on its points, linear between
+// them); NaN if the profile does not reach into [a, b].
+double mean_over(const PressureProfile& p, double a, double b) {
+  double area = 0.0, length = 0.0;
+  for (std::size_t i = 1; i < p.z.size(); ++i) {
+    double lo = p.z[i - 1], hi = p.z[i], plo = p.p[i - 1], phi = p.p[i];
+    if (lo > hi) {
+      std::swap(lo, hi);
+      std::swap(plo, phi);
+    }
+    const double x0 = std::max(lo, a), x1 = std::min(hi, b);
+    if (!(x1 > x0)) continue;
+    const auto at = [&](double x) { return plo + (phi - plo) * (x - lo) / (hi - lo); };
+    area += 0.5 * (at(x0) + at(x1)) * (x1 - x0);
+    length += x1 - x0;
+  }
+  return length > 0.0 ? area / length : NAN;
+}
+
+// EN's pressure averaged over the FEM's windows, each over the wall part it lies on: the two
+// compared like with like, band against band. A vertical-wall window is covered by the solid
+// from its foot up (wall_windows.hpp), so the top one, which reaches past the FEM's surface,
+// is averaged over its covered part, as the FEM's mean is.
+WindowProfile en_over_windows(const PressureProfile& wall, const PressureProfile& hopper, const WindowProfile& fem) {
+  WindowProfile w = fem;
+  for (std::size_t i = 0; i < w.p.size(); ++i)
+    w.p[i] = w.hopper[i] ? mean_over(hopper, w.z0[i], w.z1[i])
+                         : mean_over(wall, w.z0[i], std::min(w.z1[i], w.z0[i] + w.covered[i]));
+  return w;
 }
 
 // The normal force of a profile on the vertical wall (z >= h_t), trapezoidal rule.
@@ -66,20 +94,33 @@ WindowProfile read_windows(const ResultReader& r, const std::string& group) {
   w.z0 = r.read_vector(group + "/z0");
   w.z1 = r.read_vector(group + "/z1");
   w.p = r.read_vector(group + "/normal");
+  for (double h : r.read_vector(group + "/hopper")) w.hopper.push_back(h != 0.0);
+  w.covered = r.read_vector(group + "/covered");
   return w;
 }
 
 void read_state(const ResultReader& fem, const ResultReader& an, const std::string& state, const DesignCase& c,
                 double band, StateLoads& out) {
   out.fem = read_profile(fem, "/profiles/" + state + "/fem_right");
-  out.en = en_envelope(an, state);
+  const PressureProfile wall = en_vertical_wall(an, state),
+                        hopper = read_profile(an, "/profiles/" + state + "/en1991_4_hopper");
+  out.en = wall;  // EN's envelope: the vertical wall's, then the hopper's from the transition down
+  out.en.z.insert(out.en.z.end(), hopper.z.begin(), hopper.z.end());
+  out.en.p.insert(out.en.p.end(), hopper.p.begin(), hopper.p.end());
   out.slice = read_profile(an, "/profiles/" + state + "/slice");
   if (out.fem.empty() || out.en.empty())
     throw RunError("no " + state + " FEM or EN profile in " + fem.path().string() + " / " + an.path().string());
   out.fem_windows = read_windows(fem, "/profiles/" + state + "/fem_right_windows");
   out.fem_peak = zone_maxima(out.fem, c, band);
-  out.fem_max = out.fem_windows.empty() ? out.fem_peak : zone_maxima(out.fem_windows, c, band);
-  out.en_max = zone_maxima(out.en, c, band);
+  out.en_peak = zone_maxima(out.en, c, band);
+  if (out.fem_windows.empty()) {
+    out.fem_max = out.fem_peak;
+    out.en_max = out.en_peak;
+  } else {
+    out.en_windows = en_over_windows(wall, hopper, out.fem_windows);
+    out.fem_max = zone_maxima(out.fem_windows, c, band);
+    out.en_max = zone_maxima(out.en_windows, c, band);
+  }
   out.slice_max = zone_maxima(out.slice, c, band);
   out.fem_wall_force =
       scalar_or_nan(fem, std::string("wall_resultant_vertical_normal_") + (state == "filled" ? "filled" : "discharge"));

@@ -31,8 +31,10 @@ struct PressureProfile {
 /// the wall (fem/include/silo/fem/wall_windows.hpp says why a pointwise pressure next to the
 /// transition's corner or the outlet edge is not a design quantity).
 struct WindowProfile {
-  std::vector<double> z0, z1;  ///< heights of each window's ends, m
-  std::vector<double> p;       ///< mean normal pressure over the window, Pa
+  std::vector<double> z0, z1;   ///< heights of each window's ends, m
+  std::vector<double> p;        ///< mean normal pressure over the window, Pa
+  std::vector<bool> hopper;     ///< the window lies on the hopper wall
+  std::vector<double> covered;  ///< length of the window in contact with the solid, m
   bool empty() const { return p.empty(); }
 };
 
@@ -48,10 +50,12 @@ ZoneValues zone_maxima(const WindowProfile& w, const DesignCase& c, double band)
 struct StateLoads {
   PressureProfile fem, en, slice;
   WindowProfile fem_windows;  ///< empty when the FEM wrote none (a filling-only run)
-  /// FEM: the largest window mean (the pointwise maximum when there are no windows); EN and the
-  /// slice method: pointwise (smooth closed forms).
+  WindowProfile en_windows;   ///< EN's envelope averaged over the FEM's windows
+  /// The maxima compared: the largest window mean of the FEM and of EN over the same windows
+  /// (both pointwise when the FEM wrote no windows); the slice method's pointwise.
   ZoneValues fem_max = no_zone_values(), en_max = no_zone_values(), slice_max = no_zone_values();
   ZoneValues fem_peak = no_zone_values();  ///< the FEM's pointwise maxima, mesh dependent at a corner
+  ZoneValues en_peak = no_zone_values();   ///< EN's pointwise maxima
   double fem_wall_force = NAN;             ///< normal force on one vertical wall, N/m (the FEM's resultant)
   double en_wall_force = NAN;              ///< EN's envelope integrated over the vertical wall, N/m
 };

@@ -83,6 +83,7 @@ void load_columns(Table& t, const DesignPlan& p, const DesignCase& c, const std:
       t.number("en_" + tag + "_max_pa").push_back(en);
       t.number("slice_" + tag + "_max_pa").push_back(state_of(l, s).slice_max[zi]);
       t.number("fem_" + tag + "_peak_pa").push_back(state_of(l, s).fem_peak[zi]);
+      t.number("en_" + tag + "_peak_pa").push_back(state_of(l, s).en_peak[zi]);
       t.number("ratio_fem_en_" + tag).push_back(ratio(fem, en));
       t.number("fem_" + tag + "_se_pa").push_back(spread_of(p.variants, fem_v).se);
       t.number("ratio_fem_en_" + tag + "_se").push_back(spread_of(p.variants, ratio_v).se);
