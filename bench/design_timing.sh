@@ -4,7 +4,8 @@
 # from an empty folder, two runs at a time on two cores; then the full mesh on the one-outlet,
 # nominal-material subset (--set design.uncertainty.enabled=false, one outlet width), from
 # which the full design's time is projected (runs scale with cases x materials). Appends the
-# loads, outputs and times to bench/design_timing.log; bench/design_results.md holds the figures.
+# loads, the runs' summary and failures and the times to bench/design_timing.log;
+# bench/design_results.md holds the figures.
 # Usage: bench/design_timing.sh [build/bin/silo]
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -13,11 +14,32 @@ silo=${1:-$here/../build/bin/silo}
 scene=$here/../data/design/table1_sand.toml
 log=$here/design_timing.log
 work=$(mktemp -d)
+# timed_run into a scratch file, then the lines that matter into the log.
+timed() {
+  : > "$work/out"
+  timed_run "$work/out" "$@"
+  grep -E "load average|time: |runs: |FAILED|run failed" "$work/out" >> "$log"
+}
 echo "== $(date -u +%FT%TZ) $($silo --version), $(nproc) cores" >> "$log"
 echo "-- quick mesh, the whole example" >> "$log"
-timed_run "$log" nice -n 15 "$silo" design "$scene" -o "$work/quick" --threads 2
+timed nice -n 15 "$silo" design "$scene" -o "$work/quick" --threads 2
 echo "-- full mesh, nominal material, outlet B = 1 m (15 cases)" >> "$log"
-timed_run "$log" nice -n 15 "$silo" design "$scene" -o "$work/full_subset" --threads 2 \
+timed nice -n 15 "$silo" design "$scene" -o "$work/full_subset" --threads 2 \
   --set design.mesh=full --set design.uncertainty.enabled=false --set "design.outlet_widths=[1.0]"
-grep -h "runs:" "$log" | tail -2
+echo "-- full mesh, nominal material, outlet B = 0.5 m, h_c/d_c 0.5 and 4 (6 cases)" >> "$log"
+timed nice -n 15 "$silo" design "$scene" -o "$work/full_b05" --threads 2 --set design.mesh=full \
+  --set design.uncertainty.enabled=false --set "design.outlet_widths=[0.5]" --set "design.slenderness=[0.5,4.0]"
+echo "-- FEM/EN of the zone maxima, quick / full mesh (the full_b05 cases)" >> "$log"
+/usr/bin/python3 - "$work/quick/design.csv" "$work/full_b05/design.csv" >> "$log" <<'PY'
+import csv, sys
+quick = list(csv.DictReader(open(sys.argv[1])))
+keys = ("slenderness_hc_over_dc", "hopper_half_angle_deg", "outlet_width_m")
+for f in csv.DictReader(open(sys.argv[2])):
+    q = next(r for r in quick if all(float(r[k]) == float(f[k]) for k in keys))
+    cells = ["%s %s / %s" % (t, q["ratio_fem_en_" + t][:4], f["ratio_fem_en_" + t][:4])
+             for s in ("filled", "discharge") for z in ("wall", "transition", "hopper")
+             for t in ["%s_%s" % (s, z)]]
+    print(f["label"], "|", "; ".join(cells))
+PY
+grep -h "runs:" "$log" | tail -3
 rm -rf "$work"
