@@ -36,7 +36,7 @@ quick = list(csv.DictReader(open(sys.argv[1])))
 keys = ("slenderness_hc_over_dc", "hopper_half_angle_deg", "outlet_width_m")
 for f in csv.DictReader(open(sys.argv[2])):
     q = next(r for r in quick if all(float(r[k]) == float(f[k]) for k in keys))
-    cells = ["%s %s / %s" % (t, q["ratio_fem_en_" + t][:4], f["ratio_fem_en_" + t][:4])
+    cells = ["%s %.2f / %.2f" % (t, float(q["ratio_fem_en_" + t]), float(f["ratio_fem_en_" + t]))
              for s in ("filled", "discharge") for z in ("wall", "transition", "hopper")
              for t in ["%s_%s" % (s, z)]]
     print(f["label"], "|", "; ".join(cells))
