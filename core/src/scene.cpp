@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "silo/core/assert.hpp"
+#include "silo/core/text_file.hpp"
 
 namespace silo {
 namespace {
@@ -401,14 +402,12 @@ void add_defaults(const Schema& schema, const SceneKindSpec& kind, std::map<std:
 
 Scene Scene::from_file(const std::filesystem::path& file, const Schema& schema,
                        const std::vector<std::string>& overrides) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  const auto text = read_text_file(file);
+  if (!text) {
     throw InputError(fmt::format("cannot read scene file '{}': {}", file.string(),
                                  std::filesystem::exists(file) ? "permission denied or not a file" : "no such file"));
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return from_text(ss.str(), file.string(), schema, overrides);
+  return from_text(*text, file.string(), schema, overrides);
 }
 
 Scene Scene::from_text(const std::string& text, const std::string& origin, const Schema& schema,
@@ -450,6 +449,12 @@ const std::vector<std::string>& Scene::string_list(const std::string& key) const
   return std::get<std::vector<std::string>>(entry(key).value);
 }
 double Scene::angle_rad(const std::string& key) const { return number(key) * std::numbers::pi / 180.0; }
+
+std::filesystem::path Scene::file_path(const std::string& key) const {
+  std::filesystem::path p = string(key);
+  if (!p.empty() && p.is_relative()) p = std::filesystem::path(origin_).parent_path() / p;
+  return p;
+}
 
 InputError Scene::error(const std::string& key, const std::string& what_is_allowed) const {
   const auto it = entries_.find(key);

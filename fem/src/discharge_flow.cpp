@@ -4,30 +4,18 @@
 #include <cmath>
 
 namespace silo::fem {
-namespace {
-
-// Area of a quadrilateral element by the shoelace formula, m^2 (the Gauss weights are not kept
-// with the state).
-double quad_area(const Mesh& mesh, std::size_t e) {
-  const auto& el = mesh.elements[e];
-  double a = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    const auto& p = mesh.nodes[el[i]];
-    const auto& q = mesh.nodes[el[(i + 1) % 4]];
-    a += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * std::abs(a);
-}
-
-}  // namespace
-
 double wall_abscissa(const SiloMeshOptions& m, double z) {
   if (!m.hopper || z >= m.hopper_height) return 0.5 * m.width;
   const double t = std::max(0.0, z) / m.hopper_height;
   return 0.5 * m.outlet_width + t * 0.5 * (m.width - m.outlet_width);
 }
 
-double continuity_mean_speed(const SiloMeshOptions& m, double z) { return 0.5 * m.outlet_width / wall_abscissa(m, z); }
+double continuity_mean_speed(const SiloMeshOptions& m, double z) {
+  // The flux through the outlet crosses every section: B/2 over x_wall per unit thickness, the
+  // disc's area pi (B/2)^2 over pi r_wall^2 in a circular silo.
+  const double ratio = 0.5 * m.outlet_width / wall_abscissa(m, z);
+  return m.section == Section::kAxisymmetric ? ratio * ratio : ratio;
+}
 
 ElementFlow element_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
                          double threshold) {
@@ -45,7 +33,8 @@ ElementFlow element_flow(const SolidModel& model, const Eigen::VectorXd& v, cons
     f.flowing[e] = f.ratio[e] >= threshold;
     for (int q = 0; q < 4; ++q)
       if (model.states()[4 * e + q].status != MaterialStatus::kElastic) f.plastic_rate[e] = 1;
-    if (!f.flowing[e]) f.stagnant_area += quad_area(mesh, e);
+    if (!f.flowing[e])
+      f.stagnant_area += std::abs(mesh.signed_area(e));  // the Gauss weights are not kept with the state
   }
   return f;
 }

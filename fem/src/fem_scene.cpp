@@ -68,8 +68,19 @@ FillOptions fill_options(const Scene& s) {
   o.mesh.hopper = s.string("geometry.bottom") == "hopper";
   o.mesh.hopper_height = s.number("geometry.hopper_height");
   o.mesh.outlet_width = s.number("geometry.outlet_width");
-  if (s.string("geometry.shape") != "plane")
-    throw s.error("geometry.shape", "the FEM is plane strain (allowed: \"plane\")");
+  // A circular silo is modelled by its meridian half-plane, the axis on the left (section.hpp).
+  if (s.string("geometry.shape") == "axisymmetric") {
+    o.mesh.section = Section::kAxisymmetric;
+    if (s.string("fem.analysis") != "fill")
+      throw s.error("geometry.shape",
+                    "\"plane\" with fem.analysis = \"" + s.string("fem.analysis") +
+                        "\" (the FEM discharge of a circular silo is not verified: its solid hangs as a dome over the "
+                        "gate, bench/fem_axisym_results.md; allowed with \"axisymmetric\": fem.analysis = \"fill\")");
+    if (s.string("fem.mesh.symmetry") == "full")
+      throw s.error("fem.mesh.symmetry",
+                    "\"auto\" or \"half\" with geometry.shape = \"axisymmetric\" (the model is "
+                    "the meridian half-plane 0 <= r <= width/2, the axis held at u_r = 0)");
+  }
   if (o.mesh.outlet_width >= o.mesh.width)
     throw s.error("geometry.outlet_width", "0 <= outlet_width < width = " + num(o.mesh.width) + " m");
   if (o.mesh.hopper) {
@@ -153,12 +164,11 @@ FillOptions fill_options(const Scene& s) {
   o.solver.max_iterations = static_cast<int>(s.integer("fem.solver.max_iterations"));
   o.solver.watchdog = static_cast<int>(s.integer("fem.solver.watchdog"));
   o.solver.fallback_iterations = static_cast<int>(s.integer("fem.solver.fallback_iterations"));
-  if (const std::string& file = s.string("fem.material_file"); !file.empty()) {
+  if (!s.string("fem.material_file").empty()) {
     // A calibrated macro material replaces the scene's solid and material keys unchanged;
     // the scene's cohesion stays as a floor, since it is the numerical cohesion that layered
     // filling needs (see the exercise scenes).
-    std::filesystem::path p(file);
-    if (p.is_relative()) p = std::filesystem::path(s.origin()).parent_path() / p;
+    const std::filesystem::path p = s.file_path("fem.material_file");
     if (!std::filesystem::exists(p))
       throw s.error("fem.material_file", "no such material file (" + p.string() +
                                              "); allowed: a TOML file "
@@ -226,7 +236,6 @@ void check_fill_test_source(const Scene& s, const FillOptions& o) {
 }
 
 void apply_macro_material(const MacroMaterial& m, FillOptions& o) {
-  constexpr double kDeg = std::numbers::pi / 180.0;
   o.unit_weight = m.density * kGravity;
   o.phi = m.phi_deg * kDeg;
   o.psi = m.psi_deg * kDeg;

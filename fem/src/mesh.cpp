@@ -14,6 +14,17 @@ Eigen::Vector2d Mesh::centroid(int e) const {
   return 0.25 * c;
 }
 
+double Mesh::signed_area(std::size_t e) const {
+  const auto& q = elements[e];
+  double area2 = 0.0;
+  for (int a = 0; a < 4; ++a) {
+    const auto& p = nodes[q[a]];
+    const auto& r = nodes[q[(a + 1) % 4]];
+    area2 += p.x() * r.y() - r.x() * p.y();
+  }
+  return 0.5 * area2;
+}
+
 double silo_bottom(const SiloMeshOptions& o, double x) {
   if (!o.hopper) return 0.0;
   const double ax = std::abs(x);
@@ -23,9 +34,11 @@ double silo_bottom(const SiloMeshOptions& o, double x) {
 }
 
 double silo_top(const SiloMeshOptions& o, double x) {
-  // Heap with slope tan(repose) and apex at x = 0; the mean of |x| over [-W/2, W/2] is W/4.
+  // Heap with slope tan(repose) and apex at x = 0; the mean of |x| over [-W/2, W/2] is W/4, the
+  // mean of r over a disc of radius W/2 (weight 2 pi r dr) is (2/3)(W/2) = W/3.
   const double t = std::tan(o.repose);
-  return o.mean_fill_height + 0.25 * o.width * t - std::abs(x) * t;
+  const double mean_distance = o.section == Section::kAxisymmetric ? o.width / 3.0 : 0.25 * o.width;
+  return o.mean_fill_height + mean_distance * t - std::abs(x) * t;
 }
 
 namespace {
@@ -51,6 +64,10 @@ std::vector<double> graded(double length, int n, double grading) {
 
 Mesh make_silo_mesh(const SiloMeshOptions& o) {
   if (o.nx < 1 || o.ny < 1) throw InputError("fem.mesh.nx and fem.mesh.ny must be at least 1");
+  if (o.section == Section::kAxisymmetric && !o.half)
+    throw InputError(
+        "fem.mesh.symmetry = \"full\" with geometry.shape = \"axisymmetric\" (allowed: \"auto\", "
+        "\"half\": the meridian half-plane 0 <= r <= W/2 is the model)");
   if (!o.half && o.nx % 2 != 0)
     throw InputError("fem.mesh.nx = " + std::to_string(o.nx) +
                      " must be even for a full model (the mesh is symmetric about x = 0)");
@@ -94,16 +111,8 @@ Mesh make_silo_mesh(const SiloMeshOptions& o) {
   for (int i = 0; i + 1 < m.node_columns; ++i)
     for (int j = 0; j < o.ny; ++j)
       m.elements.push_back({m.node(i, j), m.node(i + 1, j), m.node(i + 1, j + 1), m.node(i, j + 1)});
-  for (std::size_t e = 0; e < m.elements.size(); ++e) {
-    const auto& q = m.elements[e];
-    double area2 = 0.0;
-    for (int a = 0; a < 4; ++a) {
-      const auto& p = m.nodes[q[a]];
-      const auto& r = m.nodes[q[(a + 1) % 4]];
-      area2 += p.x() * r.y() - r.x() * p.y();
-    }
-    if (area2 <= 0.0) throw InputError("mesh element " + std::to_string(e) + " has no area");
-  }
+  for (std::size_t e = 0; e < m.elements.size(); ++e)
+    if (m.signed_area(e) <= 0.0) throw InputError("mesh element " + std::to_string(e) + " has no area");
   return m;
 }
 

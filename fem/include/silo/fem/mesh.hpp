@@ -1,10 +1,13 @@
 #pragma once
-/// Structured quadrilateral meshes of a plane silo fill (flat bottom or the plane hopper of
-/// exercise 3), columns graded towards the walls, top surface flat or at the angle of repose.
+/// Structured quadrilateral meshes of a silo fill (flat bottom or the plane hopper of exercise 3;
+/// for a circular silo the meridian half-plane 0 <= r <= R = W/2 with the axis on the left, a
+/// cone for a hopper), columns graded towards the walls, top surface flat or at the angle of repose.
 #include <array>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "silo/fem/section.hpp"
 
 namespace silo::fem {
 
@@ -16,9 +19,14 @@ struct Mesh {
   int node(int i, int j) const { return i * node_rows + j; }
   /// Centroid of element e, m.
   Eigen::Vector2d centroid(int e) const;
+  /// Signed area of element e by the shoelace formula, m^2: positive when counter-clockwise.
+  double signed_area(std::size_t e) const;
 };
 
 struct SiloMeshOptions {
+  /// Plane strain, or axisymmetric (section.hpp): a circular silo of diameter `width`, modelled
+  /// on the half-plane x = r >= 0 only (half), a hopper being a cone.
+  Section section = Section::kPlaneStrain;
   double width = 5.0;              ///< W, m
   bool hopper = false;             ///< plane hopper from (+-W/2, h_t) to (+-B/2, 0)
   double hopper_height = 8.0;      ///< h_t, m
@@ -36,7 +44,8 @@ struct SiloMeshOptions {
 /// Height of the bottom (flat base or hopper wall) at abscissa x, m.
 double silo_bottom(const SiloMeshOptions& o, double x);
 /// Height of the top surface at x, m: flat at the mean height, or a symmetric heap with the
-/// slope `repose` whose mean over the cross-section equals mean_fill_height.
+/// slope `repose` whose mean over the cross-section equals mean_fill_height (the mean over the
+/// width of a plane silo, over the circle's area for a cone in a circular one).
 double silo_top(const SiloMeshOptions& o, double x);
 
 /// Column abscissae and node rows mapped between silo_bottom and silo_top. For a hopper one
