@@ -106,10 +106,15 @@ TEST(DesignArithmetic, MeshRowsStayBelowTheOutletWidth) {
 TEST(DesignArithmetic, JenikeFlowPatternOfTheSweep) {
   // Exercise 3's figures (data/exercises/ex3_discharge_fem.toml): plane-flow limit 45.9 deg for
   // phi_i = 35, phi_w = 18 deg; a flat bottom is funnel flow.
-  EXPECT_NEAR(jenike_plane_limit_deg(35.0, 18.0), 45.911, 0.01);
+  EXPECT_NEAR(jenike_limit_deg(35.0, 18.0), 45.911, 0.01);
+  EXPECT_NEAR(jenike_limit_deg(35.0, 18.0, true), 37.911, 0.01);  // a cone: 8 deg less
   DesignCase c = hopper_case();
   EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "mass");
   c.half_angle = 50.0;
+  EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "funnel");
+  c.half_angle = 40.0;  // between the cone's limit and the wedge's
+  EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "mass");
+  c.axisymmetric = true;
   EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "funnel");
   c.half_angle = 0.0;
   EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "funnel");
@@ -125,22 +130,23 @@ double interpolate(const std::vector<double>& z, const std::vector<double>& p, d
   return NAN;
 }
 
-TEST(Design, SlenderFlatSiloMatchesJanssenAndEnFilling) {
-  // The configuration in which the FEM is verified against Janssen (SiloFill.
-  // SlippingWallFollowsJanssenWithItsOwnK, tests/fem/silo_fill_test.cpp: an elastic fill on a
-  // smooth base, flat top, walls of friction mu, 8 element columns over a 1 m half width and
-  // rows of about 0.33 m, H/W = 15, within 2 % of plane Janssen with the model's own K over
-  // 10-90 % of the height, i.e. from 1.5 W above the base to 1.5 W below the surface, clear of
-  // the disturbance at either end), built by a design scene with the calibrated material:
-  // d_c = 2 m, h_c/d_c = 8 and B = 0.35 m, so that the quick mesh has the same columns and rows
-  // of at most 0.9 B = 0.32 m, checked from 1.5 d_c above the base to 1.5 d_c below the surface.
-  // EN 1991-4's filling load with its mean values (a_K = a_mu = a_phi = 1) is plane Janssen with
-  // the material's K, so it differs from the FEM by the 2 % plus what the two K change in
-  // Janssen's closed form.
-  const fs::path dir = scratch("janssen");
+// A slender flat silo of d_c = 2 m, h_c/d_c = 8, B = 0.35 m in the configuration in which the
+// FEM is verified against Janssen: an elastic fill on a smooth base, flat top, walls of friction
+// mu, 8 element columns across the 1 m (half) width, rows of about 0.3-0.5 m, Janssen with the
+// model's own K from 1.5 d_c above the base to 1.5 d_c below the surface (the middle 80 % of
+// the H/W = 15 silos of SiloFill.SlippingWallFollowsJanssenWithItsOwnK, tests/fem/
+// silo_fill_test.cpp, within 2 %, and of AxisymmetricSilo.SlippingWallFollowsAxisymmetric
+// JanssenWithItsOwnK, tests/fem/axisymmetric_silo_test.cpp, within 1 %), here built by a design
+// scene with the calibrated material; the quick mesh's rows are at most 0.9 B = 0.32 m. EN
+// 1991-4's filling load with its mean values (a_K = a_mu = a_phi = 1) is Janssen with the
+// material's K, so it differs from the FEM by `tolerance` plus what the two K change in
+// Janssen's closed form. R_h = A/U: d_c/2 between two walls, d_c/4 in a circle.
+void expect_janssen_and_en_filling(const std::string& shape, double tolerance) {
+  const fs::path dir = scratch("janssen_" + shape);
   const std::string data = (source_dir() / "data" / "design").string();
   std::ofstream(dir / "janssen.toml")
       << "[scene]\nkind = \"design\"\nname = \"janssen_check\"\n[design]\n"
+      << "shape = \"" << shape << "\"\n"
       << "material_file = \"" << data << "/table1_sand.material.toml\"\n"
       << "fem_scene = \"" << data << "/table1_sand_fem.toml\"\n"
       << "fem_set = [\"fem.material.model=elastic\", \"fem.material.elasticity=linear\", "
@@ -155,24 +161,36 @@ TEST(Design, SlenderFlatSiloMatchesJanssenAndEnFilling) {
   const ResultReader r(dir / "out" / "design.h5");
   const MacroMaterial m = read_macro_material_toml(source_dir() / "data/design/table1_sand.material.toml");
   const double mu = std::tan(m.phi_wall_deg * 3.14159265358979323846 / 180.0), w = 2.0, h = 16.0;
+  const double rh = shape == "axisymmetric" ? 0.25 * w : 0.5 * w;
   const double gamma = read(r, "/cases/unit_weight_n_per_m3")[0], k = read(r, "/cases/fem_k_global")[0];
   ASSERT_NEAR(read(r, "/cases/fill_height_m")[0], h, 1e-12);
-  const auto janssen = [&](double kk, double z) {
-    return gamma * w / (2 * mu) * (1 - std::exp(-2 * mu * kk * (h - z) / w));
-  };
+  const auto janssen = [&](double kk, double z) { return gamma * rh / mu * (1 - std::exp(-mu * kk * (h - z) / rh)); };
   const auto z = read(r, "/cases/case_000/filled/fem/z"), p = read(r, "/cases/case_000/filled/fem/normal");
   const auto ze = read(r, "/cases/case_000/filled/en/z"), pe = read(r, "/cases/case_000/filled/en/normal");
   int checked = 0;
   for (std::size_t i = 0; i < z.size(); ++i) {
     if (z[i] < 1.5 * w || z[i] > h - 1.5 * w) continue;
     const double pj = janssen(k, z[i]);
-    EXPECT_NEAR(p[i], pj, 0.02 * pj) << "z = " << z[i] << ", FEM k = " << k;
-    const double tol = 0.02 * pj + std::abs(pj - janssen(m.k_janssen, z[i]));
+    EXPECT_NEAR(p[i], pj, tolerance * pj) << shape << ", z = " << z[i] << ", FEM k = " << k;
+    const double tol = tolerance * pj + std::abs(pj - janssen(m.k_janssen, z[i]));
     EXPECT_NEAR(p[i], interpolate(ze, pe, z[i]), tol)
-        << "z = " << z[i] << ", FEM k = " << k << ", EN K = " << m.k_janssen;
+        << shape << ", z = " << z[i] << ", FEM k = " << k << ", EN K = " << m.k_janssen;
     ++checked;
   }
   EXPECT_GT(checked, 15);
+}
+
+TEST(Design, SlenderFlatSiloMatchesJanssenAndEnFilling) { expect_janssen_and_en_filling("plane", 0.02); }
+
+TEST(Design, SlenderFlatCircularSiloMatchesAxisymmetricJanssenAndEnFilling) {
+  expect_janssen_and_en_filling("axisymmetric", 0.01);
+}
+
+TEST(Design, ACircularDesignThatDischargesIsRefused) {
+  const Outcome o = run_silo("check " + (source_dir() / "data/design/table1_sand.toml").string() +
+                             " --set design.shape=axisymmetric");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("design.discharge"), std::string::npos) << o.output;
 }
 
 std::map<fs::path, fs::file_time_type> log_times(const fs::path& dir) {

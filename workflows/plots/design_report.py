@@ -90,8 +90,8 @@ def draw_envelopes(f, out, discharge):
                 axes[-1][c].set_xlabel("wall normal pressure p / (gamma R) [-]")
             handles, labels = axes[-1][-1].get_legend_handles_labels()
             fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
-            fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m. R = d_c/2; h: equivalent surface above "
-                         "the outlet; dotted: transition.\nThin FEM lines: pointwise pressures (a corner's peak runs "
+            fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m. R: hydraulic radius (d_c/2 between "
+                         "two walls, d_c/4 in a circle); h: equivalent surface above the outlet; dotted: transition.\nThin FEM lines: pointwise pressures (a corner's peak runs "
                          "off the scale); thick: means over windows of pi d_c/16 (EN 5.2.1.2)" % (w, b),
                          fontsize=9, y=0.998)
             fig.tight_layout(rect=(0, 0.04, 1, 0.965))
@@ -167,8 +167,10 @@ def draw_flow_map(f, out):
     beta = column(f, "hopper_half_angle_deg")
     fem = text_lines(f, "/cases/flow_pattern_fem")
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    ax.fill_betweenx(phi_w, 0, limit, color="C2", alpha=0.15, label="mass flow (Jenike, plane flow)")
-    ax.plot(limit, phi_w, color="C2", lw=1.5, label="Jenike plane-flow limit, phi_i = %.1f deg" % phi_i)
+    flow = f["/flow_map"].attrs["flow"] if "flow" in f["/flow_map"].attrs else "plane"
+    flow = flow.decode() if isinstance(flow, bytes) else str(flow)
+    ax.fill_betweenx(phi_w, 0, limit, color="C2", alpha=0.15, label="mass flow (Jenike, %s flow)" % flow)
+    ax.plot(limit, phi_w, color="C2", lw=1.5, label="Jenike %s-flow limit, phi_i = %.1f deg" % (flow, phi_i))
     lo, hi = float(np.min(var)), float(np.max(var))
     if hi > lo:
         ax.axhspan(lo, hi, color="0.6", alpha=0.25, label="phi_w +-1 se")

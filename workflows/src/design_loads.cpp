@@ -189,13 +189,13 @@ CaseLoads read_case_loads(const fs::path& fem_result, const fs::path& analytic_r
   return out;
 }
 
-double jenike_plane_limit_deg(double phi_i_deg, double phi_w_deg) {
-  return fem::jenike_mass_flow_limit(phi_i_deg * kDegree, phi_w_deg * kDegree, true) / kDegree;
+double jenike_limit_deg(double phi_i_deg, double phi_w_deg, bool conical) {
+  return fem::jenike_mass_flow_limit(phi_i_deg * kDegree, phi_w_deg * kDegree, !conical) / kDegree;
 }
 
 std::string predicted_flow_pattern(const DesignCase& c, double phi_i_deg, double phi_w_deg) {
   if (!c.hopper()) return "funnel";
-  return c.half_angle <= jenike_plane_limit_deg(phi_i_deg, phi_w_deg) ? "mass" : "funnel";
+  return c.half_angle <= jenike_limit_deg(phi_i_deg, phi_w_deg, c.axisymmetric) ? "mass" : "funnel";
 }
 
 }  // namespace silo::cli

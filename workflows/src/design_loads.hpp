@@ -77,8 +77,8 @@ CaseLoads read_case_loads(const std::filesystem::path& fem_result, const std::fi
                           const DesignCase& c, double band, bool discharge);
 
 /// The hopper half-angle, deg, below which Jenike's criterion predicts mass flow in a plane
-/// (wedge) hopper of this material (fem::jenike_mass_flow_limit).
-double jenike_plane_limit_deg(double phi_i_deg, double phi_w_deg);
+/// (wedge) hopper of this material, or a conical one (fem::jenike_mass_flow_limit).
+double jenike_limit_deg(double phi_i_deg, double phi_w_deg, bool conical = false);
 
 /// "mass" or "funnel": Jenike's prediction for the case (a flat bottom: funnel).
 std::string predicted_flow_pattern(const DesignCase& c, double phi_i_deg, double phi_w_deg);

@@ -61,7 +61,7 @@ void load_columns(Table& t, const DesignPlan& p, const DesignCase& c, const std:
   const CaseLoads& l = per_variant.front();
   const MacroMaterial& m = p.variants.front().material;
   t.text("en_slenderness_class").push_back(l.en_slenderness);
-  t.number("jenike_limit_deg").push_back(jenike_plane_limit_deg(m.phi_deg, m.phi_wall_deg));
+  t.number("jenike_limit_deg").push_back(jenike_limit_deg(m.phi_deg, m.phi_wall_deg, c.axisymmetric));
   t.text("flow_pattern_jenike").push_back(predicted_flow_pattern(c, m.phi_deg, m.phi_wall_deg));
   t.text("flow_pattern_fem").push_back(std::isnan(l.fem_mass_flow) ? "" : (l.fem_mass_flow == 1.0 ? "mass" : "funnel"));
   t.number("unit_weight_n_per_m3").push_back(l.unit_weight);
@@ -146,12 +146,12 @@ std::string lines(const std::vector<std::string>& v) {
   return out;
 }
 
-// One profile with its normalised form: p / (gamma R) against z / h, R = d_c / 2 the hydraulic
-// radius of a plane silo and h the height of the equivalent surface above the outlet.
+// One profile with its normalised form: p / (gamma R) against z / h, R the hydraulic radius
+// (DesignCase::hydraulic_radius) and h the height of the equivalent surface above the outlet.
 void write_profile(ResultWriter& w, const std::string& g, const PressureProfile& prof, const std::vector<double>& se,
                    const DesignCase& c, double gamma) {
   if (prof.empty()) return;
-  const double scale = gamma * 0.5 * c.width;
+  const double scale = gamma * c.hydraulic_radius();
   std::vector<double> zh, ph, sh;
   for (std::size_t i = 0; i < prof.z.size(); ++i) {
     zh.push_back(prof.z[i] / c.fill_height);
@@ -168,7 +168,7 @@ void write_profile(ResultWriter& w, const std::string& g, const PressureProfile&
 
 void write_windows(ResultWriter& w, const std::string& g, const WindowProfile& win, const DesignCase& c, double gamma) {
   if (win.empty()) return;
-  const double scale = gamma * 0.5 * c.width;
+  const double scale = gamma * c.hydraulic_radius();
   std::vector<double> a, b, p;
   for (std::size_t i = 0; i < win.p.size(); ++i) {
     a.push_back(win.z0[i] / c.fill_height);
@@ -270,13 +270,14 @@ void write_uncertainty(ResultWriter& w, const DesignPlan& p, const DesignLoads& 
   fs::rename(tmp, csv);
 }
 
-// Jenike's plane-flow limit of the hopper half-angle over a range of wall friction angles, at
-// the material's phi_i: the boundary the flow-pattern map draws.
+// Jenike's limit of the hopper half-angle (plane flow, or conical for circular silos) over a
+// range of wall friction angles, at the material's phi_i: the boundary the flow-pattern map draws.
 void write_flow_map(ResultWriter& w, const DesignPlan& p) {
   const MacroMaterial& m = p.variants.front().material;
+  const bool conical = p.shape == "axisymmetric";
   std::vector<double> phi_w, limit;
   for (double a = 0.0; a <= 45.0 + 1e-9; a += 0.5) {
-    const double l = jenike_plane_limit_deg(m.phi_deg, a);
+    const double l = jenike_limit_deg(m.phi_deg, a, conical);
     if (!(l > 0.0)) break;
     phi_w.push_back(a);
     limit.push_back(l);
@@ -285,6 +286,7 @@ void write_flow_map(ResultWriter& w, const DesignPlan& p) {
   w.write_vector("/flow_map/jenike_limit_deg", limit, "deg");
   w.set_attribute("/flow_map", "phi_i_deg", m.phi_deg);
   w.set_attribute("/flow_map", "phi_w_deg", m.phi_wall_deg);
+  w.set_attribute("/flow_map", "flow", conical ? "conical" : "plane");
   std::vector<double> phi_w_var;
   for (const auto& v : p.variants) phi_w_var.push_back(v.material.phi_wall_deg);
   w.write_vector("/flow_map/variant_phi_w_deg", phi_w_var, "deg");
@@ -303,6 +305,7 @@ void write_provenance(ResultWriter& w, const Scene& design, const DesignPlan& p,
   w.set_attribute(g, "fem_scene", p.fem_scene.string());
   w.set_attribute(g, "fem_scene_hash", p.fem_scene_hash);
   w.set_attribute(g, "mesh", p.mesh);
+  w.set_attribute(g, "shape", p.shape);
   w.set_attribute(g, "loading", p.loading);
   w.set_attribute(g, "discharge", static_cast<std::int64_t>(p.discharge ? 1 : 0));
   w.set_attribute(g, "transition_band", p.transition_band);

@@ -51,6 +51,7 @@ std::string number_text(double v) { return fmt::format("{:g}", v); }
 
 // The grid of the swept lists, widths outermost and outlets innermost.
 std::vector<DesignCase> design_cases(const Scene& s, const MacroMaterial& m) {
+  const bool circular = s.string("design.shape") == "axisymmetric";
   const auto& widths = sweep(s, "design.widths");
   const auto& slender = sweep(s, "design.slenderness");
   const auto& angles = sweep(s, "design.hopper_half_angles");
@@ -76,11 +77,14 @@ std::vector<DesignCase> design_cases(const Scene& s, const MacroMaterial& m) {
           c.slenderness = sl;
           c.half_angle = a;
           c.outlet_width = b;
+          c.axisymmetric = circular;
           c.hopper_height = a > 0.0 ? 0.5 * (w - b) / std::tan(a * kDegree) : 0.0;
           c.fill_height = c.hopper_height + sl * w;
-          // The FEM's heap at the angle of repose has its mean at fill_height and its apex a
-          // quarter of d_c tan(phi_r) above (a triangle over the width): the walls reach past it.
-          c.wall_height = c.fill_height + 0.25 * w * std::tan(m.phi_repose_deg * kDegree) + 0.02 * w;
+          // The FEM's heap at the angle of repose has its mean at fill_height and rises
+          // (d_c / 2) tan(phi_r) from the wall to its apex: a triangle over the width puts the apex
+          // half the rise above the mean, a cone over the circle (mean over its area) two thirds.
+          const double rise = 0.5 * w * std::tan(m.phi_repose_deg * kDegree);
+          c.wall_height = c.fill_height + (circular ? 2.0 / 3.0 : 0.5) * rise + 0.02 * w;
           c.label = fmt::format("hc/dc {}, {}, B {} m, dc {} m", number_text(sl),
                                 a > 0.0 ? fmt::format("hopper {} deg", number_text(a)) : std::string("flat"),
                                 number_text(b), number_text(w));
@@ -161,6 +165,7 @@ namespace {
 
 std::vector<std::string> geometry_overrides(const DesignCase& c) {
   std::vector<std::string> o = {
+      fmt::format("geometry.shape={}", c.axisymmetric ? "axisymmetric" : "plane"),
       fmt::format("geometry.width={:.17g}", c.width),
       fmt::format("geometry.height={:.17g}", c.wall_height),
       fmt::format("geometry.bottom={}", c.hopper() ? "hopper" : "flat"),
@@ -239,7 +244,12 @@ DesignPlan read_design(const Scene& s, const fs::path& output_dir) {
   p.analytic_set = s.string_list("design.analytic_set");
   p.loading = s.string("design.loading");
   p.mesh = s.string("design.mesh");
+  p.shape = s.string("design.shape");
   p.discharge = s.boolean("design.discharge");
+  if (p.shape == "axisymmetric" && p.discharge)
+    throw s.error("design.discharge",
+                  "false with design.shape = \"axisymmetric\" (the FEM of a circular silo fills; its discharge is "
+                  "not verified, fem/src/fem_scene.cpp)");
   p.report = s.boolean("design.report");
   p.transition_band = s.number("design.transition_band");
   p.variants = material_variants(s, material);

@@ -25,7 +25,11 @@ struct DesignCase {
   double hopper_height = 0.0;  ///< transition height above the outlet h_t, m (0: flat)
   double fill_height = 0.0;    ///< equivalent solid surface above the outlet, h_t + h_c, m
   double wall_height = 0.0;    ///< top of the walls, above the heap's apex, m
+  bool axisymmetric = false;   ///< a circular silo (d_c its diameter), else a plane one
   bool hopper() const { return half_angle > 0.0; }
+  /// Hydraulic radius R = A / U of the vertical section: d_c / 2 between two walls, d_c / 4 in a
+  /// circle; the scale gamma R of the wall pressures (Janssen's asymptote is gamma R / mu).
+  double hydraulic_radius() const { return axisymmetric ? 0.25 * width : 0.5 * width; }
 };
 
 /// The calibrated material or one of its one-at-a-time variations (a parameter at -1 or +1 se).
@@ -61,7 +65,7 @@ struct DesignPlan {
   std::filesystem::path fem_scene;   ///< base FEM scene, absolute
   std::string fem_scene_hash;        ///< content_hash of its text
   std::vector<std::string> fem_set, analytic_set;
-  std::string loading, mesh;
+  std::string loading, mesh, shape;
   bool discharge = true, report = true;
   double transition_band = 0.25;
   std::vector<DesignCase> cases;

@@ -6,6 +6,10 @@ namespace {
 
 std::vector<KeySpec> sweep_keys() {
   return {
+      string_key("design.shape", std::string("plane"), {"plane", "axisymmetric"},
+                 "plane: silos between two walls (per metre of thickness); axisymmetric: circular silos, d_c the "
+                 "diameter and the hoppers cones (geometry.shape; the FEM of a circular silo fills, it does not "
+                 "discharge, so design.discharge = false)"),
       number_list_key("design.widths", std::vector<double>{5.0}, Dimension::kLength, "(0, 1000]",
                       "widths d_c of the vertical section swept (plane silo: the distance between the walls)"),
       number_list_key("design.slenderness", kRequired, "(0, 20]",
