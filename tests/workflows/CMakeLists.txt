@@ -1,6 +1,7 @@
 silo_add_test_executable(silo_cli_tests
   SOURCES cli_test.cpp ensemble_test.cpp ensemble_failure_test.cpp mpi_launch_test.cpp study_test.cpp
           stage_cache_test.cpp pipeline_stop_test.cpp pipeline_parts_test.cpp consistency_jam_test.cpp
+          design_test.cpp
   LIBRARIES silo_workflows nlohmann_json::nlohmann_json)
 target_compile_definitions(silo_cli_tests PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>")
 add_dependencies(silo_cli_tests silo)
@@ -9,7 +10,7 @@ add_dependencies(silo_cli_tests silo)
 # which Open MPI refuses unless both of its run-as-root variables are set; a machine with fewer
 # cores than ranks needs --oversubscribe (Open MPI's mpirun(1)).
 if(SILO_WITH_MPI AND MPIEXEC_EXECUTABLE)
-  add_executable(silo_mpi_tests mpi_farm_test.cpp)
+  add_executable(silo_mpi_tests mpi_farm_test.cpp design_mpi_test.cpp)
   target_link_libraries(silo_mpi_tests PRIVATE silo::core silo_warnings GTest::gtest_main)
   if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
     set(silo_mpiexec_preflags "--oversubscribe")
