@@ -79,15 +79,9 @@ double EnSolid::mean_k() const {
 }
 
 std::string load_case_name(EnLoadCase c) {
-  switch (c) {
-    case EnLoadCase::kMaxNormalPressure:
-      return "max_normal_pressure";
-    case EnLoadCase::kMaxWallFriction:
-      return "max_wall_friction";
-    case EnLoadCase::kMaxVerticalLoad:
-      return "max_vertical_load";
-  }
-  return "unknown";
+  static constexpr std::array<std::string_view, 3> kNames{"max_normal_pressure", "max_wall_friction",
+                                                          "max_vertical_load"};
+  return std::string(enum_name(kNames, c));
 }
 
 EnCharacteristic characteristic_values(const EnSolid& s, EnLoadCase c) {

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -131,6 +132,42 @@ void stop_children(const std::vector<pid_t>& children, int signal, bool groups, 
     kill(groups ? -children[i] : children[i], SIGKILL);
     if (!reaped[i]) waitpid(children[i], nullptr, 0);
   }
+}
+
+int run_children(std::size_t count, int parallel, const std::function<pid_t(std::size_t)>& start,
+                 const std::function<void(std::size_t, int)>& finished) {
+  struct Running {
+    pid_t pid;
+    std::size_t index;
+  };
+  std::vector<Running> running;
+  std::size_t next = 0;
+  while ((next < count || !running.empty()) && !stop_signal()) {
+    while (next < count && static_cast<int>(running.size()) < parallel) {
+      const pid_t pid = start(next);
+      if (pid > 0) running.push_back({pid, next});
+      ++next;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid == 0 || (pid < 0 && errno == EINTR)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    if (pid < 0) break;
+    const auto it = std::find_if(running.begin(), running.end(), [&](const Running& r) { return r.pid == pid; });
+    if (it == running.end()) continue;
+    const std::size_t index = it->index;
+    running.erase(it);
+    // A child ended by the stop (the signal reaches a pipeline stage's whole group) is no failure.
+    if (stop_signal()) break;
+    finished(index, status);
+  }
+  std::vector<pid_t> left;
+  for (const auto& r : running) left.push_back(r.pid);
+  const int sig = stop_signal();
+  if (!left.empty()) stop_children(left, sig ? sig : SIGTERM, false);
+  return sig;
 }
 
 }  // namespace silo::cli

@@ -10,6 +10,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -60,5 +61,14 @@ class Interrupted : public std::runtime_error {
 /// `grace_seconds` for each to end (and its group to empty), then SIGKILLs what remains; reaps
 /// the children.
 void stop_children(const std::vector<pid_t>& children, int signal, bool groups, double grace_seconds = 10.0);
+
+/// Runs `count` children, at most `parallel` at a time: `start(i)` starts child i and returns its
+/// pid, or -1 when child i needs no process (it is then done); `finished(i, status)` is called
+/// as each ends, with its waitpid(2) status. Waits by polling, so that a stop signal arriving
+/// between the loop's test and a wait is seen. Returns the stop signal that ended the loop (0:
+/// every child ended); the children still running then have been stopped with it. Call it with
+/// a StopSignals installed.
+int run_children(std::size_t count, int parallel, const std::function<pid_t(std::size_t)>& start,
+                 const std::function<void(std::size_t, int)>& finished);
 
 }  // namespace silo::cli

@@ -49,12 +49,6 @@ fs::path forget_failed(const DesignPlan& p, const DesignJob& j) {
   return ec ? fs::path() : kept;
 }
 
-struct Running {
-  pid_t pid = -1;
-  std::size_t job = 0;
-  std::unique_ptr<StageLock> lock;  // held while the child computes (stage_cache.hpp)
-};
-
 void note_done(const DesignPlan& p, std::size_t i, JobOutcome& out, int status, std::ostream& log) {
   const DesignJob& j = p.jobs[i];
   out.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
@@ -69,44 +63,24 @@ void note_done(const DesignPlan& p, std::size_t i, JobOutcome& out, int status, 
 JobsSummary run_in_children(const DesignPlan& p, int parallel, std::ostream& log) {
   JobsSummary sum;
   sum.outcomes.resize(p.jobs.size());
-  std::vector<Running> running;
-  std::size_t next = 0;
+  // A run's lock is held while its child computes (stage_cache.hpp).
+  std::vector<std::unique_ptr<StageLock>> locks(p.jobs.size());
   const StopSignals stop;  // a stopped design stops its runs first (child_run.hpp)
-  while ((next < p.jobs.size() || !running.empty()) && !stop_signal()) {
-    while (next < p.jobs.size() && static_cast<int>(running.size()) < parallel) {
-      const DesignJob& j = p.jobs[next];
-      auto lock = std::make_unique<StageLock>(p.out / "cache" / (j.cached.stem().string() + ".lock"), j.what, log);
-      if (fs::exists(j.cached)) {
-        sum.outcomes[next] = {true, true, "", {}};
-        ++next;
-        continue;
-      }
-      Running r;
-      r.job = next;
-      r.pid = spawn_silo(job_arguments(j, j.cached), job_log(p, j), "design run " + j.what);
-      r.lock = std::move(lock);
-      running.push_back(std::move(r));
-      ++next;
+  const auto start = [&](std::size_t i) -> pid_t {
+    const DesignJob& j = p.jobs[i];
+    auto lock = std::make_unique<StageLock>(p.out / "cache" / (j.cached.stem().string() + ".lock"), j.what, log);
+    if (fs::exists(j.cached)) {
+      sum.outcomes[i] = {true, true, "", {}};
+      return -1;
     }
-    int status = 0;
-    // Polled, not blocking: a stop signal between the test and a blocking wait would go unseen.
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid == 0 || (pid < 0 && errno == EINTR)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      continue;
-    }
-    if (pid < 0) break;
-    const auto it = std::find_if(running.begin(), running.end(), [&](const Running& r) { return r.pid == pid; });
-    if (it == running.end()) continue;
-    note_done(p, it->job, sum.outcomes[it->job], status, log);
-    running.erase(it);
-  }
-  std::vector<pid_t> pids;
-  for (const auto& r : running) pids.push_back(r.pid);
-  if (const int sig = stop_signal()) {
-    stop_children(pids, sig, false);
-    throw Interrupted(sig, "design");
-  }
+    locks[i] = std::move(lock);
+    return spawn_silo(job_arguments(j, j.cached), job_log(p, j), "design run " + j.what);
+  };
+  const auto finished = [&](std::size_t i, int status) {
+    note_done(p, i, sum.outcomes[i], status, log);
+    locks[i].reset();
+  };
+  if (const int sig = run_children(p.jobs.size(), parallel, start, finished)) throw Interrupted(sig, "design");
   return sum;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "silo/core/enum_names.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/result_store.hpp"
 #include "silo/fem/silo_discharge.hpp"
@@ -130,15 +131,9 @@ void read_state(const ResultReader& fem, const ResultReader& an, const std::stri
 }  // namespace
 
 const char* zone_name(Zone z) {
-  switch (z) {
-    case Zone::kWall:
-      return "wall";
-    case Zone::kTransition:
-      return "transition";
-    case Zone::kHopper:
-      return "hopper";
-  }
-  return "?";
+  // string_view literals: data() is the NUL-terminated literal.
+  static constexpr std::array<std::string_view, 3> kNames{"wall", "transition", "hopper"};
+  return enum_name(kNames, z).data();
 }
 
 namespace {

@@ -232,12 +232,6 @@ std::vector<std::string> member_arguments(const fs::path& scene_path, const RunC
   return args;
 }
 
-struct Child {
-  pid_t pid = -1;
-  std::size_t index = 0;
-  WallClock clock;
-};
-
 // Runs every member, `jobs` at a time, each as a child `silo` into `work`. A member that fails
 // is reported and the others go on. A stop signal stops the running members and throws
 // Interrupted.
@@ -249,54 +243,31 @@ std::vector<MemberOutcome> run_members_in_children(const fs::path& scene_path, c
   const int jobs = ensemble_jobs(n, ctx.threads);
   const int threads_each = ensemble_threads_per_member(n, ctx.threads);
   std::vector<MemberOutcome> outcomes(static_cast<std::size_t>(n));
-  std::vector<Child> running;
-  int next = 0, done = 0;
+  std::vector<WallClock> started(static_cast<std::size_t>(n));
+  int done = 0;
   const StopSignals stop;  // a stopped ensemble stops its members first (child_run.hpp)
-  while ((next < n || !running.empty()) && !stop_signal()) {
-    while (next < n && static_cast<int>(running.size()) < jobs) {
-      const auto i = static_cast<std::size_t>(next);
-      MemberOutcome& m = outcomes[i];
-      m.index = i;
-      m.seed = base_seed + i;
-      m.file = member_file(work, i);
-      Child c;
-      c.index = i;
-      c.pid = spawn_silo(member_arguments(scene_path, ctx, m.file, m.seed, threads_each), member_log(work, i),
-                         fmt::format("ensemble member {}", next));
-      running.push_back(std::move(c));
-      ++next;
-    }
-    int status = 0;
-    // Polled, not blocking: a stop signal between the loop's test and a blocking wait would go
-    // unseen until a member ended.
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid == 0 || (pid < 0 && errno == EINTR)) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      continue;
-    }
-    if (pid < 0) break;
-    const auto it = std::find_if(running.begin(), running.end(), [&](const Child& c) { return c.pid == pid; });
-    if (it == running.end()) continue;
-    if (stop_signal()) {  // ended by the stop (the signal reaches a pipeline stage's whole group): no failure
-      running.erase(it);
-      break;
-    }
-    MemberOutcome& m = outcomes[it->index];
+  const auto start = [&](std::size_t i) {
+    MemberOutcome& m = outcomes[i];
+    m.index = i;
+    m.seed = base_seed + i;
+    m.file = member_file(work, i);
+    started[i] = WallClock();
+    return spawn_silo(member_arguments(scene_path, ctx, m.file, m.seed, threads_each), member_log(work, i),
+                      fmt::format("ensemble member {}", i));
+  };
+  const auto finished = [&](std::size_t i, int status) {
+    MemberOutcome& m = outcomes[i];
     m.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     ++done;
     log << fmt::format("ensemble: member {}/{} (seed {}) {} in {:.1f} s; elapsed {:.1f} s\n", m.index + 1, n, m.seed,
-                       m.ok ? "done" : "FAILED", it->clock.seconds(), clock.seconds());
+                       m.ok ? "done" : "FAILED", started[i].seconds(), clock.seconds());
     if (!m.ok)
       m.failure = fmt::format("member {} (seed {}) exited with status {}:\n{}", m.index, m.seed,
                               WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status),
                               log_tail(member_log(work, m.index)));
-    running.erase(it);
-  }
-  std::vector<pid_t> members;
-  for (const auto& c : running) members.push_back(c.pid);
-  const int sig = stop_signal();
-  stop_children(members, sig ? sig : SIGTERM, false);
-  if (sig) throw Interrupted(sig, fmt::format("ensemble ({} of {} members done)", done, n));
+  };
+  if (const int sig = run_children(static_cast<std::size_t>(n), jobs, start, finished))
+    throw Interrupted(sig, fmt::format("ensemble ({} of {} members done)", done, n));
   return outcomes;
 }
 
