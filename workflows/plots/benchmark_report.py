@@ -79,7 +79,8 @@ def scale_curves(part):
 
 
 def scale_figure(pair):
-    fig, axes = plt.subplots(1, 2, figsize=(12, 7), sharey=True)
+    # One pressure scale for both panels, so that the DEM and the FEM read side by side.
+    fig, axes = plt.subplots(1, 2, figsize=(12, 7), sharex=True, sharey=True)
     styles = {0: "-", 1: "--"}
     for i, part in enumerate(pair):
         for label, zw, pn, lo, hi in scale_curves(part):

@@ -660,9 +660,12 @@ std::string pipeline_consistency(const std::vector<Stage>& stages, std::vector<P
   if (const ParsedStage* f = find_stage(parsed, "dem_fill"); f && f->scene->string("geometry.bottom") == "hopper")
     ci.wall_foot = f->scene->number("geometry.hopper_height");
   const std::string verdict = write_consistency(ci, file, log);
-  if (!verdict.empty())
-    log << fmt::format("pipeline verdict ({}): FEM against the DEM silo after filling: {}\n",
-                       same_material ? "one material" : "reproduction, not a consistency check", verdict);
+  // Two materials make a reproduction: its figures are compared, not judged, as the report says.
+  if (!verdict.empty() && same_material)
+    log << fmt::format("pipeline verdict (one material): FEM against the DEM silo after filling: {}\n", verdict);
+  else if (!verdict.empty())
+    log << "pipeline: reproduction (two materials): the FEM compared with the DEM silo, not checked (figures in "
+        << file.filename().string() << ")\n";
   return verdict;
 }
 
