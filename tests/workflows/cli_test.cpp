@@ -91,6 +91,28 @@ TEST(Cli, AnalyticDefaultWritesAResultThatShowReads) {
   EXPECT_NE(human.output.find("/profiles/"), std::string::npos) << human.output;
 }
 
+// A discharge whose filling fails (a cohesionless solid steeper than its friction angle, on a
+// coarse hopper mesh) never lowers its gate: the run ends with exit status 1 and a result saying
+// so, not with a crash on the discharge's missing increments.
+TEST(Cli, ADischargeWhoseFillingFailsEndsWithExitOneAndSaysSo) {
+  const fs::path out = scratch("failed_fill_discharge") / "fem.h5";
+  fs::remove_all(out.parent_path());
+  const fs::path design = source_dir() / "data/design";
+  const Outcome r =
+      run_silo("run " + (design / "table1_sand_fem.toml").string() +
+               " --set geometry.bottom=hopper --set geometry.hopper_height=5.495 --set solid.fill_height=8"
+               " --set geometry.height=10 --set fem.material.cohesion=0 --set fem.mesh.nx=8"
+               " --set fem.mesh.ny=30 --set fem.material_file=" +
+               (design / "table1_sand.material.toml").string() + " --no-plot -o " + out.string());
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
+  const Outcome shown = run_silo("show --json " + out.string());
+  ASSERT_EQ(shown.exit_code, 0) << shown.output;
+  const auto j = nlohmann::json::parse(shown.output);
+  EXPECT_EQ(j["scalars"]["converged"].get<double>(), 0.0);
+  EXPECT_EQ(j["scalars"]["discharge_converged"].get<double>(), 0.0);
+}
+
 TEST(Cli, EnsembleOfIdenticalMembersHasZeroBand) {
   // The analytic theories do not depend on the seed: every member is identical.
   const fs::path out = scratch("ens.h5");

@@ -444,6 +444,13 @@ void write_flow_field(ResultWriter& out, const fem::DischargeResult& dr) {
 // the filled state, the gate reaction series, the flow field, the channel boundary and the
 // effective transition; for a hopper the transition peak and the pressure drop near the outlet.
 void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr) {
+  if (dr.steps.empty()) {
+    // The filling did not converge, so the gate was never lowered: nothing of a discharge to write
+    // but that (the filling's own outputs say where it failed).
+    out.write_scalar("discharge_converged", {0.0, "", "1: every gate increment converged"});
+    out.set_attribute("/scalars", "discharge_message", dr.message.empty() ? "the discharge did not start" : dr.message);
+    return;
+  }
   write_discharge_scalars(out, dr);
   write_discharge_profiles(out, dr);
   const fem::DischargePressures dp = fem::discharge_pressures(dr, o.mesh);
