@@ -478,7 +478,7 @@ void write_companions(const RunContext& ctx, const fem::FillResult& r, bool disc
 }
 
 // Exit status 1, with the limit to change, for a filling or discharge that did not converge.
-int exit_status(const Scene& scene, const FemRun& run, std::ostream& log) {
+int exit_status(const Scene& scene, const fem::FillOptions& o, const FemRun& run, std::ostream& log) {
   const fem::FillResult& r = run.filled();
   const fem::DischargeResult& dr = run.discharged;
   if (!r.converged) {
@@ -487,9 +487,11 @@ int exit_status(const Scene& scene, const FemRun& run, std::ostream& log) {
   }
   if (run.discharge && dr.gate_tension_exceeded && !dr.converged) {
     log << "fem: the discharge stopped: " << dr.message << " (result written with discharge_converged = 0); limit: "
-        << "the gate may pull at most c cot(solid.phi_i) over the gate = " << dr.gate_pull_limit << " "
-        << fem::force_unit(dr.filled.section) << " (solid.phi_i = " << scene.number("solid.phi_i")
-        << " deg, fem.material.cohesion); the held gate "
+        << "the gate may pull at most c cot(phi_i) over the gate = " << dr.gate_pull_limit << " "
+        << fem::force_unit(dr.filled.section) << " (phi_i = " << o.phi / kDeg
+        << " deg, the friction angle the run used: solid.phi_i or the material file's; fem.material.cohesion); the "
+           "held "
+           "gate "
         << "of fem/silo_discharge.hpp is not valid for this solid\n";
     return 1;
   }
@@ -537,7 +539,7 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
   out.write_scalar("wall_time_s", {prov.wall_time_s, "s", "wall time of the run"});
   out.commit();
   write_companions(ctx, r, run.discharge, log);
-  return exit_status(scene, run, log);
+  return exit_status(scene, o, run, log);
 }
 
 }  // namespace silo::cli
