@@ -90,11 +90,14 @@ def draw_envelopes(f, out, discharge):
                 axes[-1][c].set_xlabel("wall normal pressure p / (gamma R) [-]")
             handles, labels = axes[-1][-1].get_legend_handles_labels()
             fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
-            fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m. R: hydraulic radius (d_c/2 between "
-                         "two walls, d_c/4 in a circle); h: equivalent surface above the outlet; dotted: transition.\nThin FEM lines: pointwise pressures (a corner's peak runs "
-                         "off the scale); thick: means over windows of pi d_c/16 (EN 5.2.1.2)" % (w, b),
-                         fontsize=9, y=0.998)
-            fig.tight_layout(rect=(0, 0.04, 1, 0.965))
+            # Three short lines, so that the title fits the figure's width.
+            fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m\n"
+                         "R: hydraulic radius (d_c/2 between two walls, d_c/4 in a circle); h: equivalent surface "
+                         "above the outlet; dotted: transition\n"
+                         "thin FEM lines: pointwise pressures (a corner's peak runs off the scale); thick: means over "
+                         "windows of pi d_c/16 (EN 5.2.1.2)" % (w, b),
+                         fontsize=8, y=0.998)
+            fig.tight_layout(rect=(0, 0.04, 1, 0.955))
             name = "envelopes_dc%g_B%g.png" % (w, b)
             fig.savefig(os.path.join(out, name), dpi=110)
             plt.close(fig)
