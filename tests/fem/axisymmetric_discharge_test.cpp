@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sand_silo_fixture.hpp"
 #include "silo/core/error.hpp"
 #include "silo/fem/discharge_flow.hpp"
 #include "silo/fem/silo_discharge.hpp"
@@ -14,30 +15,8 @@
 namespace silo::fem {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-// The exercise 2/3 proportions in a circular silo (D = 5 m, B = 1 m, a cone of 14 deg from
-// h_t = 8 m) and the Table 1 sand, on the coarse mesh of tests/fem/silo_discharge_test.cpp.
-FillOptions circular_sand(bool hopper) {
-  FillOptions o;
-  o.mesh.section = Section::kAxisymmetric;
-  o.mesh.width = 5.0;
-  o.mesh.outlet_width = 1.0;
-  o.mesh.hopper = hopper;
-  o.mesh.hopper_height = 8.0;
-  o.mesh.mean_fill_height = hopper ? 19.0 : 18.6;
-  o.mesh.repose = 35.0 * kDeg;
-  o.mesh.nx = 10;
-  o.mesh.ny = 30;
-  o.mesh.grading = 2.0;
-  o.elastic.janbu = true;
-  o.elastic.poisson = 0.3;
-  o.phi = o.psi = 35.0 * kDeg;
-  o.cohesion = 1000.0;
-  o.wall_mu = std::tan(18.0 * kDeg);
-  o.gravity_steps = 5;
-  return o;
-}
+// The exercise 2/3 proportions in a circular silo (D = 5 m, B = 1 m, a cone of 14 deg from h_t = 8 m).
+FillOptions circular_sand(bool hopper) { return test::table1_sand_silo(hopper, Section::kAxisymmetric); }
 
 TEST(AxisymmetricDischarge, IsRefusedNamingTheShape) {
   // Not verified (bench/fem_axisym_results.md, "The discharge"): run_discharge refuses it before

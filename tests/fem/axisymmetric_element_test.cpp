@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "patch_test.hpp"
 #include "silo/fem/element_q4.hpp"
 #include "silo/fem/linear_solver.hpp"
 #include "silo/fem/nonlinear_solver.hpp"
@@ -85,25 +86,7 @@ TEST(AxisymmetricPatch, EquilibratedUniformStressIsSolvedExactlyOnADistortedPatc
     const Mesh mesh = distorted_patch_on_the_axis();
     SolidModel model(mesh, elastic(2e7, 0.3), bbar, Section::kAxisymmetric);
     auto exact = [&](const Eigen::Vector2d& x) { return Eigen::Vector2d(a * x.x(), b * x.y()); };
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(model.dof_count());
-    for (int i = 0; i <= 3; ++i)
-      for (int j = 0; j <= 3; ++j) {
-        const int n = mesh.node(i, j);
-        if (i == 0 || j == 0 || i == 3 || j == 3) {
-          u.segment<2>(2 * n) = exact(mesh.nodes[n]);
-          model.hold(2 * n);
-          model.hold(2 * n + 1);
-        }
-      }
-    SparseDirectSolver lin(model.pattern());
-    NonlinearOptions opt;
-    opt.tolerance = 1e-13;
-    model.set_extra_force(Eigen::VectorXd::Zero(model.dof_count()));
-    const SolveSummary s = solve_step(model, lin, u, opt);
-    ASSERT_LE(s.iterations, 2);
-    model.commit(u);
-    for (std::size_t n = 0; n < mesh.nodes.size(); ++n)
-      EXPECT_NEAR((u.segment<2>(2 * n) - exact(mesh.nodes[n])).norm(), 0.0, 1e-14) << "node " << n;
+    test::expect_patch_reproduced(model, mesh, exact);
     const Vec4 sigma = ElasticLaw::matrix(2e7, 0.3) * Vec4(a, b, a, 0.0);
     for (const auto& st : model.states()) EXPECT_LT((st.stress - sigma).norm(), 1e-8 * sigma.norm());
   }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "patch_test.hpp"
 #include "silo/fem/element_q4.hpp"
 #include "silo/fem/linear_solver.hpp"
 #include "silo/fem/nonlinear_solver.hpp"
@@ -34,26 +35,7 @@ TEST(PatchTest, LinearFieldIsExactOnDistortedMeshWithAndWithoutBbar) {
     auto exact = [](const Eigen::Vector2d& x) {
       return Eigen::Vector2d(1e-3 + 2e-3 * x.x() - 1e-3 * x.y(), -5e-4 + 1e-3 * x.x() - 3e-3 * x.y());
     };
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(model.dof_count());
-    for (int i = 0; i <= 3; ++i)
-      for (int j = 0; j <= 3; ++j) {
-        const int n = mesh.node(i, j);
-        if (i == 0 || j == 0 || i == 3 || j == 3) {
-          u.segment<2>(2 * n) = exact(mesh.nodes[n]);
-          model.hold(2 * n);
-          model.hold(2 * n + 1);
-        }
-      }
-    SparseDirectSolver lin(model.pattern());
-    NonlinearOptions opt;
-    opt.tolerance = 1e-13;
-    // Force scale is zero without loads: converge on the absolute residual of the held field.
-    model.set_extra_force(Eigen::VectorXd::Zero(model.dof_count()));
-    const SolveSummary s = solve_step(model, lin, u, opt);
-    ASSERT_LE(s.iterations, 2);
-    model.commit(u);
-    for (std::size_t n = 0; n < mesh.nodes.size(); ++n)
-      EXPECT_NEAR((u.segment<2>(2 * n) - exact(mesh.nodes[n])).norm(), 0.0, 1e-14);
+    test::expect_patch_reproduced(model, mesh, exact);
     // Constant strain -> constant stress at every Gauss point.
     const Vec4 eps(2e-3, -3e-3, 0.0, 0.0);
     const Vec4 sigma = ElasticLaw::matrix(2e7, 0.3) * eps;

@@ -10,34 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "sand_silo_fixture.hpp"
 #include "silo/core/error.hpp"
 #include "silo/fem/silo_discharge.hpp"
 
 namespace silo::fem {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-// Exercise 2/3 geometry and the Table 1 sand on a coarse half mesh (seconds).
-FillOptions sand(bool hopper) {
-  FillOptions o;
-  o.mesh.width = 5.0;
-  o.mesh.outlet_width = 1.0;
-  o.mesh.hopper = hopper;
-  o.mesh.hopper_height = 8.0;
-  o.mesh.mean_fill_height = hopper ? 19.0 : 18.6;
-  o.mesh.repose = 35.0 * kDeg;
-  o.mesh.nx = 10;
-  o.mesh.ny = 30;
-  o.mesh.grading = 2.0;
-  o.elastic.janbu = true;
-  o.elastic.poisson = 0.3;
-  o.phi = o.psi = 35.0 * kDeg;
-  o.cohesion = 1000.0;
-  o.wall_mu = std::tan(18.0 * kDeg);
-  o.gravity_steps = 5;
-  return o;
-}
+FillOptions sand(bool hopper) { return test::table1_sand_silo(hopper); }
 
 // One run of each, shared by the tests (each is under a second in Release).
 const DischargeResult& flat() {
