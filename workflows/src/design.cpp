@@ -16,6 +16,7 @@
 #include "runners.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/provenance.hpp"
+#include "silo/core/text_file.hpp"
 #include "silo/embedded.hpp"
 
 namespace fs = std::filesystem;
@@ -60,7 +61,7 @@ DesignLoads read_loads(const DesignPlan& p, const JobsSummary& jobs) {
 // design.html and the figures by the embedded script (workflows/plots/design_report.py).
 void write_report(const DesignPlan& p, std::ostream& log) {
   const fs::path script = p.out / "logs" / "design_report.py";
-  std::ofstream(script) << embedded::design_report_py;
+  write_text_file_atomically(script, std::string(embedded::design_report_py), "design report script");
   const fs::path report_log = p.out / "logs" / "report.log";
   const std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' '{}' '{}' > '{}' 2>&1", SILO_PYTHON, script.string(),
                                       (p.out / "design.h5").string(), p.out.string(), report_log.string());

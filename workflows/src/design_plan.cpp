@@ -14,6 +14,7 @@
 #include "silo/core/error.hpp"
 #include "silo/core/lateral_pressure_ratio.hpp"
 #include "silo/core/macro_material_io.hpp"
+#include "silo/core/text_file.hpp"
 #include "stage_cache.hpp"
 
 namespace fs = std::filesystem;
@@ -265,9 +266,10 @@ void materialise_design(DesignPlan& p, std::ostream& log) {
     if (v.parameter.empty()) continue;
     v.file = p.out / "materials" /
              fmt::format("{}{}-{}.material.toml", v.parameter, v.sign < 0 ? "_minus" : "_plus", v.hash);
-    if (!fs::exists(v.file)) std::ofstream(v.file) << v.text;
+    if (!fs::exists(v.file)) write_text_file_atomically(v.file, v.text, "design material");
   }
-  std::ofstream(analytic_base_file(p)) << analytic_base_text(p);
+  // Atomically, like every file a concurrent run into the same folder may be reading.
+  write_text_file_atomically(analytic_base_file(p), analytic_base_text(p), "design analytic scene");
   p.jobs.clear();
   p.runs.assign(p.cases.size(), std::vector<CaseRuns>(p.variants.size()));
   std::vector<std::string> keys;

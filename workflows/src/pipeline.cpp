@@ -533,10 +533,9 @@ class StagePlanner {
     }
     st.keyed_by_discs = is_dem && discs_;
     st.scene_file = out_ / "scenes" / (st.name + ".toml");
-    {
-      std::ofstream f(st.scene_file);
-      f << ps.text;
-    }
+    // Atomically: a second pipeline into the same folder rewrites the file while the first one's
+    // stage may be reading it (the same text, but a truncated file in between).
+    write_text_file_atomically(st.scene_file, ps.text, "pipeline stage scene");
     st.result = out_ / (st.name + ".h5");
     link_calibration(st, is_dem);
     if (st.name == "dem_fill") {
@@ -674,10 +673,7 @@ void write_report(const std::vector<Stage>& stages, const std::vector<std::strin
                   const std::string& profile, double total_seconds, const std::string& verdict,
                   const fs::path& consistency_file, bool same_material, std::ostream& log) {
   const fs::path script = out / "cache" / "report.py";
-  {
-    std::ofstream f(script);
-    f << embedded::report_py;
-  }
+  write_text_file_atomically(script, std::string(embedded::report_py), "pipeline report script");
   std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' --out '{}' --profile {} --total-seconds {:.1f}", SILO_PYTHON,
                                 script.string(), out.string(), profile, total_seconds);
   if (!verdict.empty()) cmd += fmt::format(" --consistency '{}'", consistency_file.string());
@@ -743,10 +739,8 @@ void write_parts_report(const Scene& pipe, const std::vector<Part>& parts, const
                         const fs::path& out, const std::string& profile, double total_seconds, std::ostream& log) {
   const fs::path dir = out / "cache";
   for (const auto& [name, text] : {std::pair<const char*, std::string_view>{"report.py", embedded::report_py},
-                                   {"benchmark_report.py", embedded::benchmark_report_py}}) {
-    std::ofstream f(dir / name);
-    f << text;
-  }
+                                   {"benchmark_report.py", embedded::benchmark_report_py}})
+    write_text_file_atomically(dir / name, std::string(text), "pipeline report script");
   std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' --out '{}' --profile {} --total-seconds {:.1f}", SILO_PYTHON,
                                 (dir / "benchmark_report.py").string(), out.string(), profile, total_seconds);
   cmd += fmt::format(" --silo 'silo {}, commit {}'", silo_version(), silo_git_commit());
