@@ -58,14 +58,22 @@ pid_t start_pipeline(const fs::path& pipeline, const fs::path& out, const fs::pa
   return pid;
 }
 
-// Processes (not zombies: their command line is empty) whose command line names `text`.
+// Processes (not zombies: their command line is empty) whose command line names `text`. A
+// process may end while /proc is read: its entry vanishes, or reading its cmdline fails with
+// ESRCH (which the stream throws); it is then not running, and not counted.
 int processes_naming(const std::string& text) {
   int n = 0;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string pid = e.path().filename().string();
+  std::error_code ec;
+  for (fs::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string pid = it->path().filename().string();
     if (pid.find_first_not_of("0123456789") != std::string::npos || pid == std::to_string(getpid())) continue;
-    std::ifstream in(e.path() / "cmdline");
-    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string cmd;
+    try {
+      std::ifstream in(it->path() / "cmdline");
+      cmd.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    } catch (const std::exception&) {
+      continue;
+    }
     if (cmd.find(text) != std::string::npos) ++n;
   }
   return n;
