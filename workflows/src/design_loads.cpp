@@ -2,9 +2,11 @@
 
 #include <algorithm>
 
+#include "silo/core/en1991_4.hpp"
 #include "silo/core/enum_names.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/result_store.hpp"
+#include "silo/core/units.hpp"
 #include "silo/fem/silo_discharge.hpp"
 
 namespace fs = std::filesystem;
@@ -12,8 +14,6 @@ namespace fs = std::filesystem;
 namespace silo::cli {
 
 namespace {
-
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 PressureProfile read_profile(const ResultReader& r, const std::string& group) {
   PressureProfile p;
@@ -27,8 +27,10 @@ PressureProfile read_profile(const ResultReader& r, const std::string& group) {
 // three load cases (Table 3.1).
 PressureProfile en_vertical_wall(const ResultReader& r, const std::string& state) {
   PressureProfile env;
-  for (const char* c : {"max_normal_pressure", "max_wall_friction", "max_vertical_load"}) {
-    const PressureProfile p = read_profile(r, "/profiles/" + state + "/en1991_4_" + c);
+  for (const EnLoadCase c :
+       {EnLoadCase::kMaxNormalPressure, EnLoadCase::kMaxWallFriction, EnLoadCase::kMaxVerticalLoad}) {
+    // The names the analytic stage writes its load cases under (workflows/src/run_analytic.cpp).
+    const PressureProfile p = read_profile(r, "/profiles/" + state + "/en1991_4_" + load_case_name(c));
     if (p.empty()) continue;
     if (env.empty()) {
       env = p;
@@ -185,7 +187,7 @@ CaseLoads read_case_loads(const fs::path& fem_result, const fs::path& analytic_r
 }
 
 double jenike_limit_deg(double phi_i_deg, double phi_w_deg, bool conical) {
-  return fem::jenike_mass_flow_limit(phi_i_deg * kDegree, phi_w_deg * kDegree, !conical) / kDegree;
+  return fem::jenike_mass_flow_limit(phi_i_deg * kDeg, phi_w_deg * kDeg, !conical) / kDeg;
 }
 
 std::string predicted_flow_pattern(const DesignCase& c, double phi_i_deg, double phi_w_deg) {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <numbers>
 #include <ostream>
 #include <sstream>
 
@@ -15,6 +15,7 @@
 #include "silo/core/lateral_pressure_ratio.hpp"
 #include "silo/core/macro_material_io.hpp"
 #include "silo/core/text_file.hpp"
+#include "silo/core/units.hpp"
 #include "stage_cache.hpp"
 
 namespace fs = std::filesystem;
@@ -23,20 +24,17 @@ namespace silo::cli {
 
 namespace {
 
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
-
+// The text of a file named_file() found; refused naming it if it cannot be read.
 std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  const auto text = read_text_file(p);
+  if (!text) throw InputError(p.string() + ": cannot read the file");
+  return *text;
 }
 
 // A file the design names, relative to the design scene; refused naming the key if absent.
 fs::path named_file(const Scene& s, const std::string& key) {
   const std::string& ref = s.string(key);
-  fs::path p(ref);
-  if (p.is_relative()) p = fs::absolute(fs::path(s.origin()).parent_path() / p);
+  const fs::path p = fs::absolute(s.file_path(key));
   if (ref.empty() || !fs::is_regular_file(p))
     throw s.error(key, fmt::format("'{}' not found (looked for {}); allowed: an existing file", ref, p.string()));
   return p.lexically_normal();
@@ -79,12 +77,12 @@ std::vector<DesignCase> design_cases(const Scene& s, const MacroMaterial& m) {
           c.half_angle = a;
           c.outlet_width = b;
           c.axisymmetric = circular;
-          c.hopper_height = a > 0.0 ? 0.5 * (w - b) / std::tan(a * kDegree) : 0.0;
+          c.hopper_height = a > 0.0 ? 0.5 * (w - b) / std::tan(a * kDeg) : 0.0;
           c.fill_height = c.hopper_height + sl * w;
           // The FEM's heap at the angle of repose has its mean at fill_height and rises
           // (d_c / 2) tan(phi_r) from the wall to its apex: a triangle over the width puts the apex
           // half the rise above the mean, a cone over the circle (mean over its area) two thirds.
-          const double rise = 0.5 * w * std::tan(m.phi_repose_deg * kDegree);
+          const double rise = 0.5 * w * std::tan(m.phi_repose_deg * kDeg);
           c.wall_height = c.fill_height + (circular ? 2.0 / 3.0 : 0.5) * rise + 0.02 * w;
           c.label = fmt::format("hc/dc {}, {}, B {} m, dc {} m", number_text(sl),
                                 a > 0.0 ? fmt::format("hopper {} deg", number_text(a)) : std::string("flat"),
@@ -187,8 +185,7 @@ std::vector<std::string> fem_overrides(const DesignPlan& p, const DesignCase& c,
   o.push_back(fmt::format("fem.mesh.ny={}", mesh.ny));
   // The FEM's mesh-objective wall loads over windows of EN 1991-4's patch band, s = pi d_c / 16
   // (EN 5.2.1.2), the height over which EN itself lets a wall pressure vary.
-  if (p.discharge)
-    o.push_back(fmt::format("fem.discharge.pressure_window={:.17g}", 3.14159265358979323846 * c.width / 16));
+  if (p.discharge) o.push_back(fmt::format("fem.discharge.pressure_window={:.17g}", std::numbers::pi * c.width / 16));
   o.insert(o.end(), p.fem_set.begin(), p.fem_set.end());
   return o;
 }
