@@ -144,7 +144,15 @@ int run_children(std::size_t count, int parallel, const std::function<pid_t(std:
   std::size_t next = 0;
   while ((next < count || !running.empty()) && !stop_signal()) {
     while (next < count && static_cast<int>(running.size()) < parallel) {
-      const pid_t pid = start(next);
+      pid_t pid = -1;
+      try {
+        pid = start(next);
+      } catch (...) {  // a child that cannot start: the running ones are stopped, not orphaned
+        std::vector<pid_t> left;
+        for (const auto& r : running) left.push_back(r.pid);
+        stop_children(left, SIGTERM, false);
+        throw;
+      }
       if (pid > 0) running.push_back({pid, next});
       ++next;
     }
