@@ -21,7 +21,10 @@ silo_add_module(dem SOURCES
   src/wall_profiles.cpp
   src/filled_walls.cpp
   src/discharge_run_options.cpp
-  src/discharge_record.cpp)
+  src/discharge_record.cpp
+  src/lammps_feed.cpp
+  src/lammps_input.cpp
+  src/lammps_dump.cpp)
 target_link_libraries(silo_dem PUBLIC silo::core OpenMP::OpenMP_CXX PRIVATE silo_warnings fmt::fmt)
 # sqrt without the errno fallback branch: results are unchanged (no negative arguments occur).
 target_compile_options(silo_dem PRIVATE -fno-math-errno)

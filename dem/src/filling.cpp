@@ -11,6 +11,35 @@
 
 namespace silo::dem {
 
+FeedBand feed_band(const FillOptions& o) {
+  return {o.slot_centre - 0.5 * o.slot_width, o.slot_centre + 0.5 * o.slot_width, o.slot_height,
+          o.slot_height + o.band_height};
+}
+
+bool place_in_band(Random& rng, const FeedBand& band, double r, int attempts, const std::vector<BandDisc>& near,
+                   double& x, double& y) {
+  for (int a = 0; a < attempts; ++a) {
+    x = rng.uniform(band.x_lo + r, band.x_hi - r);
+    y = rng.uniform(band.y_lo + r, band.y_hi - r);
+    bool free = true;
+    for (const BandDisc& k : near) {
+      const double dx = k.x - x, dy = k.y - y, rs = k.r + r;
+      if (dx * dx + dy * dy < rs * rs) {
+        free = false;
+        break;
+      }
+    }
+    if (free) return true;
+  }
+  return false;
+}
+
+std::int64_t feed_batch_steps(const FillOptions& o, double dt) {
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(o.band_height / o.inlet_speed / dt)));
+}
+
+std::uint64_t feed_seed(std::uint64_t seed) { return seed ^ 0x5EEDF11ULL; }
+
 FillSummary fill_and_settle(Engine& eng, const FillOptions& o, std::ostream* log) {
   FillSummary sum;
   if (o.diameters.empty()) return sum;
@@ -45,20 +74,19 @@ FillSummary fill_and_settle(Engine& eng, const FillOptions& o, std::ostream* log
   }
 
   const double dt = eng.config().dt, g = eng.config().gravity;
-  const std::int64_t batch_steps =
-      std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(o.band_height / o.inlet_speed / dt)));
+  const std::int64_t batch_steps = feed_batch_steps(o, dt);
   const std::int64_t check_steps =
       std::max<std::int64_t>(1, static_cast<std::int64_t>(std::round(o.check_interval / dt)));
   const double m_mean = o.density * std::numbers::pi * dmean * dmean / 4.0;
   sum.ke_threshold = o.ke_fraction * m_mean * g * dmean;
   eng.reserve(o.diameters.size());
 
-  Random rng(o.seed ^ 0x5EEDF11ULL);
+  Random rng(feed_seed(o.seed));
   std::size_t next = 0;
   double budget = 0.0;  // kg per m allowed but not yet placed
-  const double x_lo = o.slot_centre - 0.5 * o.slot_width, x_hi = o.slot_centre + 0.5 * o.slot_width;
-  const double y_lo = o.slot_height, y_hi = o.slot_height + o.band_height;
-  std::vector<std::size_t> near;  // particles that reach into the band
+  const FeedBand band = feed_band(o);
+  const double y_lo = band.y_lo;
+  std::vector<BandDisc> near;  // particles that reach into the band
   bool warned_rate = false;
   const std::int64_t max_steps = static_cast<std::int64_t>(o.max_time / dt);
 
@@ -69,28 +97,16 @@ FillSummary fill_and_settle(Engine& eng, const FillOptions& o, std::ostream* log
     near.clear();
     const auto& p = eng.particles();
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.y[i] + p.r[i] > y_lo - dmax) near.push_back(i);
+      if (p.y[i] + p.r[i] > y_lo - dmax) near.push_back({p.x[i], p.y[i], p.r[i]});
     while (next < o.diameters.size()) {
       const double d = o.diameters[next], r = 0.5 * d;
       const double m = o.density * std::numbers::pi * r * r;
       if (m > budget) break;
-      bool placed = false;
-      for (int a = 0; a < o.attempts_per_particle && !placed; ++a) {
-        const double x = rng.uniform(x_lo + r, x_hi - r), y = rng.uniform(y_lo + r, y_hi - r);
-        bool free = true;
-        for (std::size_t k : near) {
-          const double dx = p.x[k] - x, dy = p.y[k] - y, rs = p.r[k] + r;
-          if (dx * dx + dy * dy < rs * rs) {
-            free = false;
-            break;
-          }
-        }
-        if (free) {
-          near.push_back(eng.add_particle(x, y, d, o.density, 0.0, -o.inlet_speed));
-          placed = true;
-        }
-      }
-      if (!placed) break;  // the band is full: the rest waits for the next batch
+      double x = 0, y = 0;
+      if (!place_in_band(rng, band, r, o.attempts_per_particle, near, x, y))
+        break;  // the band is full: the rest waits for the next batch
+      eng.add_particle(x, y, d, o.density, 0.0, -o.inlet_speed);
+      near.push_back({x, y, r});
       budget -= m;
       ++next;
     }

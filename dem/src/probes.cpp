@@ -30,10 +30,21 @@ void set_columns(const std::vector<ContactRow>& rows, WallForces& w) {
 
 }  // namespace
 
-WallForces wall_forces(const Engine& eng, WallTag tag) {
+ProbeState probe_state(const Engine& eng) {
+  ProbeState s;
+  s.particles = &eng.particles();
+  s.walls = &eng.walls();
+  s.contacts = eng.wall_contacts();
+  s.gravity = eng.config().gravity;
+  return s;
+}
+
+WallForces wall_forces(const Engine& eng, WallTag tag) { return wall_forces(probe_state(eng), tag); }
+
+WallForces wall_forces(const ProbeState& state, WallTag tag) {
   WallForces w;
   w.tag = tag;
-  const auto& walls = eng.walls();
+  const auto& walls = *state.walls;
   const WallSegment* line = nullptr;
   for (const auto& s : walls)
     if (s.tag == tag) {
@@ -58,7 +69,7 @@ WallForces wall_forces(const Engine& eng, WallTag tag) {
     ny = -ny;
   }  // point into the wall
   std::vector<ContactRow> rows;
-  for (const auto& c : eng.wall_contacts()) {
+  for (const auto& c : state.contacts) {
     if (walls[c.segment].tag != tag) continue;
     const double s = (c.cx - ax) * w.dir_x + (c.cy - ay) * w.dir_y;
     rows.push_back({s, c.cy, c.fx * nx + c.fy * ny, -(c.fx * w.dir_x + c.fy * w.dir_y)});
@@ -247,15 +258,17 @@ SurfaceProfile surface_profile(const Particles& p, double width, double bin) {
   return out;
 }
 
-EquilibriumCheck vertical_equilibrium(const Engine& eng) {
+EquilibriumCheck vertical_equilibrium(const Engine& eng) { return vertical_equilibrium(probe_state(eng)); }
+
+EquilibriumCheck vertical_equilibrium(const ProbeState& state) {
   EquilibriumCheck e;
-  const auto& p = eng.particles();
+  const auto& p = *state.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    e.weight += p.m[i] * eng.config().gravity;
+    e.weight += p.m[i] * state.gravity;
     e.net_force += p.fy[i];
   }
-  for (const auto& c : eng.wall_contacts()) {
-    const WallTag t = eng.walls()[c.segment].tag;
+  for (const auto& c : state.contacts) {
+    const WallTag t = (*state.walls)[c.segment].tag;
     // The particles push the wall down: -fy is the support the wall gives.
     if (t == WallTag::kBase || t == WallTag::kGate)
       e.base_force += -c.fy;

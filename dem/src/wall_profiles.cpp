@@ -8,12 +8,14 @@
 
 namespace silo::dem {
 
-void WallSnapshots::take(const Engine& engine, bool hopper) {
-  left.push_back(wall_forces(engine, WallTag::kLeft));
-  right.push_back(wall_forces(engine, WallTag::kRight));
+void WallSnapshots::take(const Engine& engine, bool hopper) { take(probe_state(engine), hopper); }
+
+void WallSnapshots::take(const ProbeState& state, bool hopper) {
+  left.push_back(wall_forces(state, WallTag::kLeft));
+  right.push_back(wall_forces(state, WallTag::kRight));
   if (hopper) {
-    hopper_left.push_back(wall_forces(engine, WallTag::kHopperLeft));
-    hopper_right.push_back(wall_forces(engine, WallTag::kHopperRight));
+    hopper_left.push_back(wall_forces(state, WallTag::kHopperLeft));
+    hopper_right.push_back(wall_forces(state, WallTag::kHopperRight));
   }
 }
 

@@ -23,6 +23,7 @@
 #include <iosfwd>
 #include <vector>
 
+#include "silo/core/random.hpp"
 #include "silo/dem/engine.hpp"
 
 namespace silo::dem {
@@ -57,6 +58,29 @@ struct FillSummary {
   double ke_threshold = 0.0;        ///< J per m
   double achieved_feed_rate = 0.0;  ///< kg/s per m over the filling
 };
+
+/// The feed band over the slot, where each batch's discs are placed.
+struct FeedBand {
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;  ///< m
+};
+FeedBand feed_band(const FillOptions& options);
+
+/// A disc in or near the band that a new one must not overlap.
+struct BandDisc {
+  double x = 0, y = 0, r = 0;
+};
+
+/// Up to `attempts` random centres for a disc of radius r inside the band, the first that
+/// overlaps none of `near`; false if none did (the disc waits for the next batch). Both engines
+/// place their feed with it (fill_and_settle, and the LAMMPS feed of lammps_feed.hpp).
+bool place_in_band(Random& rng, const FeedBand& band, double r, int attempts, const std::vector<BandDisc>& near,
+                   double& x, double& y);
+
+/// Steps between feed batches: the band's height at the inlet speed, at least one.
+std::int64_t feed_batch_steps(const FillOptions& options, double dt);
+
+/// Seed of the feed's generator for a run seed (one stream for the placements).
+std::uint64_t feed_seed(std::uint64_t seed);
 
 /// Throws InputError for a slot or band that cannot hold the largest particle. Adds the feed
 /// hopper walls (if hopper_height > 0 and the engine has none yet) to the engine's walls, where

@@ -24,7 +24,21 @@ struct WallForces {
   double length = 0.0;                                      ///< m
 };
 
+/// What the probes read of a DEM state, whichever engine computed it (the built-in Engine, or
+/// LAMMPS' dumps read back by workflows/src/run_lammps.cpp): the discs, the walls and the
+/// contacts of the discs with the walls (force of the particle on the wall). The particles and
+/// walls are borrowed and must outlive the state.
+struct ProbeState {
+  const Particles* particles = nullptr;
+  const std::vector<WallSegment>* walls = nullptr;
+  std::vector<WallContact> contacts;
+  double gravity = 9.81;  ///< m/s^2 along -y
+};
+/// The engine's current state (its wall contacts are computed once here).
+ProbeState probe_state(const Engine& eng);
+
 /// Contacts on the segments tagged `tag` (the first such segment defines the line).
+WallForces wall_forces(const ProbeState& state, WallTag tag);
 WallForces wall_forces(const Engine& eng, WallTag tag);
 
 /// Time average of several snapshots of one wall: all their contacts, each force divided by the
@@ -83,6 +97,7 @@ struct EquilibriumCheck {
   double net_force = 0.0;
 };
 
+EquilibriumCheck vertical_equilibrium(const ProbeState& state);
 EquilibriumCheck vertical_equilibrium(const Engine& eng);
 /// Mean of several checks (forces averaged first, then error and ratio): contact forces of a
 /// settled packing oscillate at the contact frequency, and the inertia of those oscillations

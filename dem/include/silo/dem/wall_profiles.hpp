@@ -21,6 +21,7 @@ struct WallSnapshots {
   std::vector<WallForces> hopper_left, hopper_right;  ///< empty for a flat-bottomed silo
   /// Appends the engine's current wall forces (the hopper walls' only if `hopper`).
   void take(const Engine& engine, bool hopper);
+  void take(const ProbeState& state, bool hopper);
   std::size_t size() const { return left.size(); }
 };
 
