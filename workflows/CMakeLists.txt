@@ -50,6 +50,9 @@ add_library(silo_workflows
   src/run_analytic.cpp
   src/run_calibration.cpp
   src/run_dem.cpp
+  src/dem_filled_report.cpp
+  src/run_lammps.cpp
+  src/run_lammps_process.cpp
   src/run_dem_discharge.cpp
   src/run_fem.cpp
   src/run_scene.cpp

@@ -108,7 +108,8 @@ std::string settle_text(const DemOptions& o, std::int64_t feed_steps, double ke_
   const double dt = o.engine.dt;
   const std::int64_t check = std::max<std::int64_t>(1, std::llround(o.fill.check_interval / dt));
   const std::int64_t max_steps = static_cast<std::int64_t>(o.fill.max_time / dt);
-  const std::int64_t first = check * static_cast<std::int64_t>(std::ceil(o.fill.min_settle_time / (static_cast<double>(check) * dt)));
+  const std::int64_t first =
+      check * static_cast<std::int64_t>(std::ceil(o.fill.min_settle_time / (static_cast<double>(check) * dt)));
   std::string s = "compute ket all ke\ncompute pa all property/atom radius omegaz\n";
   s += "variable erot_atom atom 0.25*mass*c_pa[1]*c_pa[1]*c_pa[2]*c_pa[2]\n";
   s += "compute erot all reduce sum v_erot_atom\nvariable ke_per equal (c_ket+c_erot)/count(all)\n";
@@ -129,8 +130,13 @@ std::string probe_text(const DemOptions& o) {
   const int samples = std::max(1, o.average_samples);
   const double rattle = std::sqrt(o.sizes.mean_diameter / o.engine.gravity);
   s += "variable h0 equal bound(all,ymax)\n";
-  s += fmt::format("variable every equal max(1,floor({:.17g}*max(4*v_h0*sqrt({:.17g}/{:.17g}),{:.17g})/{}/{:.17g}))\n",
-                   o.average_periods, o.density, o.engine.pp.kn, rattle, std::max(1, samples - 1), o.engine.dt);
+  // LAMMPS' max() is a vector reduction and this version has no ternary(): the larger of a and b
+  // is written (a + b + |a - b|) / 2.
+  s += fmt::format("variable column_period equal 4*v_h0*sqrt({:.17g}/{:.17g})\n", o.density, o.engine.pp.kn);
+  s += fmt::format("variable window equal {0:.17g}*0.5*(v_column_period+{1:.17g}+abs(v_column_period-{1:.17g}))\n",
+                   o.average_periods, rattle);
+  s += fmt::format("variable every_raw equal floor(v_window/{}/{:.17g})\n", std::max(1, samples - 1), o.engine.dt);
+  s += "variable every equal 0.5*(v_every_raw+1+abs(v_every_raw-1))\n";
   s += "variable probe_every equal ${every}\n";
   for (int k = 0; k < samples; ++k) {
     if (k > 0) s += "run ${probe_every} post no\n";

@@ -228,6 +228,7 @@ std::vector<std::string> member_arguments(const fs::path& scene_path, const RunC
   std::vector<std::string> args = {"run",      scene_path.string(),  "-o",        file.string(),
                                    "--seed",   std::to_string(seed), "--threads", std::to_string(threads),
                                    "--no-plot"};
+  if (ctx.engine != "builtin") args.insert(args.end(), {"--engine", ctx.engine, "--ranks", std::to_string(ctx.ranks)});
   for (const auto& o : ctx.overrides) args.insert(args.end(), {"--set", o});
   return args;
 }

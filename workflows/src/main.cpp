@@ -140,6 +140,10 @@ void declare_scene_verbs(CLI::App& app, Invocation& v) {
   v.run->add_option("--threads", ctx.threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
   v.seed_opt = v.run->add_option("--seed", v.seed, "random seed, overriding scene.seed");
   v.run->add_flag("--no-plot", ctx.no_plot, "write no PNG plots (ensemble members, scripts)");
+  v.run->add_option("--engine", ctx.engine, "DEM engine of a dem scene: builtin (default) or lammps (Debian's lmp)")
+      ->check(CLI::IsMember({"builtin", "lammps"}));
+  v.run->add_option("--ranks", ctx.ranks, "MPI ranks of a LAMMPS run (mpirun -np N; with --engine lammps)")
+      ->check(CLI::Range(1, 4096));
   v.run->add_option("--set", ctx.overrides, kSetHelp)->take_all();
 
   v.check = app.add_subcommand("check", "validate a scene and print its effective configuration");
@@ -258,6 +262,14 @@ int run_scene_verb(Invocation& v) {
         fmt::format("{}: silo analytic needs a scene of kind 'analytic', this one is '{}' "
                     "(use silo run)",
                     scene.origin(), scene.kind()));
+  if (*v.run && ctx.engine == "lammps" && scene.kind() != "dem")
+    throw InputError(
+        fmt::format("{}: --engine lammps runs scenes of kind 'dem', this one is '{}'; allowed: "
+                    "--engine builtin",
+                    scene.origin(), scene.kind()));
+  if (*v.run && ctx.ranks > 1 && ctx.engine != "lammps")
+    throw InputError("--ranks " + std::to_string(ctx.ranks) +
+                     ": the ranks of a LAMMPS run (--engine lammps); the built-in engine uses --threads");
   ctx.output = v.output.empty() ? default_output(scene) : std::filesystem::path(v.output);
   if (*v.run && ctx.seeds > 1) return run_ensemble(v.scene_path, scene, ctx);
   return run_scene_of_its_kind(scene, ctx);

@@ -12,6 +12,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "dem_filled_report.hpp"
 #include "dem_result_groups.hpp"
 #include "run_dem_discharge.hpp"
 #include "runners.hpp"
@@ -64,24 +65,7 @@ std::vector<PackedDisc> read_packing(const std::filesystem::path& file) {
   return out;
 }
 
-struct Snapshot {
-  double time = 0;
-  std::vector<double> x, y, d, vx, vy, w;
-};
-
-Snapshot take_snapshot(const dem::Engine& eng) {
-  const auto& p = eng.particles();
-  Snapshot s;
-  s.time = eng.time();
-  s.x = p.x;
-  s.y = p.y;
-  s.vx = p.vx;
-  s.vy = p.vy;
-  s.w = p.w;
-  s.d.resize(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) s.d[i] = 2.0 * p.r[i];
-  return s;
-}
+Snapshot take_snapshot(const dem::Engine& eng) { return snapshot_of(eng.particles(), eng.time()); }
 
 double ke_per_particle(const dem::Engine& eng) {
   return eng.kinetic_energy() / std::max<double>(1.0, static_cast<double>(eng.particles().size()));
@@ -190,14 +174,6 @@ dem::FillSummary fill_silo(dem::Engine& eng, DemRun& r, FillRecord& record, std:
   return fill;
 }
 
-// The samples of the filled state's probes, taken over the averaging window (the last one is
-// the final state).
-struct FilledSamples {
-  dem::ProbeAveraging averaging;
-  dem::WallSnapshots walls;
-  std::vector<dem::EquilibriumCheck> checks;
-};
-
 FilledSamples sample_filled_state(dem::Engine& eng, const dem::DemOptions& o, std::ostream& log) {
   FilledSamples s;
   const double h0 = dem::surface_profile(eng.particles(), o.silo.width, o.surface_bin).mean_height;
@@ -207,8 +183,9 @@ FilledSamples sample_filled_state(dem::Engine& eng, const dem::DemOptions& o, st
                      s.averaging.column_period);
   for (int k = 0; k < s.averaging.samples; ++k) {
     if (k > 0) eng.run(s.averaging.every);
-    s.checks.push_back(dem::vertical_equilibrium(eng));
-    s.walls.take(eng, o.silo.hopper_height > 0);
+    const dem::ProbeState state = dem::probe_state(eng);
+    s.checks.push_back(dem::vertical_equilibrium(state));
+    s.walls.take(state, o.silo.hopper_height > 0);
   }
   return s;
 }
@@ -266,141 +243,12 @@ void write_run_scalars(ResultWriter& out, const dem::Engine& eng, const dem::Dem
   out.set_attribute("/scalars", "state_hash", fmt::format("{:016x}", eng.state_hash()));
 }
 
-void write_filled_extent(ResultWriter& out, const dem::FillExtent& extent) {
-  const dem::SurfaceProfile& surf = extent.surface;
-  scalar(out, "surface_height_mean", surf.mean_height, "m", "H0: mean height of the top surface");
-  scalar(out, "repose_angle_deg", surf.repose_deg, "deg",
-         "mean slope of the two sides of the top surface (convex > 0)");
-  scalar(out, "bulk_unit_weight", extent.bulk_unit_weight, "N/m^3", "weight of the fill / area below the mean surface");
-  scalar(out, "porosity", extent.porosity, "", "1 - disc area / fill area");
-  out.write_vector("/profiles/filled/surface/x", surf.x, "m");
-  out.write_vector("/profiles/filled/surface/z", surf.z, "m");
-}
-
-void write_equilibrium(ResultWriter& out, const FilledSamples& s, double dt, std::ostream& log) {
-  const dem::EquilibriumCheck eq = dem::average(s.checks);
-  out.set_attribute("/scalars", "average_samples", static_cast<std::int64_t>(s.averaging.samples));
-  out.set_attribute("/scalars", "average_interval_s", s.averaging.interval_s(dt));
-  scalar(out, "weight", eq.weight, "N/m", "weight of the fill");
-  scalar(out, "base_force", eq.base_force, "N/m", "vertical force on the base (and closed gate)");
-  scalar(out, "wall_vertical_force", eq.wall_force, "N/m",
-         "vertical force on the walls (friction; hopper walls also normal)");
-  scalar(out, "equilibrium_error", eq.error, "", "|weight - base force - wall force| / weight");
-  scalar(out, "base_to_wall_force_ratio", eq.base_to_wall, "", "base force / wall vertical force");
-  scalar(out, "equilibrium_net_force", eq.net_force, "N/m",
-         "time-averaged sum of net particle forces (inertia left in the check)");
-  log << fmt::format("dem: vertical equilibrium: weight {:.4g} N/m, base {:.4g}, walls {:.4g}: error {:.2e}\n",
-                     eq.weight, eq.base_force, eq.wall_force, eq.error);
-}
-
-void write_filled_wall_scalars(ResultWriter& out, const dem::FilledWallPressure& f, int moving_average_count) {
-  const dem::VerticalWallPressure& w = f.walls;
-  scalar(out, "wall_contacts_left", w.contacts_left, "", "contacts on the left wall (mean over the snapshots)");
-  scalar(out, "wall_contacts_right", w.contacts_right, "", "contacts on the right wall (mean over the snapshots)");
-  scalar(out, "moving_average_count", static_cast<double>(moving_average_count), "",
-         "contacts per moving-average window (no moving-average profile for a wall with fewer)");
-  scalar(out, "wall_normal_force_left", w.left_total.normal, "N/m", "total normal force on the left wall");
-  scalar(out, "wall_normal_force_right", w.right_total.normal, "N/m", "total normal force on the right wall");
-  scalar(out, "asymmetry", w.asymmetry, "", "(left - right) / mean of the total normal wall forces");
-  scalar(out, "wall_friction_left", f.friction_left, "", "developed wall friction, left: shear / normal force");
-  scalar(out, "wall_friction_right", f.friction_right, "", "developed wall friction, right");
-  scalar(out, "wall_friction_global", w.friction_global, "", "developed wall friction, both walls");
-}
-
-void write_filled_hopper(ResultWriter& out, const dem::HopperWallPressure& h) {
-  write_hopper_profiles(out, h, "/profiles/filled");
-  if (h.transition)
-    scalar(out, "hopper_transition_pressure", *h.transition, "Pa",
-           "normal pressure on the hopper walls at the transition (coarse-grained, mean of both)");
-  if (h.vertical_wall_transition)
-    scalar(out, "vertical_wall_transition_pressure", *h.vertical_wall_transition, "Pa",
-           "normal pressure on the vertical walls at the transition (coarse-grained, mean)");
-  scalar(out, "hopper_mean_pressure", h.mean, "Pa",
-         "mean normal pressure on the inclined hopper walls (coarse-grained, both walls)");
-}
-
-void write_filled_walls(ResultWriter& out, const dem::FilledWallPressure& f, const dem::DemOptions& o) {
-  write_filled_wall_scalars(out, f, o.moving_average_count);
-  const dem::VerticalWallPressure& w = f.walls;
-  out.write_vector("/profiles/filled/dem_mean_cg/lateral_ratio", f.lateral_ratio);
-  scalar(out, "lateral_pressure_ratio", f.lateral_pressure_ratio, "",
-         "sum p_h / sum sigma_v (slice equilibrium) between 20% and 80% of the fill height");
-  write_wall_profiles(out, w, "/profiles/filled");
-  if (w.mean_cg.size()) {
-    for (const char* g :
-         {"/profiles/filled/dem_left_cg", "/profiles/filled/dem_right_cg", "/profiles/filled/dem_mean_cg"})
-      out.set_attribute(g, "kernel_width_m", o.kernel_width);
-    out.set_attribute("/profiles/filled/dem_mean_cg", "kernel", std::string("gaussian, cut at 3 sigma"));
-    out.write_vector("/profiles/filled/dem_mean_cg/friction_ratio", f.friction_ratio);
-  }
-  if (f.hopper) write_filled_hopper(out, *f.hopper);
-}
-
-void write_janssen_fit(ResultWriter& out, const dem::FilledJanssenFit& j, std::ostream& log) {
-  if (!j.failure.empty()) {
-    log << "dem: no Janssen fit: " << j.failure << "\n";
-    return;
-  }
-  const JanssenFitResult& f = j.fit;
-  scalar(out, "janssen_k", f.k, "", "Janssen k fitted to the mean coarse-grained profile");
-  scalar(out, "janssen_mu", f.mu, "", "Janssen mu fitted to the mean coarse-grained profile");
-  scalar(out, "janssen_k_se", f.k_se, "", "standard error of janssen_k");
-  scalar(out, "janssen_mu_se", f.mu_se, "", "standard error of janssen_mu");
-  scalar(out, "janssen_rms", f.rms_pa, "Pa", "rms residual of the Janssen fit");
-  write_profile(out, j.curve, "/profiles/filled/dem_janssen_fit");
-  log << fmt::format("dem: Janssen fit of the mean profile: k = {:.3f} +- {:.3f}, mu = {:.3f} +- {:.3f}{}\n", f.k,
-                     f.k_se, f.mu, f.mu_se, f.ok ? "" : " (" + f.message + ")");
-}
-
-// The filled-state report (extent, equilibrium, wall pressure, Janssen fit); returns what the
-// discharge compares with.
-dem::FilledReference report_filled_state(ResultWriter& out, const dem::Engine& eng, const dem::DemOptions& o,
-                                         const FilledSamples& samples, std::ostream& log) {
-  const dem::FillExtent extent = dem::fill_extent(eng.particles(), o.silo, o.surface_bin, o.engine.gravity);
-  write_filled_extent(out, extent);
-  write_equilibrium(out, samples, o.engine.dt, log);
-  dem::FilledReference filled;
-  filled.porosity = extent.porosity;
-  filled.surface_height = extent.surface.mean_height;
-  if (!o.wall_pressure) return filled;
-  const dem::FilledWallPressure walls = dem::filled_wall_pressure(samples.walls, eng.particles(), o, extent);
-  write_filled_walls(out, walls, o);
-  if (o.janssen_fit)
-    if (const auto j = dem::fit_janssen_to_fill(walls.walls.mean_cg, extent, o.silo.width))
-      write_janssen_fit(out, *j, log);
-  filled.mean_cg = walls.walls.mean_cg;
-  filled.left_cg = walls.walls.left_cg;
-  filled.right_cg = walls.walls.right_cg;
-  return filled;
-}
-
 void write_fill_series(ResultWriter& out, const FillRecord& r) {
   if (r.time.empty()) return;
   out.write_vector("/series/fill/time", r.time, "s");
   out.write_vector("/series/fill/particles", r.count);
   out.write_vector("/series/fill/ke_per_particle", r.ke, "J/m");
   out.write_vector("/series/fill/largest_overlap_fraction", r.overlap);
-}
-
-// Particle snapshots, the last one (the final state) as /fields/particles; returns what the
-// XDMF description lists.
-std::vector<dem::XdmfSnapshot> write_particle_fields(ResultWriter& out, const std::vector<Snapshot>& snaps) {
-  std::vector<dem::XdmfSnapshot> xs;
-  for (std::size_t k = 0; k < snaps.size(); ++k) {
-    const Snapshot& sn = snaps[k];
-    const std::string g =
-        k + 1 == snaps.size() ? std::string("/fields/particles") : fmt::format("/fields/snapshots/{:04d}", k);
-    out.write_vector(g + "/x", sn.x, "m");
-    out.write_vector(g + "/y", sn.y, "m");
-    out.write_vector(g + "/z", std::vector<double>(sn.x.size(), 0.0), "m");
-    out.write_vector(g + "/d", sn.d, "m");
-    out.write_vector(g + "/vx", sn.vx, "m/s");
-    out.write_vector(g + "/vy", sn.vy, "m/s");
-    out.write_vector(g + "/w", sn.w, "rad/s");
-    out.set_attribute(g, "time_s", sn.time);
-    xs.push_back({g, sn.time, sn.x.size()});
-  }
-  return xs;
 }
 
 // The files beside the result: its XDMF description, the checkpoint (written before the
@@ -443,6 +291,7 @@ void refuse_unsettled(const dem::DemOptions& o, const dem::FillSummary& fill, co
 }  // namespace
 
 int run_dem_scene(const Scene& scene, const RunContext& ctx) {
+  if (ctx.engine == "lammps") return run_lammps_scene(scene, ctx);
   std::ostream& log = *ctx.log;
   DemRun run = read_run(scene, ctx);
   if (ctx.check_only) return 0;
@@ -471,7 +320,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
       log_time_loop(eng, o, ctx, clock.seconds(), static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC, log);
 
   write_run_scalars(out, eng, o, fill, timing);
-  const dem::FilledReference filled = report_filled_state(out, eng, o, samples, log);
+  const dem::FilledReference filled = report_filled_state(out, eng.particles(), o, samples, log);
   const bool jammed = run.discharge.enabled && run_dem_discharge(run.discharge, o, eng, filled, out, log);
 
   write_fill_series(out, record);
@@ -479,6 +328,7 @@ int run_dem_scene(const Scene& scene, const RunContext& ctx) {
   const std::vector<dem::XdmfSnapshot> xs = write_particle_fields(out, record.snapshots);
   prov.wall_time_s = clock.seconds();
   prov.write(out);
+  out.set_attribute("/provenance", "engine", std::string("builtin"));
   scalar(out, "wall_time_s", prov.wall_time_s, "s", "wall time of the run");
   out.commit();
   log << "wrote " << ctx.output.string() << "\n";

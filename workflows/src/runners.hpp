@@ -29,6 +29,10 @@ struct RunContext {
   /// Launched by mpirun or srun: ensemble members go to the ranks, each run in its rank's
   /// process (workflows/src/mpi_farm.hpp), instead of to child processes.
   bool farm_over_ranks = false;
+  /// --engine: the DEM engine of a dem scene, "builtin" (dem/) or "lammps" (Debian's lmp,
+  /// run_lammps.cpp); --ranks: LAMMPS' MPI ranks (mpirun -np N when N > 1).
+  std::string engine = "builtin";
+  int ranks = 1;
 };
 
 /// The schema of every module (core, dem, fem, ...), built once.
@@ -41,6 +45,9 @@ int run_scene_of_its_kind(const Scene& scene, const RunContext& ctx);
 /// Scene kinds: "analytic" is in workflows; others belong to their engine's runner.
 int run_analytic_scene(const Scene& scene, const RunContext& ctx);
 int run_dem_scene(const Scene& scene, const RunContext& ctx);
+/// A dem scene run by LAMMPS (`--engine lammps`): the input written, lmp run in RESULT.lammps/
+/// beside the result, its dumps read back and reduced by the built-in engine's probes.
+int run_lammps_scene(const Scene& scene, const RunContext& ctx);
 int run_fem_scene(const Scene& scene, const RunContext& ctx);
 int run_calibration_scene(const Scene& scene, const RunContext& ctx);
 

@@ -1,0 +1,185 @@
+// `silo run SCENE --engine lammps` for scenes of kind "dem": the scene written as a LAMMPS input
+// (dem/lammps_input.hpp), Debian's lmp run on it (run_lammps_process.hpp), and its dumps read
+// back (dem/lammps_dump.hpp) and reduced by the same probes and writers as the built-in engine's
+// run (dem_filled_report.hpp), into the same result layout.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <ostream>
+
+#include "dem_filled_report.hpp"
+#include "dem_result_groups.hpp"
+#include "run_lammps_process.hpp"
+#include "runners.hpp"
+#include "silo/core/error.hpp"
+#include "silo/core/provenance.hpp"
+#include "silo/core/result_store.hpp"
+#include "silo/dem/dem_options.hpp"
+#include "silo/dem/discharge_run_options.hpp"
+#include "silo/dem/lammps_dump.hpp"
+#include "silo/dem/lammps_input.hpp"
+#include "silo/dem/size_distribution.hpp"
+
+namespace silo::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// FNV-1a of the input text (in.silo and the feed it includes): which deck computed the result.
+std::string input_hash(const dem::LammpsDeck& deck) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (const std::string* t : {&deck.input, &deck.feed})
+    for (unsigned char c : *t) {
+      h ^= c;
+      h *= 1099511628211ULL;
+    }
+  return fmt::format("{:016x}", h);
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream f(file);
+  f << text;
+  if (!f) throw RunError("cannot write " + file.string());
+}
+
+double kinetic_energy(const dem::Particles& p) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.m[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]) + 0.5 * p.w[i] * p.w[i] / p.inv_i[i];
+  return e;
+}
+
+// The fill as LAMMPS ended it: when the feed ended, when the settling stopped and whether it met
+// fill_and_settle's criterion there.
+dem::FillSummary read_fill_summary(const dem::LammpsDeck& deck, const dem::DemOptions& o,
+                                   const dem::LammpsSnapshot& settled) {
+  dem::FillSummary f;
+  const dem::Particles& p = settled.particles;
+  f.inserted = deck.schedule.placed;
+  f.fill_time = static_cast<double>(deck.feed_steps) * o.engine.dt;
+  f.settle_time = static_cast<double>(settled.step) * o.engine.dt;
+  double dmean = 0.0, mass = 0.0;
+  for (double d : o.fill.diameters) dmean += d;
+  dmean /= static_cast<double>(std::max<std::size_t>(1, o.fill.diameters.size()));
+  for (double m : p.m) mass += m;
+  f.ke_threshold = o.fill.ke_fraction * dem::disc_mass(o.density, dmean) * o.engine.gravity * dmean;
+  f.ke_per_particle = kinetic_energy(p) / static_cast<double>(std::max<std::size_t>(1, p.size()));
+  f.settled = f.ke_per_particle < f.ke_threshold && f.inserted == static_cast<std::int64_t>(o.fill.diameters.size());
+  f.achieved_feed_rate = f.fill_time > 0 ? mass / f.fill_time : 0.0;
+  return f;
+}
+
+void write_lammps_scalars(ResultWriter& out, const dem::DemOptions& o, const dem::FillSummary& fill,
+                          const dem::LammpsSnapshot& last, std::int64_t lost, double lammps_wall_s) {
+  scalar(out, "particles", static_cast<double>(last.particles.size()), "", "discs in the silo");
+  scalar(out, "steps", static_cast<double>(last.step), "", "time steps run");
+  scalar(out, "simulation_time_s", lammps_wall_s, "s", "wall time of the LAMMPS run (filling, settling, probes)");
+  scalar(out, "lammps_lost_particles", static_cast<double>(lost), "",
+         "discs fed that LAMMPS lost (left its box); 0 in a sound run");
+  scalar(out, "dt", o.engine.dt, "s", "time step");
+  scalar(out, "dt_critical", o.dt_critical, "s", "sqrt(m_min/k_max)");
+  scalar(out, "dt_fraction", o.dt_fraction, "", "dt / dt_critical");
+  scalar(out, "pp_restitution", o.pp_restitution, "",
+         "particle-particle restitution (input or implied, mean-size pair)");
+  scalar(out, "pw_restitution", o.pw_restitution, "",
+         "particle-wall restitution (input or implied, mean-size particle)");
+  scalar(out, "pp_cn", o.pp_cn_mean, "N s/m/m", "particle-particle normal damping (input or implied, mean-size pair)");
+  scalar(out, "pw_cn", o.pw_cn_mean, "N s/m/m", "particle-wall normal damping (input or implied, mean-size particle)");
+  scalar(out, "settled", fill.settled ? 1.0 : 0.0, "", "1 if the settling criterion was met");
+  scalar(out, "fill_time", fill.fill_time, "s", "simulated time when the last particle entered");
+  scalar(out, "settle_time", fill.settle_time, "s", "simulated time when settled (or stopped)");
+  scalar(out, "ke_per_particle", fill.ke_per_particle, "J/m", "kinetic energy per particle when settled");
+  scalar(out, "ke_threshold", fill.ke_threshold, "J/m", "settling threshold ke_fraction m_mean g d_mean");
+  scalar(out, "feed_rate", fill.achieved_feed_rate, "kg/s/m", "achieved mean feed rate");
+}
+
+// The probe window's snapshots as the built-in run samples its own.
+FilledSamples read_probe_window(const fs::path& work, const dem::DemOptions& o,
+                                const std::vector<dem::WallSegment>& walls, dem::LammpsSnapshot& last) {
+  FilledSamples s;
+  s.averaging.samples = std::max(1, o.average_samples);
+  std::int64_t first_step = 0;
+  for (int k = 0; k < s.averaging.samples; ++k) {
+    last = dem::read_lammps_dump(work / dem::LammpsFiles::probe(k), walls, o.silo.outlet_width);
+    if (k == 0) first_step = last.step;
+    if (k == 1) s.averaging.every = last.step - first_step;
+    dem::ProbeState state;
+    state.particles = &last.particles;
+    state.walls = &walls;
+    state.contacts = last.contacts;
+    state.gravity = o.engine.gravity;
+    s.checks.push_back(dem::vertical_equilibrium(state));
+    s.walls.take(state, o.silo.hopper_height > 0);
+  }
+  return s;
+}
+
+}  // namespace
+
+int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
+  std::ostream& log = *ctx.log;
+  dem::DemOptions o = dem::dem_options(scene);
+  const dem::DischargeRunOptions d = dem::discharge_run_options(scene, o.silo);
+  try {
+    dem::check_lammps_scene(o, d);
+  } catch (const InputError& e) {
+    throw InputError(scene.origin() + ": " + e.what());
+  }
+  if (ctx.check_only) return 0;
+  const std::uint64_t seed = ctx.seed.value_or(static_cast<std::uint64_t>(scene.integer("scene.seed")));
+  o.fill.diameters = dem::sample_diameters(o.sizes, static_cast<std::size_t>(o.count), seed);
+  o.fill.seed = seed;
+  const dem::LammpsDeck deck = dem::lammps_deck(o, d);
+
+  const fs::path work = ctx.output.string() + ".lammps";
+  fs::create_directories(work);
+  write_text(work / dem::LammpsFiles::kInput, deck.input);
+  write_text(work / dem::LammpsFiles::kFeed, deck.feed);
+  log << fmt::format("lammps: {} discs in {} feed batches of {} steps, dt = {:.4g} s; input in {}\n",
+                     deck.schedule.placed, deck.schedule.batches.size(), deck.schedule.batch_steps, o.engine.dt,
+                     work.string());
+  Provenance prov = Provenance::start();
+  prov.seed = seed;
+  prov.threads = 1;
+  prov.command = ctx.command;
+  WallClock clock;
+  run_lammps_process(work, dem::LammpsFiles::kInput, dem::LammpsFiles::kLog, ctx.ranks, log);
+  const double lammps_wall_s = clock.seconds();
+
+  const std::vector<dem::WallSegment> walls = dem::build_silo_walls(o.silo);
+  const dem::LammpsSnapshot settled =
+      dem::read_lammps_dump(work / dem::LammpsFiles::kSettled, walls, o.silo.outlet_width);
+  const dem::FillSummary fill = read_fill_summary(deck, o, settled);
+  dem::LammpsSnapshot last;
+  const FilledSamples samples = read_probe_window(work, o, walls, last);
+  const std::int64_t lost = deck.schedule.placed - static_cast<std::int64_t>(last.particles.size());
+  log << fmt::format(
+      "lammps: {} at t = {:.4g} s (kinetic energy per disc {:.3g} J/m, threshold {:.3g}); {} discs lost\n",
+      fill.settled ? "settled" : "NOT settled", fill.settle_time, fill.ke_per_particle, fill.ke_threshold, lost);
+
+  ResultWriter out(ctx.output);
+  write_scene_group(out, scene);
+  write_lammps_scalars(out, o, fill, last, lost, lammps_wall_s);
+  report_filled_state(out, last.particles, o, samples, log);
+  write_particle_fields(out, {snapshot_of(last.particles, static_cast<double>(last.step) * o.engine.dt)});
+  prov.wall_time_s = clock.seconds();
+  prov.write(out);
+  out.set_attribute("/provenance", "engine", std::string("lammps"));
+  out.set_attribute("/provenance", "lammps_version", lammps_version(work / dem::LammpsFiles::kLog));
+  out.set_attribute("/provenance", "lammps_input_hash", input_hash(deck));
+  out.set_attribute("/provenance", "lammps_ranks", static_cast<std::int64_t>(ctx.ranks));
+  scalar(out, "wall_time_s", prov.wall_time_s, "s", "wall time of the run");
+  out.commit();
+  log << "wrote " << ctx.output.string() << "\n";
+  if (!fill.settled)
+    throw RunError(
+        fmt::format("the fill did not settle by dem.settle.max_time = {} s in LAMMPS; {} was written with "
+                    "settled = 0 but is not a settled state",
+                    o.fill.max_time, ctx.output.string()));
+  return 0;
+}
+
+}  // namespace silo::cli
