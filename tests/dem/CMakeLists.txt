@@ -5,7 +5,7 @@ add_executable(silo_dem_tests
   silo_fill_test.cpp checkpoint_test.cpp dem_options_test.cpp
   probes_test.cpp discharge_test.cpp flow_diagnostics_test.cpp beverloo_study_test.cpp
   wall_pressure_magnitude_test.cpp neighbor_list_test.cpp adaptive_skin_test.cpp
-  wall_profiles_test.cpp filled_walls_test.cpp discharge_record_test.cpp)
+  wall_profiles_test.cpp filled_walls_test.cpp discharge_record_test.cpp lammps_input_test.cpp)
 target_link_libraries(silo_dem_tests PRIVATE silo::dem silo_warnings GTest::gtest_main)
 target_compile_definitions(silo_dem_tests PRIVATE
   SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SILO_BINARY_DIR="${PROJECT_BINARY_DIR}")
