@@ -6,7 +6,7 @@
 #   bench/dem_vs_lammps.sh [build-dir]          settled packing, 1 and 2 threads, and LAMMPS
 #   FILL=1 bench/dem_vs_lammps.sh [build-dir]   also the whole filling of exercises 1A and 2
 #
-# Installs the Debian package `lammps` if `lmp` is missing (the main setup does not). Figures go
+# Installs the Debian package `lammps` if `lmp` is missing (.ci/setup installs it too). Figures go
 # to <build-dir>/bench-results/dem_vs_lammps.txt. Speed on a shared machine depends on what else
 # runs: the load average is recorded with the figures; measure on a quiet machine. On a busy
 # machine set OMP_WAIT_POLICY=passive (spinning threads then crawl); the default suits a quiet one.
