@@ -36,12 +36,16 @@ DischargeRecorder::DischargeRecorder(const DischargeRunOptions& d, const DemOpti
 }
 
 void DischargeRecorder::record(const Engine& engine, const DischargeSample& sample) {
-  const Particles& p = engine.particles();
-  const FillExtent extent = fill_extent(p, silo_, surface_bin_, engine.config().gravity);
+  record(probe_state(engine), sample);
+}
+
+void DischargeRecorder::record(const ProbeState& state, const DischargeSample& sample) {
+  const Particles& p = *state.particles;
+  const FillExtent extent = fill_extent(p, silo_, surface_bin_, state.gravity);
   const VelocityField field = velocity_field(p, x0_, 0.0, d_.cell, nx_, nz_);
   const FlowChannel channel = flow_channel(field, d_.flowing_speed, -0.5 * silo_.width, 0.5 * silo_.width);
-  const WallForces left = wall_forces(engine, WallTag::kLeft);
-  const WallForces right = wall_forces(engine, WallTag::kRight);
+  const WallForces left = wall_forces(state, WallTag::kLeft);
+  const WallForces right = wall_forces(state, WallTag::kRight);
   double wall_normal = 0.0;
   for (double f : left.normal) wall_normal += 0.5 * f;
   for (double f : right.normal) wall_normal += 0.5 * f;
@@ -68,7 +72,7 @@ void DischargeRecorder::record(const Engine& engine, const DischargeSample& samp
   s.flowing_area.push_back(channel.flowing_area);
   s.stagnant_area.push_back(channel.stagnant_area);
   s.wall_normal_force.push_back(wall_normal);
-  add_to_windows(engine, left, right, field, extent, sample.t);
+  add_to_windows(state, left, right, field, extent, sample.t);
 }
 
 // The centre-line cell's downward speed at each probe height (0 where it holds no disc).
@@ -86,7 +90,7 @@ void DischargeRecorder::record_centre_descent(const VelocityField& field) {
   }
 }
 
-void DischargeRecorder::add_to_windows(const Engine& engine, const WallForces& left, const WallForces& right,
+void DischargeRecorder::add_to_windows(const ProbeState& state, const WallForces& left, const WallForces& right,
                                        const VelocityField& field, const FillExtent& extent, double t) {
   const bool hopper = silo_.hopper_height > 0;
   for (InstantWindow& w : windows_) {
@@ -98,8 +102,8 @@ void DischargeRecorder::add_to_windows(const Engine& engine, const WallForces& l
     w.walls.left.push_back(left);
     w.walls.right.push_back(right);
     if (hopper) {
-      w.walls.hopper_left.push_back(wall_forces(engine, WallTag::kHopperLeft));
-      w.walls.hopper_right.push_back(wall_forces(engine, WallTag::kHopperRight));
+      w.walls.hopper_left.push_back(wall_forces(state, WallTag::kHopperLeft));
+      w.walls.hopper_right.push_back(wall_forces(state, WallTag::kHopperRight));
     }
     if (w.vx_sum.empty()) {
       w.vx_sum.assign(field.vx.size(), 0.0);
@@ -116,7 +120,7 @@ void DischargeRecorder::add_to_windows(const Engine& engine, const WallForces& l
     if (w.samples == 0) {
       w.surface = extent.surface;
       w.extent = extent;
-      w.discs = engine.particles();
+      w.discs = *state.particles;
     }
     ++w.samples;
   }

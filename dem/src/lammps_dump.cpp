@@ -42,6 +42,7 @@ void add_contacts(const std::vector<double>& row, const Columns& c, const std::f
                   std::vector<WallContact>& out) {
   for (const char* w : kLammpsContactWalls) {
     const std::string f = fmt::format("f_{}", w);
+    if (!c.at.count(f + "[1]")) continue;         // a wall the dump does not hold (the base, once open)
     if (row[c(f + "[1]", file)] < 0.5) continue;  // no contact with this wall
     WallContact wc;
     wc.particle = particle;
@@ -92,6 +93,7 @@ LammpsSnapshot read_lammps_dump(const std::filesystem::path& file, const std::ve
     std::istringstream ls(line);
     for (double& v : row)
       if (!(ls >> v)) throw RunError(fmt::format("{}: a short row: '{}'", file.string(), line));
+    s.ids.push_back(static_cast<std::int64_t>(row[c("id", file)]));
     const double d = 2.0 * row[ir];
     // rho from the dumped mass, so that add() gives back LAMMPS' m = rho pi r^2 exactly enough.
     p.add(row[ix], row[iy], d, row[im] / (std::numbers::pi * row[ir] * row[ir]), row[ivx], row[ivy]);

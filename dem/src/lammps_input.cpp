@@ -47,14 +47,16 @@ std::string feed_wall_region(const std::string& id, double x0, double y0, double
                      xlo, xhi, y0, y0 + h, dx);
 }
 
-std::string dump_columns() {
+// The base plane's fix is replaced when the gate opens: a discharge dump has no base columns.
+std::string dump_columns(bool with_base) {
   std::string c = "id x y vx vy omegaz fx fy radius mass";
-  for (const char* w : kLammpsContactWalls) c += fmt::format(" f_{0}[1] f_{0}[2] f_{0}[3] f_{0}[5] f_{0}[6]", w);
+  for (const char* w : kLammpsContactWalls)
+    if (with_base || std::string(w) != "base") c += fmt::format(" f_{0}[1] f_{0}[2] f_{0}[3] f_{0}[5] f_{0}[6]", w);
   return c;
 }
 
-std::string write_dump(const std::string& file) {
-  return fmt::format("write_dump all custom {} {} modify sort id format float %.17g\n", file, dump_columns());
+std::string write_dump(const std::string& file, bool with_base = true) {
+  return fmt::format("write_dump all custom {} {} modify sort id format float %.17g\n", file, dump_columns(with_base));
 }
 
 std::string feed_text(const FeedSchedule& s, double density, double inlet_speed) {
@@ -75,14 +77,14 @@ std::string feed_text(const FeedSchedule& s, double density, double inlet_speed)
   return out;
 }
 
-std::string header(const DemOptions& o, double top) {
+std::string header(const DemOptions& o, double top, double bottom) {
   const double dmax = o.sizes.max_diameter();
   const double half = 0.5 * o.silo.width + 2.0 * dmax + 0.1;
   std::string s = "# silo DEM scene for LAMMPS (written by silo, dem/src/lammps_input.cpp)\n";
   s += "dimension 2\nunits si\natom_style sphere\natom_modify map array\nboundary f f p\n";
   s += "comm_modify vel yes\nnewton off\n";
   s += fmt::format("region box block {:.17g} {:.17g} {:.17g} {:.17g} -0.5 0.5 units box\ncreate_box 1 box\n", -half,
-                   half, -2.0 * dmax, top);
+                   half, bottom, top);
   return s;
 }
 
@@ -145,9 +147,65 @@ std::string probe_text(const DemOptions& o) {
   return s;
 }
 
+// The discharge (discharge.hpp): the gate opens (the base plane gives way to the two base parts
+// beside the opening, blocks whose corners are the opening's edges), a disc is removed when its
+// centre leaves the box below the removal depth, and the flow has stopped when no disc has left
+// nor is in flight below the outlet for the stall time.
+std::string discharge_text(const DemOptions& o, const LammpsDischargePlan& p, const std::string& pw) {
+  const double hb = 0.5 * o.silo.outlet_width, rmax = 0.5 * o.sizes.max_diameter();
+  std::string s = "# The discharge: the gate opens at t = 0.\nunfix base\n";
+  s += fmt::format("region base_left block INF {:.17g} INF 0 INF INF side out units box\n", -hb);
+  s += fmt::format("region base_right block {:.17g} INF INF 0 INF INF side out units box\n", hb);
+  for (const char* id : {"base_left", "base_right"})
+    s += fmt::format("fix {0} all wall/gran/region granular {1} region {0}\n", id, pw);
+  s += fmt::format("region in_flight block INF INF INF {:.17g} INF INF units box\n", -rmax);
+  s += "variable n_prev equal $(count(all))\nvariable last_flow equal 0\nvariable last_exit equal 0\n";
+  s += "variable k_last equal 0\nlabel discharge_loop\n";
+  s += fmt::format("variable k loop {}\nrun {} post no\nvariable k_last equal ${{k}}\n", p.max_samples, p.sample_steps);
+  s += "if \"$(count(all)) < ${n_prev}\" then \"variable last_exit equal ${k}\"\n";
+  s += "if \"$(count(all)) < ${n_prev} || $(count(all,in_flight)) > 0\" then \"variable last_flow equal ${k}\"\n";
+  s += "variable n_prev equal $(count(all))\n";
+  // The sample's number as an equal-style variable: LAMMPS substitutes ${k} into a line before it
+  // evaluates $(...), so arithmetic on k goes through named variables.
+  s += fmt::format(
+      "variable kk equal ${{k}}\nvariable k_mod equal v_kk%{}\nvariable since_flow equal v_kk-v_last_flow\n", p.stride);
+  std::string when = "${k_mod} == 0";
+  for (const auto& [a, b] : p.windows) when += fmt::format(" || (${{k}} >= {} && ${{k}} < {})", a, b);
+  std::string dump = write_dump("discharge_${k}.dump", false);
+  dump.pop_back();
+  s += fmt::format("if \"{}\" then \"{}\"\n", when, dump);
+  s += fmt::format("if \"$(count(all)) == 0 || ${{since_flow}} >= {}\" then \"jump SELF discharge_end\"\n",
+                   p.stall_samples);
+  s += "next k\njump SELF discharge_loop\nlabel discharge_end\n";
+  std::string last = write_dump("discharge_${k_last}.dump", false);
+  s += last;
+  s += fmt::format("print \"${{k_last}} ${{last_exit}}\" file {}\n", LammpsFiles::kDischargeEnd);
+  return s;
+}
+
 }  // namespace
 
 std::string LammpsFiles::probe(int k) { return fmt::format("probe_{}.dump", k); }
+std::string LammpsFiles::discharge(std::int64_t k) { return fmt::format("discharge_{}.dump", k); }
+
+LammpsDischargePlan lammps_discharge_plan(const DischargeRunOptions& d, double dt) {
+  LammpsDischargePlan p;
+  p.sample_steps = std::max<std::int64_t>(1, std::llround(d.process.sample_interval / dt));
+  p.interval = static_cast<double>(p.sample_steps) * dt;
+  p.max_samples = static_cast<std::int64_t>(std::ceil(d.process.max_time / p.interval - 1e-9));
+  p.stall_samples = static_cast<std::int64_t>(std::ceil(d.process.stall_time / p.interval - 1e-9));
+  // Half the rate window between series samples, and at most kMaxSeriesDumps of them.
+  constexpr std::int64_t kMaxSeriesDumps = 200;
+  p.stride = std::max<std::int64_t>({1, static_cast<std::int64_t>(std::floor(0.5 * d.rate_window / p.interval)),
+                                     (p.max_samples + kMaxSeriesDumps - 1) / kMaxSeriesDumps});
+  constexpr double kTol = 1e-9;  // s, as the recorder's window test (discharge_record.cpp)
+  for (double t : d.instants) {
+    const auto a = static_cast<std::int64_t>(std::ceil((t - kTol) / p.interval));
+    const auto b = static_cast<std::int64_t>(std::ceil((t + d.profile_window - kTol) / p.interval));
+    p.windows.push_back({a, std::max(a + 1, b)});
+  }
+  return p;
+}
 
 double tsuji_restitution_for_damping_ratio(double zeta, const std::string& key) {
   const double target = 2.0 * zeta;
@@ -178,6 +236,8 @@ std::string lammps_contact_model(const PairProperties& p, const std::string& key
 }
 
 void check_lammps_scene(const DemOptions& o, const DischargeRunOptions& d) {
+  if (d.enabled && !(o.silo.outlet_width > 0))
+    refuse("geometry.outlet_width", "a discharge needs an outlet; allowed: > 0");
   if (o.engine.law != ContactLaw::kLinear)
     refuse("dem.contact.law", "only the linear spring-dashpot is mapped to LAMMPS' granular models; allowed: linear");
   if (!o.discs_file.empty()) {
@@ -190,9 +250,6 @@ void check_lammps_scene(const DemOptions& o, const DischargeRunOptions& d) {
   if (o.source != FillSource::kFeed) refuse("dem.fill.source", "a LAMMPS run starts from silo's feed; allowed: feed");
   if (o.snapshot_interval > 0)
     refuse("dem.output.snapshot_interval", "the LAMMPS run writes the final state only; allowed: 0");
-  if (d.enabled)
-    refuse("dem.discharge.enabled",
-           "the discharge (gate removal, removal and its records) is not written for LAMMPS yet; allowed: false");
 }
 
 LammpsDeck lammps_deck(const DemOptions& o, const DischargeRunOptions& d) {
@@ -210,7 +267,7 @@ LammpsDeck lammps_deck(const DemOptions& o, const DischargeRunOptions& d) {
   dmean /= static_cast<double>(std::max<std::size_t>(1, o.fill.diameters.size()));
   const double ke_threshold = o.fill.ke_fraction * disc_mass(o.density, dmean) * o.engine.gravity * dmean;
   std::string& s = deck.input;
-  s = header(o, top);
+  s = header(o, top, d.enabled ? -d.process.removal_depth : -2.0 * o.sizes.max_diameter());
   s += "pair_style granular\npair_coeff * * " + pp + "\n";
   s += walls_text(o, pw);
   s += fmt::format("fix grav all gravity {:.17g} vector 0 -1 0\n", o.engine.gravity);
@@ -221,6 +278,10 @@ LammpsDeck lammps_deck(const DemOptions& o, const DischargeRunOptions& d) {
   s += settle_text(o, deck.feed_steps, ke_threshold);
   s += write_dump(LammpsFiles::kSettled);
   s += probe_text(o);
+  if (d.enabled) {
+    deck.discharge = lammps_discharge_plan(d, o.engine.dt);
+    s += discharge_text(o, *deck.discharge, pw);
+  }
   return deck;
 }
 

@@ -276,6 +276,29 @@ void write_instant(ResultWriter& out, const dem::InstantReport& r, const dem::Di
 
 }  // namespace
 
+void report_discharge(const dem::DischargeRunOptions& d, const dem::DemOptions& o,
+                      const dem::DischargeRecorder& recorder, const dem::DischargeSummary& sum,
+                      const dem::FilledReference& filled, const dem::Particles& end, ResultWriter& out,
+                      std::ostream& log) {
+  const dem::DischargeSeries& s = recorder.series();
+  const double solid_fraction = 1.0 - filled.porosity;
+  const dem::FlowRateSeries q = dem::flow_rate_series(s, d.rate_window, solid_fraction);
+  write_discharge_series(out, s, q, d);
+  const dem::SteadyFlowRate steady = dem::steady_flow_rates(s, solid_fraction);
+  write_discharge_scalars(out, sum, steady, end);
+  for (const dem::InstantWindow& w : recorder.windows()) {
+    if (w.samples == 0) {
+      log << fmt::format("dem: no sample at t = {} s (the discharge stopped at {:.3f} s)\n", w.t, sum.end_time);
+      continue;
+    }
+    write_instant(out, dem::reduce_instant(w, s, filled, d, o), s, q, d, o, log);
+  }
+  log << fmt::format(
+      "dem: steady flow rate {:.4g} kg/s/m = {:.4g} m^2/s/m of bulk (solid fraction {:.3f}); "
+      "{} removed + {} remaining = {} initial\n",
+      steady.mass, steady.bulk_area, solid_fraction, sum.removed, sum.remaining, sum.initial);
+}
+
 bool discharge_enabled(const Scene& scene) { return scene.boolean("dem.discharge.enabled"); }
 
 bool run_dem_discharge(const dem::DischargeRunOptions& d, const dem::DemOptions& o, dem::Engine& eng,
@@ -293,24 +316,7 @@ bool run_dem_discharge(const dem::DischargeRunOptions& d, const dem::DemOptions&
                          smp.in_silo);
   };
   const dem::DischargeSummary sum = dem::discharge(eng, d.process, observe, &log);
-
-  const dem::DischargeSeries& s = recorder.series();
-  const double solid_fraction = 1.0 - filled.porosity;
-  const dem::FlowRateSeries q = dem::flow_rate_series(s, d.rate_window, solid_fraction);
-  write_discharge_series(out, s, q, d);
-  const dem::SteadyFlowRate steady = dem::steady_flow_rates(s, solid_fraction);
-  write_discharge_scalars(out, sum, steady, eng.particles());
-  for (const dem::InstantWindow& w : recorder.windows()) {
-    if (w.samples == 0) {
-      log << fmt::format("dem: no sample at t = {} s (the discharge stopped at {:.3f} s)\n", w.t, sum.end_time);
-      continue;
-    }
-    write_instant(out, dem::reduce_instant(w, s, filled, d, o), s, q, d, o, log);
-  }
-  log << fmt::format(
-      "dem: steady flow rate {:.4g} kg/s/m = {:.4g} m^2/s/m of bulk (solid fraction {:.3f}); "
-      "{} removed + {} remaining = {} initial\n",
-      steady.mass, steady.bulk_area, solid_fraction, sum.removed, sum.remaining, sum.initial);
+  report_discharge(d, o, recorder, sum, filled, eng.particles(), out, log);
   return sum.jammed;
 }
 

@@ -18,6 +18,13 @@ namespace silo::cli {
 /// True if the scene asks for a discharge.
 bool discharge_enabled(const Scene& scene);
 
+/// Writes what a discharge recorded (series, flow rates, scalars, instants) for either engine;
+/// `end` is the discs when the discharge stopped.
+void report_discharge(const dem::DischargeRunOptions& d, const dem::DemOptions& o,
+                      const dem::DischargeRecorder& recorder, const dem::DischargeSummary& sum,
+                      const dem::FilledReference& filled, const dem::Particles& end, ResultWriter& out,
+                      std::ostream& log);
+
 /// Runs the discharge; returns true if the outlet jammed.
 bool run_dem_discharge(const dem::DischargeRunOptions& d, const dem::DemOptions& o, dem::Engine& eng,
                        const dem::FilledReference& filled, ResultWriter& out, std::ostream& log);

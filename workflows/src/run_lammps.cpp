@@ -7,16 +7,20 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <numbers>
 #include <ostream>
 
 #include "dem_filled_report.hpp"
 #include "dem_result_groups.hpp"
+#include "run_dem_discharge.hpp"
 #include "run_lammps_process.hpp"
 #include "runners.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/provenance.hpp"
 #include "silo/core/result_store.hpp"
 #include "silo/dem/dem_options.hpp"
+#include "silo/dem/discharge.hpp"
+#include "silo/dem/discharge_record.hpp"
 #include "silo/dem/discharge_run_options.hpp"
 #include "silo/dem/lammps_dump.hpp"
 #include "silo/dem/lammps_input.hpp"
@@ -117,6 +121,93 @@ FilledSamples read_probe_window(const fs::path& work, const dem::DemOptions& o,
   return s;
 }
 
+// Mass and disc area of the discs, for what has left since the gate opened.
+struct Contents {
+  double mass = 0.0, area = 0.0;
+};
+Contents contents(const dem::Particles& p) {
+  Contents c;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    c.mass += p.m[i];
+    c.area += std::numbers::pi * p.r[i] * p.r[i];
+  }
+  return c;
+}
+
+dem::ProbeState state_of(const dem::LammpsSnapshot& s, const std::vector<dem::WallSegment>& walls, double g) {
+  dem::ProbeState st;
+  st.particles = &s.particles;
+  st.walls = &walls;
+  st.contacts = s.contacts;
+  st.gravity = g;
+  return st;
+}
+
+// How the discharge ended, from its last sample and LAMMPS' record of the last exit.
+dem::DischargeSummary discharge_summary(const fs::path& work, const dem::LammpsDischargePlan& plan,
+                                        const dem::LammpsSnapshot& start, const dem::LammpsSnapshot& end,
+                                        const std::vector<dem::WallSegment>& open_walls, double outlet_width) {
+  std::ifstream in(work / dem::LammpsFiles::kDischargeEnd);
+  double k_last = 0, last_exit = 0;
+  if (!(in >> k_last >> last_exit))
+    throw RunError("LAMMPS did not record the end of the discharge in " +
+                   (work / dem::LammpsFiles::kDischargeEnd).string());
+  dem::DischargeSummary sum;
+  sum.initial = static_cast<std::int64_t>(start.particles.size());
+  sum.remaining = static_cast<std::int64_t>(end.particles.size());
+  sum.removed = sum.initial - sum.remaining;
+  const Contents c0 = contents(start.particles), c1 = contents(end.particles);
+  sum.removed_mass = c0.mass - c1.mass;
+  sum.removed_solid_area = c0.area - c1.area;
+  sum.end_time = k_last * plan.interval;
+  sum.last_exit_time = last_exit * plan.interval;
+  sum.stalled = static_cast<std::int64_t>(k_last) < plan.max_samples && sum.remaining > 0;
+  if (sum.stalled) {
+    sum.arch_particles = dem::particles_above_outlet(end.particles, outlet_width);
+    sum.jammed = sum.arch_particles > 0;
+    if (sum.jammed) sum.arch = dem::find_arch(end.particles, open_walls, outlet_width);
+  }
+  return sum;
+}
+
+// The discharge's samples fed to the built-in recorder in order (t = 0: the end of the probe
+// window), then reported by the built-in discharge's writer. Returns true if the outlet jammed.
+bool report_lammps_discharge(const fs::path& work, const dem::LammpsDischargePlan& plan,
+                             const dem::DischargeRunOptions& d, const dem::DemOptions& o,
+                             const dem::LammpsSnapshot& start, const dem::FilledReference& filled, ResultWriter& out,
+                             std::ostream& log) {
+  std::vector<dem::WallSegment> walls = dem::build_silo_walls(o.silo);
+  for (auto& w : walls)
+    if (w.tag == dem::WallTag::kGate) w.active = false;
+  dem::DischargeRecorder recorder(d, o, filled.surface_height);
+  const auto n0 = static_cast<std::int64_t>(start.particles.size());
+  const Contents c0 = contents(start.particles);
+  dem::DischargeSample smp;
+  smp.in_silo = n0;
+  recorder.record(state_of(start, walls, o.engine.gravity), smp);
+  dem::LammpsSnapshot end = start;
+  for (std::int64_t k = 1; k <= plan.max_samples; ++k) {
+    const fs::path f = work / dem::LammpsFiles::discharge(k);
+    if (!fs::exists(f)) continue;
+    dem::LammpsSnapshot s = dem::read_lammps_dump(f, walls, o.silo.outlet_width);
+    const Contents c = contents(s.particles);
+    smp.t = static_cast<double>(k) * plan.interval;
+    smp.in_silo = static_cast<std::int64_t>(s.particles.size());
+    smp.removed = n0 - smp.in_silo;
+    smp.removed_mass = c0.mass - c.mass;
+    smp.removed_solid_area = c0.area - c.area;
+    recorder.record(state_of(s, walls, o.engine.gravity), smp);
+    end = std::move(s);
+    fs::remove(f);  // read once; a full-size discharge writes hundreds of them
+  }
+  const dem::DischargeSummary sum = discharge_summary(work, plan, start, end, walls, o.silo.outlet_width);
+  log << fmt::format("lammps: discharge {} at t = {:.3f} s: {} of {} discs left, {} remain\n",
+                     sum.jammed ? "JAMMED" : (sum.stalled ? "drained" : "stopped"), sum.end_time, sum.removed,
+                     sum.initial, sum.remaining);
+  report_discharge(d, o, recorder, sum, filled, end.particles, out, log);
+  return sum.jammed;
+}
+
 }  // namespace
 
 int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
@@ -163,7 +254,8 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   ResultWriter out(ctx.output);
   write_scene_group(out, scene);
   write_lammps_scalars(out, o, fill, last, lost, lammps_wall_s);
-  report_filled_state(out, last.particles, o, samples, log);
+  const dem::FilledReference filled = report_filled_state(out, last.particles, o, samples, log);
+  const bool jammed = deck.discharge && report_lammps_discharge(work, *deck.discharge, d, o, last, filled, out, log);
   write_particle_fields(out, {snapshot_of(last.particles, static_cast<double>(last.step) * o.engine.dt)});
   prov.wall_time_s = clock.seconds();
   prov.write(out);
@@ -174,6 +266,8 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   scalar(out, "wall_time_s", prov.wall_time_s, "s", "wall time of the run");
   out.commit();
   log << "wrote " << ctx.output.string() << "\n";
+  if (jammed)
+    log << "silo: run finished: the outlet JAMMED; " << ctx.output.string() << " holds the discharge up to the jam\n";
   if (!fill.settled)
     throw RunError(
         fmt::format("the fill did not settle by dem.settle.max_time = {} s in LAMMPS; {} was written with "

@@ -67,13 +67,15 @@ class DischargeRecorder {
   /// centre line's descent is recorded at a quarter, half and three quarters of that height.
   DischargeRecorder(const DischargeRunOptions& d, const DemOptions& o, double filled_surface_height);
   void record(const Engine& engine, const DischargeSample& sample);
+  /// The same from a state of either engine (probes.hpp ProbeState).
+  void record(const ProbeState& state, const DischargeSample& sample);
   const DischargeSeries& series() const { return series_; }
   const std::vector<InstantWindow>& windows() const { return windows_; }
 
  private:
   void record_centre_descent(const VelocityField& field);
-  void add_to_windows(const Engine& engine, const WallForces& left, const WallForces& right, const VelocityField& field,
-                      const FillExtent& extent, double t);
+  void add_to_windows(const ProbeState& state, const WallForces& left, const WallForces& right,
+                      const VelocityField& field, const FillExtent& extent, double t);
   DischargeRunOptions d_;
   SiloGeometry silo_;
   double surface_bin_ = 0.2;  ///< m

@@ -14,7 +14,8 @@ namespace silo::dem {
 
 struct LammpsSnapshot {
   std::int64_t step = 0;
-  Particles particles;  ///< in the order of the atom IDs
+  Particles particles;            ///< in the order of the atom IDs
+  std::vector<std::int64_t> ids;  ///< LAMMPS atom IDs, ascending
   std::vector<WallContact> contacts;
 };
 

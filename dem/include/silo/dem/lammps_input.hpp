@@ -21,7 +21,10 @@
 ///    of probe_averaging (filled_walls.hpp), with the top disc's height for H0 (LAMMPS knows no
 ///    mean surface; the window is then a few per cent longer).
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "silo/dem/dem_options.hpp"
 #include "silo/dem/discharge_run_options.hpp"
@@ -32,7 +35,7 @@ namespace silo::dem {
 /// Throws InputError naming the key of what the LAMMPS input cannot express the same way:
 /// Hertz-Mindlin, rolling resistance, a tangential damping without normal damping, a per-pair
 /// restitution below what Tsuji's polynomial reaches, a hopper, a fill from a checkpoint or
-/// packing, particle snapshots, and the discharge.
+/// packing, and particle snapshots.
 void check_lammps_scene(const DemOptions& o, const DischargeRunOptions& d);
 
 /// The e' of `damping tsuji` whose alpha(e') equals 2 zeta (zeta in (0, 0.636]); throws
@@ -49,17 +52,32 @@ struct LammpsFiles {
   static constexpr const char* kFeed = "feed.lmp";
   static constexpr const char* kLog = "log.lammps";
   static constexpr const char* kSettled = "settled.dump";
-  static std::string probe(int k);  ///< the k-th snapshot of the probe window, "probe_<k>.dump"
+  static constexpr const char* kDischargeEnd = "discharge_end.txt";  ///< "k_last last_exit" (samples)
+  static std::string probe(int k);               ///< the k-th snapshot of the probe window, "probe_<k>.dump"
+  static std::string discharge(std::int64_t k);  ///< the discharge's sample k, "discharge_<k>.dump"
 };
 
 /// The walls whose contacts are dumped, in the order of their dump columns.
 inline constexpr const char* kLammpsContactWalls[] = {"left", "right", "base"};
+
+/// When the discharge is sampled: every `sample_steps` steps (dem.discharge.sample_interval) the
+/// flow is checked; a sample is written when its index is a multiple of `stride` (the series,
+/// at most 200 samples and at least two a rate window) or falls in an instant's window (every
+/// sample there, as the built-in recorder averages them), and at the end.
+struct LammpsDischargePlan {
+  std::int64_t sample_steps = 1;
+  double interval = 0.0;  ///< s between samples
+  std::int64_t max_samples = 0, stall_samples = 0, stride = 1;
+  std::vector<std::pair<std::int64_t, std::int64_t>> windows;  ///< [first, end) sample of each instant
+};
+LammpsDischargePlan lammps_discharge_plan(const DischargeRunOptions& d, double dt);
 
 struct LammpsDeck {
   std::string input;  ///< in.silo
   std::string feed;   ///< feed.lmp, included by in.silo
   FeedSchedule schedule;
   std::int64_t feed_steps = 0;  ///< steps of the feed (batches times batch_steps)
+  std::optional<LammpsDischargePlan> discharge;
 };
 
 /// `o.fill.diameters` and `o.fill.seed` must be set (the runner draws them as for the built-in
