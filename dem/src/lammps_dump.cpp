@@ -52,10 +52,14 @@ void add_contacts(const std::vector<double>& row, const Columns& c, const std::f
     wc.fx = -row[c(f + "[2]", file)];
     wc.fy = -row[c(f + "[3]", file)];
     const std::string name = w;
-    const WallTag tag = name == "left"                          ? WallTag::kLeft
-                        : name == "right"                       ? WallTag::kRight
-                        : std::fabs(wc.cx) < 0.5 * outlet_width ? WallTag::kGate
-                                                                : WallTag::kBase;
+    const bool has_base = segment_for(walls, WallTag::kBase, wc.cx) >= 0;
+    const WallTag tag = name == "left"           ? WallTag::kLeft
+                        : name == "right"        ? WallTag::kRight
+                        : name == "hopper_left"  ? WallTag::kHopperLeft
+                        : name == "hopper_right" ? WallTag::kHopperRight
+                        : (std::fabs(wc.cx) < 0.5 * outlet_width || !has_base)
+                            ? WallTag::kGate  // a hopper's base plane is its gate alone
+                            : WallTag::kBase;
     wc.segment = segment_for(walls, tag, wc.cx);
     if (wc.segment < 0)
       throw RunError(fmt::format("{}: a contact with the {} wall, which the scene lacks", file.string(), w));

@@ -47,16 +47,32 @@ std::string feed_wall_region(const std::string& id, double x0, double y0, double
                      xlo, xhi, y0, y0 + h, dx);
 }
 
-// The base plane's fix is replaced when the gate opens: a discharge dump has no base columns.
-std::string dump_columns(bool with_base) {
+// The walls with contacts in the scene: the base plane's fix is replaced when the gate opens (a
+// discharge dump has no base columns), and only a hopper has inclined walls.
+std::string dump_columns(bool with_base, bool hopper) {
   std::string c = "id x y vx vy omegaz fx fy radius mass";
-  for (const char* w : kLammpsContactWalls)
-    if (with_base || std::string(w) != "base") c += fmt::format(" f_{0}[1] f_{0}[2] f_{0}[3] f_{0}[5] f_{0}[6]", w);
+  for (const char* w : kLammpsContactWalls) {
+    const std::string name = w;
+    if (name == "base" && !with_base) continue;
+    if (name.rfind("hopper", 0) == 0 && !hopper) continue;
+    c += fmt::format(" f_{0}[1] f_{0}[2] f_{0}[3] f_{0}[5] f_{0}[6]", w);
+  }
   return c;
 }
 
-std::string write_dump(const std::string& file, bool with_base = true) {
-  return fmt::format("write_dump all custom {} {} modify sort id format float %.17g\n", file, dump_columns(with_base));
+std::string write_dump(const std::string& file, bool hopper, bool with_base = true) {
+  return fmt::format("write_dump all custom {} {} modify sort id format float %.17g\n", file,
+                     dump_columns(with_base, hopper));
+}
+
+// A hopper's inclined wall from the transition (x_t, h_t) down to the outlet's edge (x_b, 0): a
+// parallelogram whose face towards the axis is the wall, `depth` m wide along x (the particles
+// never reach its far side), ending at the outlet's edge as the built-in wall ends (a corner, which
+// a disc meets as the built-in wall's round end cap).
+std::string hopper_wall_region(const std::string& id, double x_b, double x_t, double h_t, bool left, double depth) {
+  const double xlo = left ? x_b - depth : x_b, xhi = left ? x_b : x_b + depth;
+  return fmt::format("region {} prism {:.17g} {:.17g} 0 {:.17g} -0.5 0.5 {:.17g} 0 0 side out units box\n", id, xlo,
+                     xhi, h_t, x_t - x_b);
 }
 
 std::string feed_text(const FeedSchedule& s, double density, double inlet_speed) {
@@ -93,6 +109,13 @@ std::string walls_text(const DemOptions& o, const std::string& pw) {
   s += wall_fix("left", pw, fmt::format("xplane {:.17g} NULL", -0.5 * o.silo.width));
   s += wall_fix("right", pw, fmt::format("xplane NULL {:.17g}", 0.5 * o.silo.width));
   s += wall_fix("base", pw, "yplane 0 NULL");  // base and closed gate (told apart by x when read)
+  if (o.silo.hopper_height > 0) {
+    const double hw = 0.5 * o.silo.width, hb = 0.5 * o.silo.outlet_width, h = o.silo.hopper_height;
+    s += hopper_wall_region("hopper_left", -hb, -hw, h, true, hw);
+    s += hopper_wall_region("hopper_right", hb, hw, h, false, hw);
+    for (const char* id : {"hopper_left", "hopper_right"})
+      s += fmt::format("fix {0} all wall/gran/region granular {1} region {0} contacts\n", id, pw);
+  }
   const FillOptions& f = o.fill;
   if (f.hopper_height > 0) {
     const double spread = f.hopper_height * std::tan(f.hopper_angle_deg * 3.141592653589793 / 180.0);
@@ -142,7 +165,7 @@ std::string probe_text(const DemOptions& o) {
   s += "variable probe_every equal ${every}\n";
   for (int k = 0; k < samples; ++k) {
     if (k > 0) s += "run ${probe_every} post no\n";
-    s += write_dump(LammpsFiles::probe(k));
+    s += write_dump(LammpsFiles::probe(k), o.silo.hopper_height > 0);
   }
   return s;
 }
@@ -153,11 +176,14 @@ std::string probe_text(const DemOptions& o) {
 // nor is in flight below the outlet for the stall time.
 std::string discharge_text(const DemOptions& o, const LammpsDischargePlan& p, const std::string& pw) {
   const double hb = 0.5 * o.silo.outlet_width, rmax = 0.5 * o.sizes.max_diameter();
+  const bool hopper = o.silo.hopper_height > 0;
   std::string s = "# The discharge: the gate opens at t = 0.\nunfix base\n";
-  s += fmt::format("region base_left block INF {:.17g} INF 0 INF INF side out units box\n", -hb);
-  s += fmt::format("region base_right block {:.17g} INF INF 0 INF INF side out units box\n", hb);
-  for (const char* id : {"base_left", "base_right"})
-    s += fmt::format("fix {0} all wall/gran/region granular {1} region {0}\n", id, pw);
+  if (!hopper) {  // a hopper's inclined walls end at the opening's edges themselves
+    s += fmt::format("region base_left block INF {:.17g} INF 0 INF INF side out units box\n", -hb);
+    s += fmt::format("region base_right block {:.17g} INF INF 0 INF INF side out units box\n", hb);
+    for (const char* id : {"base_left", "base_right"})
+      s += fmt::format("fix {0} all wall/gran/region granular {1} region {0}\n", id, pw);
+  }
   s += fmt::format("region in_flight block INF INF INF {:.17g} INF INF units box\n", -rmax);
   s += "variable n_prev equal $(count(all))\nvariable last_flow equal 0\nvariable last_exit equal 0\n";
   s += "variable k_last equal 0\nlabel discharge_loop\n";
@@ -171,13 +197,13 @@ std::string discharge_text(const DemOptions& o, const LammpsDischargePlan& p, co
       "variable kk equal ${{k}}\nvariable k_mod equal v_kk%{}\nvariable since_flow equal v_kk-v_last_flow\n", p.stride);
   std::string when = "${k_mod} == 0";
   for (const auto& [a, b] : p.windows) when += fmt::format(" || (${{k}} >= {} && ${{k}} < {})", a, b);
-  std::string dump = write_dump("discharge_${k}.dump", false);
+  std::string dump = write_dump("discharge_${k}.dump", hopper, false);
   dump.pop_back();
   s += fmt::format("if \"{}\" then \"{}\"\n", when, dump);
   s += fmt::format("if \"$(count(all)) == 0 || ${{since_flow}} >= {}\" then \"jump SELF discharge_end\"\n",
                    p.stall_samples);
   s += "next k\njump SELF discharge_loop\nlabel discharge_end\n";
-  std::string last = write_dump("discharge_${k_last}.dump", false);
+  std::string last = write_dump("discharge_${k_last}.dump", hopper, false);
   s += last;
   s += fmt::format("print \"${{k_last}} ${{last_exit}}\" file {}\n", LammpsFiles::kDischargeEnd);
   return s;
@@ -245,8 +271,6 @@ void check_lammps_scene(const DemOptions& o, const DischargeRunOptions& d) {
   }
   check_pair(o.engine.pp, "dem.contact.pp");
   check_pair(o.engine.pw, "dem.contact.pw");
-  if (o.silo.hopper_height > 0)
-    refuse("geometry.bottom", "the hopper's inclined walls are not written for LAMMPS yet; allowed: flat");
   if (o.source != FillSource::kFeed) refuse("dem.fill.source", "a LAMMPS run starts from silo's feed; allowed: feed");
   if (o.snapshot_interval > 0)
     refuse("dem.output.snapshot_interval", "the LAMMPS run writes the final state only; allowed: 0");
@@ -276,7 +300,7 @@ LammpsDeck lammps_deck(const DemOptions& o, const DischargeRunOptions& d) {
   s += fmt::format("timestep {:.17g}\nthermo_modify lost ignore norm no\n", o.engine.dt);
   s += fmt::format("include {}\n", LammpsFiles::kFeed);
   s += settle_text(o, deck.feed_steps, ke_threshold);
-  s += write_dump(LammpsFiles::kSettled);
+  s += write_dump(LammpsFiles::kSettled, o.silo.hopper_height > 0);
   s += probe_text(o);
   if (d.enabled) {
     deck.discharge = lammps_discharge_plan(d, o.engine.dt);

@@ -123,14 +123,19 @@ TEST(LammpsInput, RefusesWhatItCannotExpressNamingTheKey) {
   o.engine.pp.mu_roll = 0.1;
   refused(o, none, "dem.contact.pp.rolling_friction");
   o = base;
-  o.silo.hopper_height = 0.1;
-  refused(o, none, "geometry.bottom");
-  o = base;
   o.source = FillSource::kCheckpoint;
   refused(o, none, "dem.fill.source");
+  o = base;
+  o.snapshot_interval = 0.1;
+  refused(o, none, "dem.output.snapshot_interval");
   DischargeRunOptions d;
   d.enabled = true;
-  refused(base, d, "dem.discharge.enabled");
+  refused(base, d, "geometry.outlet_width");  // a discharge needs an outlet
+  o = base;
+  o.silo.outlet_width = 0.04;
+  EXPECT_NO_THROW(check_lammps_scene(o, d));
+  o.silo.hopper_height = 0.1;  // the hopper's walls are prisms
+  EXPECT_NO_THROW(check_lammps_scene(o, d));
 }
 
 // A dump row's wall columns are the wall's force on the disc; the probes want the disc's on the

@@ -21,8 +21,9 @@ struct LammpsSnapshot {
 
 /// Reads one dump written by the input of lammps_input.hpp; `walls` are silo's own walls of the
 /// scene (build_silo_walls), to which the contacts are attached: the left and right plane to the
-/// segments tagged kLeft and kRight, the base plane to the gate where |x| < B/2 and to the base
-/// segment on that side otherwise. Throws RunError for a missing file or a missing column.
+/// segments tagged kLeft and kRight, a hopper's inclined walls to kHopperLeft and kHopperRight,
+/// the base plane to the gate where |x| < B/2 (or where the scene has no base, a hopper) and to
+/// the base segment on that side otherwise. Throws RunError for a missing file or a missing column.
 LammpsSnapshot read_lammps_dump(const std::filesystem::path& file, const std::vector<WallSegment>& walls,
                                 double outlet_width);
 

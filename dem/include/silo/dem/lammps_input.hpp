@@ -13,7 +13,8 @@
 ///    to the Coulomb cap mu F_n as tangential_spring.hpp;
 ///  - walls: the vertical walls and the base (with the closed gate) are `fix wall/gran` planes
 ///    with the wall contact parameters and `contacts` (per-atom force and contact point, what the
-///    probes read); the feed hopper's two walls are thin prisms (`fix wall/gran/region`);
+///    probes read); a hopper's inclined walls are prisms (`fix wall/gran/region ... contacts`)
+///    whose inner faces are the walls; the feed hopper's two walls are thin prisms;
 ///  - feed: the batches of lammps_feed.hpp, each created where fill_and_settle would place it;
 ///  - settling: fix halt on the kinetic energy per disc (rotation included, I = m r^2 / 2), checked
 ///    every dem.settle.check_interval once dem.settle.min_time has passed after the feed;
@@ -34,8 +35,8 @@ namespace silo::dem {
 
 /// Throws InputError naming the key of what the LAMMPS input cannot express the same way:
 /// Hertz-Mindlin, rolling resistance, a tangential damping without normal damping, a per-pair
-/// restitution below what Tsuji's polynomial reaches, a hopper, a fill from a checkpoint or
-/// packing, and particle snapshots.
+/// restitution below what Tsuji's polynomial reaches, a fill from a checkpoint or packing, and
+/// particle snapshots.
 void check_lammps_scene(const DemOptions& o, const DischargeRunOptions& d);
 
 /// The e' of `damping tsuji` whose alpha(e') equals 2 zeta (zeta in (0, 0.636]); throws
@@ -58,7 +59,7 @@ struct LammpsFiles {
 };
 
 /// The walls whose contacts are dumped, in the order of their dump columns.
-inline constexpr const char* kLammpsContactWalls[] = {"left", "right", "base"};
+inline constexpr const char* kLammpsContactWalls[] = {"left", "right", "base", "hopper_left", "hopper_right"};
 
 /// When the discharge is sampled: every `sample_steps` steps (dem.discharge.sample_interval) the
 /// flow is checked; a sample is written when its index is a multiple of `stride` (the series,
