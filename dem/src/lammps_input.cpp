@@ -220,13 +220,14 @@ LammpsDischargePlan lammps_discharge_plan(const DischargeRunOptions& d, double d
   p.interval = static_cast<double>(p.sample_steps) * dt;
   p.max_samples = static_cast<std::int64_t>(std::ceil(d.process.max_time / p.interval - 1e-9));
   p.stall_samples = static_cast<std::int64_t>(std::ceil(d.process.stall_time / p.interval - 1e-9));
-  // Half the rate window between series samples, and at most kMaxSeriesDumps of them.
-  constexpr std::int64_t kMaxSeriesDumps = 200;
-  p.stride = std::max<std::int64_t>({1, static_cast<std::int64_t>(std::floor(0.5 * d.rate_window / p.interval)),
-                                     (p.max_samples + kMaxSeriesDumps - 1) / kMaxSeriesDumps});
+  // Half the rate window between series samples: the flow-rate series differences over the
+  // rate window (flow_rate_series), which then spans whole samples as in a built-in run.
+  p.stride = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(0.5 * d.rate_window / p.interval)));
   constexpr double kTol = 1e-9;  // s, as the recorder's window test (discharge_record.cpp)
   for (double t : d.instants) {
-    const auto a = static_cast<std::int64_t>(std::ceil((t - kTol) / p.interval));
+    // From one rate window before the instant (its flow rate) to the end of its profile window.
+    const auto a =
+        std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((t - d.rate_window - kTol) / p.interval)));
     const auto b = static_cast<std::int64_t>(std::ceil((t + d.profile_window - kTol) / p.interval));
     p.windows.push_back({a, std::max(a + 1, b)});
   }

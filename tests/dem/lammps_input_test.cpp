@@ -138,6 +138,28 @@ TEST(LammpsInput, RefusesWhatItCannotExpressNamingTheKey) {
   EXPECT_NO_THROW(check_lammps_scene(o, d));
 }
 
+// The discharge's samples: the stall and end counted in samples of the built-in cadence, the
+// series every half rate window (so that flow_rate_series differences exactly one rate window,
+// 20 samples here), every sample from a rate window before each instant to its profile window's end.
+TEST(LammpsInput, DischargePlanSamplesAsTheBuiltInRecorderNeeds) {
+  DischargeRunOptions d;
+  d.enabled = true;
+  d.process.sample_interval = 0.01;
+  d.process.max_time = 120.0;
+  d.process.stall_time = 1.0;
+  d.rate_window = 0.2;
+  d.profile_window = 0.1;
+  d.instants = {0.1, 1.0};
+  const LammpsDischargePlan p = lammps_discharge_plan(d, 1e-4);
+  EXPECT_EQ(p.sample_steps, 100);
+  EXPECT_EQ(p.max_samples, 12000);
+  EXPECT_EQ(p.stall_samples, 100);
+  EXPECT_EQ(p.stride, 10);
+  ASSERT_EQ(p.windows.size(), 2u);
+  EXPECT_EQ(p.windows[0], (std::pair<std::int64_t, std::int64_t>{1, 20}));  // from the first sample
+  EXPECT_EQ(p.windows[1], (std::pair<std::int64_t, std::int64_t>{80, 110}));
+}
+
 // A dump row's wall columns are the wall's force on the disc; the probes want the disc's on the
 // wall, attached to the gate inside |x| < B/2 and to the base outside.
 TEST(LammpsDump, ContactsAreTheDiscsForceOnTheRightSegment) {

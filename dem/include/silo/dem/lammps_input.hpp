@@ -63,13 +63,15 @@ inline constexpr const char* kLammpsContactWalls[] = {"left", "right", "base", "
 
 /// When the discharge is sampled: every `sample_steps` steps (dem.discharge.sample_interval) the
 /// flow is checked; a sample is written when its index is a multiple of `stride` (the series,
-/// at most 200 samples and at least two a rate window) or falls in an instant's window (every
-/// sample there, as the built-in recorder averages them), and at the end.
+/// two samples a rate window, so that its flow rate differences whole samples as a built-in
+/// run's does) or falls in an instant's window or the rate window before it (every sample there,
+/// as the built-in recorder averages them), and at the end.
 struct LammpsDischargePlan {
   std::int64_t sample_steps = 1;
   double interval = 0.0;  ///< s between samples
   std::int64_t max_samples = 0, stall_samples = 0, stride = 1;
-  std::vector<std::pair<std::int64_t, std::int64_t>> windows;  ///< [first, end) sample of each instant
+  /// [first, end) sample of each instant: its rate window before it and its profile window
+  std::vector<std::pair<std::int64_t, std::int64_t>> windows;
 };
 LammpsDischargePlan lammps_discharge_plan(const DischargeRunOptions& d, double dt);
 
