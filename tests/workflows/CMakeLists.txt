@@ -72,3 +72,9 @@ add_test(NAME lammps_engine_name_checked
                  -o ${CMAKE_CURRENT_BINARY_DIR}/lammps_refused.h5 --engine lammmps)
 set_tests_properties(lammps_engine_name_checked PROPERTIES LABELS "default;lammps"
   PASS_REGULAR_EXPRESSION "--engine: lammmps not in \\{builtin,lammps\\}")
+# The full cross-engine check (exercise 2, 8 seeds in each engine; hours on 2 cores):
+# bench/dem_lammps_crosscheck.sh, its report in the build folder.
+add_test(NAME lammps_crosscheck_ex2_full
+         COMMAND bash ${PROJECT_SOURCE_DIR}/bench/dem_lammps_crosscheck.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(lammps_crosscheck_ex2_full PROPERTIES LABELS "validation;lammps" TIMEOUT 36000
+  ENVIRONMENT "REPORT=${CMAKE_CURRENT_BINARY_DIR}/dem_lammps_results.md")

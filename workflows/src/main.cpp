@@ -148,6 +148,8 @@ void declare_scene_verbs(CLI::App& app, Invocation& v) {
 
   v.check = app.add_subcommand("check", "validate a scene and print its effective configuration");
   v.check->add_option("scene", v.scene_path, "scene file (TOML)")->required();
+  v.check->add_option("--engine", ctx.engine, "check a dem scene for this DEM engine too: builtin or lammps")
+      ->check(CLI::IsMember({"builtin", "lammps"}));
   v.check->add_option("--set", ctx.overrides, kSetHelp)->take_all();
 
   v.schema = app.add_subcommand("schema", "print every scene key: type, default, unit, allowed range, help");

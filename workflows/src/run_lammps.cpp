@@ -25,6 +25,7 @@
 #include "silo/dem/lammps_dump.hpp"
 #include "silo/dem/lammps_input.hpp"
 #include "silo/dem/size_distribution.hpp"
+#include "silo/dem/xdmf.hpp"
 
 namespace silo::cli {
 
@@ -256,7 +257,8 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   write_lammps_scalars(out, o, fill, last, lost, lammps_wall_s);
   const dem::FilledReference filled = report_filled_state(out, last.particles, o, samples, log);
   const bool jammed = deck.discharge && report_lammps_discharge(work, *deck.discharge, d, o, last, filled, out, log);
-  write_particle_fields(out, {snapshot_of(last.particles, static_cast<double>(last.step) * o.engine.dt)});
+  const std::vector<dem::XdmfSnapshot> xs =
+      write_particle_fields(out, {snapshot_of(last.particles, static_cast<double>(last.step) * o.engine.dt)});
   prov.wall_time_s = clock.seconds();
   prov.write(out);
   out.set_attribute("/provenance", "engine", std::string("lammps"));
@@ -266,6 +268,10 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   scalar(out, "wall_time_s", prov.wall_time_s, "s", "wall time of the run");
   out.commit();
   log << "wrote " << ctx.output.string() << "\n";
+  fs::path xmf = ctx.output;
+  xmf.replace_extension(".xmf");
+  dem::write_xdmf(xmf, ctx.output.filename().string(), xs);
+  if (d.enabled && !ctx.no_plot) plot_discharge(ctx.output, log);
   if (jammed)
     log << "silo: run finished: the outlet JAMMED; " << ctx.output.string() << " holds the discharge up to the jam\n";
   if (!fill.settled)
