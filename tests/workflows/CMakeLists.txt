@@ -53,20 +53,27 @@ else()
   message(STATUS "chromium not found: the report's browser check is not registered")
 endif()
 
-# The LAMMPS engine (silo run --engine lammps, docs/architecture.md): the small silo in both
-# engines, LAMMPS on 2 ranks (tests/workflows/lammps_crosscheck.py states what it checks and
-# why). It fails, naming the package, where Debian's lammps is not installed.
-add_test(NAME lammps_crosscheck_small_silo
+# The LAMMPS engine (silo run --engine lammps, docs/architecture.md): the small silo filled and
+# discharged in both engines, LAMMPS on 2 ranks (tests/workflows/lammps_crosscheck.py states what
+# it checks and why). It fails, naming the package, where Debian's lammps is not installed.
+add_test(NAME lammps_crosscheck_small_discharge
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lammps_crosscheck.py $<TARGET_FILE:silo>
-                 ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml ${CMAKE_CURRENT_BINARY_DIR}/lammps_crosscheck 0.01)
-set_tests_properties(lammps_crosscheck_small_silo PROPERTIES LABELS "default;lammps" TIMEOUT 300
+                 ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml ${CMAKE_CURRENT_BINARY_DIR}/lammps_crosscheck_discharge
+                 0.01 --discharge)
+set_tests_properties(lammps_crosscheck_small_discharge PROPERTIES LABELS "default;lammps" TIMEOUT 300
   ENVIRONMENT "OMP_WAIT_POLICY=passive;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 # What LAMMPS cannot express is refused before the run, naming the key; --engine is checked.
-add_test(NAME lammps_refuses_discharge
-         COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/exercises/ex2_discharge_dem.toml
-                 -o ${CMAKE_CURRENT_BINARY_DIR}/lammps_refused.h5 --engine lammps)
-set_tests_properties(lammps_refuses_discharge PROPERTIES LABELS "default;lammps"
-  PASS_REGULAR_EXPRESSION "dem.discharge.enabled: not available with --engine lammps")
+add_test(NAME lammps_refuses_rolling_resistance
+         COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/lammps_refused.h5 --engine lammps
+                 --set dem.contact.pp.rolling_friction=0.1)
+set_tests_properties(lammps_refuses_rolling_resistance PROPERTIES LABELS "default;lammps"
+  PASS_REGULAR_EXPRESSION "dem.contact.pp.rolling_friction: not available with --engine lammps")
+add_test(NAME lammps_check_refuses_rolling_resistance
+         COMMAND $<TARGET_FILE:silo> check ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml --engine lammps
+                 --set dem.contact.pp.rolling_friction=0.1)
+set_tests_properties(lammps_check_refuses_rolling_resistance PROPERTIES LABELS "default;lammps"
+  PASS_REGULAR_EXPRESSION "dem.contact.pp.rolling_friction: not available with --engine lammps")
 add_test(NAME lammps_engine_name_checked
          COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml
                  -o ${CMAKE_CURRENT_BINARY_DIR}/lammps_refused.h5 --engine lammmps)

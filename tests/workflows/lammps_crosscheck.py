@@ -14,13 +14,28 @@
   differs by less than one layer of discs at its top), and the lateral pressure ratio K of each
   engine within 0.15 of the other's (the small silo's K scatters by about 0.05 between seeds).
 
-Usage: lammps_crosscheck.py SILO SCENE WORKDIR MEAN_DIAMETER_M
+With --discharge the silo gets an outlet of 4 diameters and discharges after the fill (the
+--set keys below); then also:
+
+- the discs are conserved in each engine: initial = removed + remaining;
+- the steady flow rates of the two engines agree within 25 %: single discharges of 400 discs
+  through a 4-diameter outlet scatter by about 10 % between runs (13.0 and 14.3 kg/s/m measured
+  here), and 25 % is two and a half such scatters, while a gate that did not open, a wrong
+  opening or a removal that does not count reads 0 or far off.
+
+Usage: lammps_crosscheck.py SILO SCENE WORKDIR MEAN_DIAMETER_M [--discharge]
 """
 import json
 import os
 import shutil
 import subprocess
 import sys
+
+
+DISCHARGE = ["--set", "geometry.outlet_width=0.04", "--set", "dem.discharge.enabled=true",
+             "--set", "dem.discharge.removal_depth=0.05", "--set", "dem.discharge.max_time=1.5",
+             "--set", "dem.discharge.instants=[0.2,0.5]", "--set", "dem.discharge.cell=0.02",
+             "--set", "dem.discharge.stall_time=0.3"]
 
 
 def run(silo, scene, out, *extra):
@@ -35,11 +50,13 @@ def run(silo, scene, out, *extra):
 def main():
     silo, scene, work = sys.argv[1:4]
     d_mean = float(sys.argv[4])
+    discharge = "--discharge" in sys.argv[5:]
+    more = DISCHARGE if discharge else []
     if shutil.which("lmp") is None:
         sys.exit("FAILED: lmp is not installed: the Debian package lammps is needed (.ci/debian-packages.txt)")
     os.makedirs(work, exist_ok=True)
-    runs = {"builtin": run(silo, scene, os.path.join(work, "builtin.h5")),
-            "lammps": run(silo, scene, os.path.join(work, "lammps.h5"), "--engine", "lammps", "--ranks", "2")}
+    runs = {"builtin": run(silo, scene, os.path.join(work, "builtin.h5"), *more),
+            "lammps": run(silo, scene, os.path.join(work, "lammps.h5"), "--engine", "lammps", "--ranks", "2", *more)}
     bad = []
     for name, r in runs.items():
         s = r["scalars"]
@@ -65,6 +82,15 @@ def main():
     if abs(sb["lateral_pressure_ratio"] - sl["lateral_pressure_ratio"]) > 0.15:
         bad.append("lateral pressure ratios %.3f and %.3f differ by more than 0.15" % (
             sb["lateral_pressure_ratio"], sl["lateral_pressure_ratio"]))
+    if discharge:
+        for name, r in runs.items():
+            s = r["scalars"]
+            if s["discharge_initial_particles"] != s["discharge_removed_particles"] + s["discharge_remaining_particles"]:
+                bad.append("%s: discs not conserved in the discharge" % name)
+        qb, ql = sb["flow_rate_mass"], sl["flow_rate_mass"]
+        print("steady flow rate: builtin %.3f, lammps %.3f kg/s/m" % (qb, ql))
+        if not (qb > 0 and abs(ql - qb) <= 0.25 * qb):
+            bad.append("steady flow rates %.3f and %.3f kg/s/m differ by more than 25 %%" % (qb, ql))
     if bad:
         sys.exit("FAILED:\n  " + "\n  ".join(bad))
     print("ok")
