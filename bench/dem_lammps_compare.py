@@ -66,7 +66,7 @@ def main():
             ("porosity", "%.4f" % scalar(fb, "porosity"), "%.4f" % scalar(fl, "porosity"), ""),
             ("lateral pressure ratio K", "%.3f" % scalar(fb, "lateral_pressure_ratio"),
              "%.3f" % scalar(fl, "lateral_pressure_ratio"), ""),
-            ("equilibrium error |W - B - F_w| / W", "%.1e" % scalar(fb, "equilibrium_error"),
+            ("equilibrium error abs(W - B - F_w) / W", "%.1e" % scalar(fb, "equilibrium_error"),
              "%.1e" % scalar(fl, "equilibrium_error"), ""),
             ("members", str(members[0]), str(members[1]), "")]
     if a.builtin_time and a.lammps_time:

@@ -44,5 +44,5 @@ load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 /usr/bin/python3 "$here/bench/dem_lammps_compare.py" "$work/builtin.h5" "$work/lammps.h5" \
   --builtin-time "$work/builtin.time" --lammps-time "$work/lammps.time" \
   --commands "${builtin_cmd[*]}" "${lammps_cmd[*]}" --load "$load_before" "$load_after" \
-  --nproc "$(nproc)" --lammps-version "$(lmp -h | awk '/^Large-scale/{getline; print; exit}')" \
+  --nproc "$(nproc)" --lammps-version "$(lmp -h | awk '/^Large-scale/{print; exit}')" \
   --out "$report"
