@@ -137,7 +137,9 @@ std::string settle_text(const DemOptions& o, std::int64_t feed_steps, double ke_
       check * static_cast<std::int64_t>(std::ceil(o.fill.min_settle_time / (static_cast<double>(check) * dt)));
   std::string s = "compute ket all ke\ncompute pa all property/atom radius omegaz\n";
   s += "variable erot_atom atom 0.25*mass*c_pa[1]*c_pa[1]*c_pa[2]*c_pa[2]\n";
-  s += "compute erot all reduce sum v_erot_atom\nvariable ke_per equal (c_ket+c_erot)/count(all)\n";
+  // + 1e-300: a drained silo has no discs left, and the thermo output still asks (the sum is the
+  // count itself whenever there is a disc).
+  s += "compute erot all reduce sum v_erot_atom\nvariable ke_per equal (c_ket+c_erot)/(count(all)+1e-300)\n";
   s += "thermo_style custom step atoms c_ket v_ke_per\nthermo_modify lost ignore norm no\nthermo 5000\n";
   const std::int64_t before = std::min(first - check, max_steps - feed_steps);
   if (before > 0) s += fmt::format("run {}\n", before);
