@@ -269,6 +269,12 @@ int run_scene_verb(Invocation& v) {
         fmt::format("{}: --engine lammps runs scenes of kind 'dem', this one is '{}'; allowed: "
                     "--engine builtin",
                     scene.origin(), scene.kind()));
+  // LAMMPS starts its own mpirun: inside a rank of an MPI launch that would nest one MPI job in
+  // another, which Open MPI does not support.
+  if (*v.run && ctx.engine == "lammps" && farm::launch_place())
+    throw InputError(
+        "--engine lammps under mpirun or srun: silo starts LAMMPS' own mpirun (--ranks N); run silo itself "
+        "without a launcher");
   if (*v.run && ctx.ranks > 1 && ctx.engine != "lammps")
     throw InputError("--ranks " + std::to_string(ctx.ranks) +
                      ": the ranks of a LAMMPS run (--engine lammps); the built-in engine uses --threads");
