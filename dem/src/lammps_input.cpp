@@ -269,9 +269,7 @@ void check_lammps_scene(const DemOptions& o, const DischargeRunOptions& d) {
     refuse("geometry.outlet_width", "a discharge needs an outlet; allowed: > 0");
   if (o.engine.law != ContactLaw::kLinear)
     refuse("dem.contact.law", "only the linear spring-dashpot is mapped to LAMMPS' granular models; allowed: linear");
-  if (!o.discs_file.empty()) {
-    // A disc material is the linear law with per-pair restitution: checked through its pairs.
-  }
+  // A disc material (dem.discs_file) is the linear law with per-pair restitution: its pairs are checked here too.
   check_pair(o.engine.pp, "dem.contact.pp");
   check_pair(o.engine.pw, "dem.contact.pw");
   if (o.source != FillSource::kFeed) refuse("dem.fill.source", "a LAMMPS run starts from silo's feed; allowed: feed");
