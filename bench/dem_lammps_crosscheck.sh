@@ -43,6 +43,6 @@ timed lammps "${lammps_cmd[@]}"
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 /usr/bin/python3 "$here/bench/dem_lammps_compare.py" "$work/builtin.h5" "$work/lammps.h5" \
   --builtin-time "$work/builtin.time" --lammps-time "$work/lammps.time" \
-  --commands "${builtin_cmd[*]}" "${lammps_cmd[*]}" --load "$load_before" "$load_after" \
+  --commands "${builtin_cmd[*]//$here\//}" "${lammps_cmd[*]//$here\//}" --load "$load_before" "$load_after" \
   --nproc "$(nproc)" --lammps-version "$(lmp -h | awk '/^Large-scale/{print; exit}')" \
   --out "$report"
