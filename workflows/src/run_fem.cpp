@@ -296,6 +296,14 @@ void write_discharge_profiles(ResultWriter& out, const fem::DischargeResult& dr)
                           "discharge - filled, right wall");
 }
 
+// A figure read twice, in the filled state and at flow initiation: <stem>_filled and
+// <stem>_discharge.
+void write_state_pair(ResultWriter& out, const std::string& stem, double filled, double discharge, const char* unit,
+                      const std::string& what) {
+  out.write_scalar(stem + "_filled", {filled, unit, what + ", filled"});
+  out.write_scalar(stem + "_discharge", {discharge, unit, what + ", flow initiated"});
+}
+
 // Pointwise figures (nodal values: mesh dependent next to a singularity), kept for old readers.
 void write_pointwise_pressures(ResultWriter& out, const fem::DischargePressures& dp, bool hopper) {
   out.write_scalar("discharge_pressure_ratio_max",
@@ -306,15 +314,10 @@ void write_pointwise_pressures(ResultWriter& out, const fem::DischargePressures&
                     "largest rise of the wall pressure (right wall), pointwise: mesh dependent next to a singularity"});
   out.write_scalar("discharge_pressure_change_max_z", {dp.change_max_z, "m", "where it occurs"});
   if (!hopper) return;
-  out.write_scalar("transition_peak_filled",
-                   {dp.transition_peak_filled, "Pa", "largest wall pressure within h_t/4 of the transition, filled"});
-  out.write_scalar(
-      "transition_peak_discharge",
-      {dp.transition_peak_discharge, "Pa", "largest wall pressure within h_t/4 of the transition, flow initiated"});
-  out.write_scalar("outlet_pressure_filled",
-                   {dp.outlet_pressure_filled, "Pa", "mean hopper pressure over the lowest h_t/4, filled"});
-  out.write_scalar("outlet_pressure_discharge",
-                   {dp.outlet_pressure_discharge, "Pa", "mean hopper pressure over the lowest h_t/4, flow initiated"});
+  write_state_pair(out, "transition_peak", dp.transition_peak_filled, dp.transition_peak_discharge, "Pa",
+                   "largest wall pressure within h_t/4 of the transition");
+  write_state_pair(out, "outlet_pressure", dp.outlet_pressure_filled, dp.outlet_pressure_discharge, "Pa",
+                   "mean hopper pressure over the lowest h_t/4");
   if (dp.outlet_pressure_filled > 0.0)
     out.write_scalar("outlet_pressure_drop", {1.0 - dp.outlet_pressure_discharge / dp.outlet_pressure_filled, "",
                                               "1 - p_discharge / p_filled near the outlet"});
@@ -366,19 +369,12 @@ void write_window_pressures(ResultWriter& out, const fem::DischargePressures& dp
       {dp.window_ratio_max, "", "largest ratio of window-mean wall pressures, discharge / filled, vertical wall"});
   out.write_scalar("discharge_window_pressure_ratio_z0", {dp.window_ratio_z0, "m", "its window's lower end"});
   if (!hopper) return;
-  out.write_scalar(
-      "transition_window_vertical_filled",
-      {dp.transition_vertical_filled, "Pa", "window mean on the vertical wall just above the transition, filled"});
-  out.write_scalar("transition_window_vertical_discharge",
-                   {dp.transition_vertical_discharge, "Pa", "the same, flow initiated"});
-  out.write_scalar(
-      "transition_window_hopper_filled",
-      {dp.transition_hopper_filled, "Pa", "window mean on the hopper wall just below the transition, filled"});
-  out.write_scalar("transition_window_hopper_discharge",
-                   {dp.transition_hopper_discharge, "Pa", "the same, flow initiated"});
-  out.write_scalar("outlet_window_pressure_filled",
-                   {dp.outlet_window_filled, "Pa", "window mean on the hopper wall at the outlet, filled"});
-  out.write_scalar("outlet_window_pressure_discharge", {dp.outlet_window_discharge, "Pa", "the same, flow initiated"});
+  write_state_pair(out, "transition_window_vertical", dp.transition_vertical_filled, dp.transition_vertical_discharge,
+                   "Pa", "window mean on the vertical wall just above the transition");
+  write_state_pair(out, "transition_window_hopper", dp.transition_hopper_filled, dp.transition_hopper_discharge, "Pa",
+                   "window mean on the hopper wall just below the transition");
+  write_state_pair(out, "outlet_window_pressure", dp.outlet_window_filled, dp.outlet_window_discharge, "Pa",
+                   "window mean on the hopper wall at the outlet");
 }
 
 // The resultants per wall part (fem/wall_windows.hpp) of one state ("filled", "discharge").
