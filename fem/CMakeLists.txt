@@ -6,6 +6,7 @@ silo_add_module(fem SOURCES
   src/mohr_coulomb.cpp
   src/drucker_prager.cpp
   src/lade.cpp
+  src/lade_file.cpp
   src/lade_hardening.cpp
   src/lade_return.cpp
   src/mesh.cpp

@@ -3,6 +3,7 @@
 #include "silo/core/units.hpp"
 
 #include "silo/core/macro_material_io.hpp"
+#include "silo/fem/lade_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,29 +19,35 @@ std::string num(double v) {
   std::snprintf(b, sizeof b, "%g", v);
   return b;
 }
-// The fem.material.lade keys: every constant required with the Lade model (no defaults: the
-// benchmark gives them all), none allowed with another, and the cross-key ranges of lade.hpp.
-LadeParameters lade_parameters(const Scene& s, bool lade) {
-  static const char* const kKeys[] = {"collapse_modulus",      "collapse_exponent", "eta1",
-                                      "yield_exponent",        "potential_s",       "potential_r",
-                                      "potential_t",           "hardening_alpha",   "hardening_beta",
-                                      "peak_work_coefficient", "peak_work_exponent"};
+// Lade's constants: from the fem.material.lade keys (every constant but the attraction required:
+// the benchmark gives them all) or from a [lade] file named by fem.material.lade_file, never
+// both; none allowed with another model; the cross-key ranges of lade.hpp.
+LadeParameters lade_constants(const Scene& s, bool lade) {
+  const std::string model = s.string("fem.material.model");
+  const bool from_file = !s.string("fem.material.lade_file").empty();
+  if (!lade && from_file)
+    throw s.error("fem.material.lade_file", "only with fem.material.model = \"lade\" (it is \"" + model + "\")");
   LadeParameters p;
-  double* fields[] = {&p.collapse_modulus,      &p.collapse_exponent, &p.eta1,
-                      &p.yield_exponent,        &p.potential_s,       &p.potential_r,
-                      &p.potential_t,           &p.hardening_alpha,   &p.hardening_beta,
-                      &p.peak_work_coefficient, &p.peak_work_exponent};
-  for (std::size_t i = 0; i < std::size(kKeys); ++i) {
-    const std::string key = std::string("fem.material.lade.") + kKeys[i];
-    if (!lade && s.has(key))
-      throw s.error(key, "only with fem.material.model = \"lade\" (it is \"" + s.string("fem.material.model") + "\")");
-    if (lade && !s.has(key))
-      throw s.error(key,
-                    "required with fem.material.model = \"lade\" (Lade 1977's constants have no defaults; "
-                    "Table 1: data/exercises/ex2_fill_fem_lade.toml)");
-    if (lade) *fields[i] = s.number(key);
+  if (from_file) p = read_lade_file(s.file_path("fem.material.lade_file"));
+  for (const LadeKey& k : lade_keys()) {
+    const std::string key = std::string("fem.material.lade.") + k.key;
+    if (!lade && s.given(key)) throw s.error(key, "only with fem.material.model = \"lade\" (it is \"" + model + "\")");
+    if (lade && from_file && s.given(key))
+      throw s.error(key, "not with fem.material.lade_file (the constants come from the file; give one or the other)");
+    if (lade && !from_file && k.required && !s.given(key))
+      throw s.error(
+          key,
+          "required with fem.material.model = \"lade\" (Lade 1977's constants have no defaults; "
+          "Table 1: data/materials/table1_sand_lade.toml, or the keys of data/exercises/ex2_fill_fem_lade.toml)");
+    if (lade && !from_file && (k.required || s.given(key))) p.*(k.field) = s.number(key);
   }
-  p.attraction = s.number("fem.material.lade.attraction");
+  return p;
+}
+
+// Lade's model with its constants checked, and the keys it does not read (a Mohr-Coulomb cohesion
+// or dilatancy, a macro material, a cross-anisotropic deposition) refused by name.
+LadeParameters lade_parameters(const Scene& s, bool lade) {
+  LadeParameters p = lade_constants(s, lade);
   if (!lade) return p;
   const LadeParameterError err = lade_parameter_error(p);
   if (!err.key.empty()) throw s.error("fem.material.lade." + err.key, err.allowed);
@@ -56,6 +63,14 @@ LadeParameters lade_parameters(const Scene& s, bool lade) {
     throw s.error("fem.material.deposition_ratio",
                   "0 with fem.material.model = \"lade\" (Lade's elasticity is "
                   "isotropic)");
+  if (s.number("fem.material.cohesion") > 0.0)
+    throw s.error("fem.material.cohesion",
+                  "0 with fem.material.model = \"lade\" (Lade's model has no cohesion; its counterpart is "
+                  "fem.material.lade.attraction, a shift of the principal stresses)");
+  if (s.given("fem.material.psi"))
+    throw s.error("fem.material.psi",
+                  "absent with fem.material.model = \"lade\" (Lade's dilatancy follows from its plastic "
+                  "potential, fem.material.lade.potential_s, _r, _t)");
   return p;
 }
 

@@ -85,6 +85,41 @@ TEST(PipelineVariants, AMalformedVariantOrAnUnknownKeyIsRefusedBeforeAnythingRun
   EXPECT_NE(c.output.find("variant 'same' sets no KEY=VALUE"), std::string::npos) << c.output;
 }
 
+// A stage scene may name an input file relative to itself (here Lade's constants beside the
+// scene): the stage, which runs a copy of its scene in out/scenes, reads the file by the scene's
+// folder, and an edit of the file reruns that stage only (the key holds the file's content).
+TEST(PipelineVariants, AFileTheSceneNamesIsReadBesideItAndKeysTheStage) {
+  const fs::path dir = scratch("lade_file");
+  fs::create_directories(dir / "scenes");
+  fs::copy_file(exercise("ex1a_fem.toml"), dir / "scenes" / "ex1a_fem.toml");
+  const std::string lade = read(fs::path(SILO_SOURCE_DIR) / "data/materials/table1_sand_lade.toml");
+  std::ofstream(dir / "scenes" / "sand_lade.toml") << lade;
+  const fs::path file = dir / "lade.toml";
+  std::ofstream(file) << "[scene]\nkind = \"pipeline\"\nname = \"lade\"\n[pipeline]\nreport = false\n"
+                      << "validation = \"reproduction\"\n[pipeline.quick]\nfem_fill = \"scenes/ex1a_fem.toml\"\n"
+                      << "fem_fill_set = [\"fem.mesh.nx=4\", \"fem.mesh.ny=12\", \"fem.loading.gravity_steps=2\"]\n"
+                      << "fem_fill_variants = [\"lade: fem.material.model=lade; fem.material.cohesion=0; "
+                      << "fem.material.lade_file=sand_lade.toml\"]\n";
+  const std::string run = "pipeline " + file.string() + " -o " + (dir / "out").string();
+  const Outcome first = run_silo(run);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("fem_fill_lade  done"), std::string::npos) << first.output;
+  const Outcome shown = run_silo("show --json " + (dir / "out" / "fem_fill_lade.h5").string());
+  EXPECT_NE(shown.output.find((dir / "scenes" / "sand_lade.toml").string()), std::string::npos) << shown.output;
+  const std::string original = "attraction = 1000.0";
+  std::string text = lade;
+  text.replace(text.find(original), original.size(), "attraction = 1500.0");
+  std::ofstream(dir / "scenes" / "sand_lade.toml") << text;
+  const Outcome second = run_silo(run);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("fem_fill       cached"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("fem_fill_lade  done"), std::string::npos) << second.output;
+  fs::remove(dir / "scenes" / "sand_lade.toml");
+  const Outcome missing = run_silo(run);
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("sand_lade.toml"), std::string::npos) << missing.output;
+}
+
 TEST(PipelineParts, PartsRunIntoTheirFoldersWithOneCacheAndOneReportWithTheScaleComparison) {
   const fs::path dir = scratch("parts");
   write_fem_pipeline(dir, "small", "ex1a_fem.toml", "");

@@ -495,6 +495,20 @@ fs::path output_folder(const Scene& pipe, const PipelineOptions& opt) {
   return out;
 }
 
+// The input files a stage scene may name, relative to itself. The stage runs a copy of its scene
+// in out/scenes, so it is handed each such file by its absolute path, and the file's content
+// joins the stage's key (an edited material file runs the stage again; its name alone would not).
+void pin_input_files(const Scene& scene, std::vector<std::string>& overrides, std::string& key_text) {
+  for (const char* key : {"fem.material_file", "fem.material.lade_file", "analytic.material_file", "dem.discs_file"}) {
+    if (!scene.has(key) || scene.string(key).empty()) continue;
+    const fs::path file = fs::absolute(scene.file_path(key)).lexically_normal();
+    const auto text = read_text_file(file);
+    if (!text) throw scene.error(key, "a readable file (" + file.string() + " cannot be read)");
+    overrides.push_back(std::string(key) + "=" + file.string());
+    key_text += fmt::format("{}_content={}\n", key, content_hash(*text));
+  }
+}
+
 // Turns the parsed stages, in order, into stages with their key parts, overrides and files: what
 // each stage takes from the ones before it (the calibrated material and discs, the DEM fill's
 // checkpoints) is decided here, before anything runs.
@@ -525,6 +539,7 @@ class StagePlanner {
         st.name == "dem_discharge" && has_fill_ ? filled_state_difference(fill_entries_, scene.entries()) : "";
     st.resumes_fill = st.name == "dem_discharge" && has_fill_ && fill_differs.empty() && st.seeds <= fill_seeds_;
     if (scene.kind() == "dem") st.key_text += dem_threads(st);
+    pin_input_files(scene, st.overrides, st.key_text);
     const bool is_dem = st.name.rfind("dem_", 0) == 0;
     for (const auto& dep : spec.depends_on) {
       if (dep == "calibration" && is_dem) continue;                   // the discs themselves, below

@@ -31,7 +31,13 @@ class Scene {
   const std::string& kind() const { return kind_; }
   const std::string& source_text() const { return source_text_; }
 
+  /// A value, given or the schema's default (a key without a default and not given has none).
   bool has(const std::string& key) const { return entries_.count(key) != 0; }
+  /// Set by the scene file or a --set override, not a default.
+  bool given(const std::string& key) const {
+    const auto it = entries_.find(key);
+    return it != entries_.end() && it->second.line != 0;
+  }
   double number(const std::string& key) const;
   std::int64_t integer(const std::string& key) const;
   bool boolean(const std::string& key) const;

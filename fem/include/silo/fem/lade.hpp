@@ -13,6 +13,7 @@ namespace silo::fem {
 /// The constants of Lade (1977), dimensionless unless stated. The elasticity (K_ur = N, n,
 /// p_a, nu) is the ElasticLaw's. No defaults: a scene must give every one.
 struct LadeParameters {
+  std::string name;                    ///< a material file's `name` (fem/lade_file.hpp); "" from scene keys
   double collapse_modulus = 0.0;       ///< C (the benchmark's C_c): W_c = C p_a (f_c/p_a^2)^p
   double collapse_exponent = 0.0;      ///< p
   double eta1 = 0.0;                   ///< f_p at failure, f_p = (I1^3/I3 - 27)(I1/p_a)^m
