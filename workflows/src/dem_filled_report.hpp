@@ -10,6 +10,7 @@
 #include "silo/dem/dem_options.hpp"
 #include "silo/dem/discharge_record.hpp"
 #include "silo/dem/filled_walls.hpp"
+#include "silo/dem/filling.hpp"
 #include "silo/dem/particles.hpp"
 #include "silo/dem/probes.hpp"
 #include "silo/dem/wall_profiles.hpp"
@@ -37,6 +38,15 @@ struct FilledSamples {
 /// end of the window; returns what the discharge compares with.
 dem::FilledReference report_filled_state(ResultWriter& out, const dem::Particles& particles, const dem::DemOptions& o,
                                          const FilledSamples& samples, std::ostream& log);
+
+/// The contact law's time step and damping as the options resolved them (dt, its critical value
+/// and fraction, the restitution coefficients and normal damping of a mean-size pair and wall
+/// contact): the same in either engine, since both run the options' law.
+void write_contact_law_scalars(ResultWriter& out, const dem::DemOptions& o);
+
+/// The filling's end: whether it settled, when the last disc entered and the state settled, the
+/// settling threshold and the achieved feed rate (the final kinetic energy is each engine's).
+void write_fill_end_scalars(ResultWriter& out, const dem::FillSummary& fill);
 
 /// Particle snapshots, the last one (the final state) as /fields/particles; returns what the
 /// XDMF description lists.

@@ -220,26 +220,14 @@ void write_run_scalars(ResultWriter& out, const dem::Engine& eng, const dem::Dem
   scalar(out, "ns_per_particle_step", t.ns_per_particle_step, "ns", "wall time of the time loop per particle-step");
   scalar(out, "simulation_cpu_s", t.cpu_s, "s", "CPU time of all threads in the time loop (filling, settling, steps)");
   scalar(out, "rebuilds", static_cast<double>(eng.rebuilds()), "", "Verlet-list rebuilds");
-  scalar(out, "dt", o.engine.dt, "s", "time step");
-  scalar(out, "dt_critical", o.dt_critical, "s", "sqrt(m_min/k_max)");
-  scalar(out, "dt_fraction", o.dt_fraction, "", "dt / dt_critical");
-  scalar(out, "pp_restitution", o.pp_restitution, "",
-         "particle-particle restitution (input or implied, mean-size pair)");
-  scalar(out, "pw_restitution", o.pw_restitution, "",
-         "particle-wall restitution (input or implied, mean-size particle)");
-  scalar(out, "pp_cn", o.pp_cn_mean, "N s/m/m", "particle-particle normal damping (input or implied, mean-size pair)");
-  scalar(out, "pw_cn", o.pw_cn_mean, "N s/m/m", "particle-wall normal damping (input or implied, mean-size particle)");
+  write_contact_law_scalars(out, o);
   scalar(out, "pp_contact_duration", o.pp_contact_duration, "s", "linear contact duration, mean-size pair");
   scalar(out, "largest_overlap_fraction", eng.largest_overlap_fraction(), "",
          "largest overlap / diameter over the run");
   scalar(out, "overlap_warning_steps", static_cast<double>(eng.warning_steps()), "",
          "steps with an overlap above overlap_warn");
-  scalar(out, "settled", fill.settled ? 1.0 : 0.0, "", "1 if the settling criterion was met");
-  scalar(out, "fill_time", fill.fill_time, "s", "simulated time when the last particle entered");
-  scalar(out, "settle_time", fill.settle_time, "s", "simulated time when settled (or stopped)");
+  write_fill_end_scalars(out, fill);
   scalar(out, "ke_per_particle", ke_per_particle(eng), "J/m", "kinetic energy per particle at the end");
-  scalar(out, "ke_threshold", fill.ke_threshold, "J/m", "settling threshold ke_fraction m_mean g d_mean");
-  scalar(out, "feed_rate", fill.achieved_feed_rate, "kg/s/m", "achieved mean feed rate");
   out.set_attribute("/scalars", "state_hash", fmt::format("{:016x}", eng.state_hash()));
 }
 

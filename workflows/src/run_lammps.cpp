@@ -84,21 +84,9 @@ void write_lammps_scalars(ResultWriter& out, const dem::DemOptions& o, const dem
   scalar(out, "simulation_time_s", lammps_wall_s, "s", "wall time of the LAMMPS run (filling, settling, probes)");
   scalar(out, "lammps_lost_particles", static_cast<double>(lost), "",
          "discs fed that LAMMPS lost (left its box); 0 in a sound run");
-  scalar(out, "dt", o.engine.dt, "s", "time step");
-  scalar(out, "dt_critical", o.dt_critical, "s", "sqrt(m_min/k_max)");
-  scalar(out, "dt_fraction", o.dt_fraction, "", "dt / dt_critical");
-  scalar(out, "pp_restitution", o.pp_restitution, "",
-         "particle-particle restitution (input or implied, mean-size pair)");
-  scalar(out, "pw_restitution", o.pw_restitution, "",
-         "particle-wall restitution (input or implied, mean-size particle)");
-  scalar(out, "pp_cn", o.pp_cn_mean, "N s/m/m", "particle-particle normal damping (input or implied, mean-size pair)");
-  scalar(out, "pw_cn", o.pw_cn_mean, "N s/m/m", "particle-wall normal damping (input or implied, mean-size particle)");
-  scalar(out, "settled", fill.settled ? 1.0 : 0.0, "", "1 if the settling criterion was met");
-  scalar(out, "fill_time", fill.fill_time, "s", "simulated time when the last particle entered");
-  scalar(out, "settle_time", fill.settle_time, "s", "simulated time when settled (or stopped)");
+  write_contact_law_scalars(out, o);
+  write_fill_end_scalars(out, fill);
   scalar(out, "ke_per_particle", fill.ke_per_particle, "J/m", "kinetic energy per particle when settled");
-  scalar(out, "ke_threshold", fill.ke_threshold, "J/m", "settling threshold ke_fraction m_mean g d_mean");
-  scalar(out, "feed_rate", fill.achieved_feed_rate, "kg/s/m", "achieved mean feed rate");
 }
 
 // The probe window's snapshots as the built-in run samples its own.
