@@ -23,7 +23,14 @@ void add_core_schema(Schema& s) {
       number_key("geometry.hopper_height", 8.0, D::kLength, "(0, inf)",
                  "height h_t of the hopper-to-vertical transition above the outlet (bottom = hopper)"),
       number_key("geometry.outlet_width", 0.0, D::kLength, "[0, inf)",
-                 "outlet width B, centred; 0 closes the silo. Exercises 2-3: 1 m"),
+                 "outlet width B, centred unless geometry.outlet_offset > 0; 0 closes the silo. Exercises 2-3: 1 m"),
+      number_key("geometry.outlet_offset", 0.0, D::kLength, "[0, inf)",
+                 "horizontal distance e_o of the outlet's centre from the silo axis, towards the right wall: "
+                 "0 <= e_o <= (width - outlet_width)/2 (< with a hopper). With a hopper bottom the hopper is "
+                 "asymmetric: each hopper wall runs from its wall's foot at hopper_height to its own outlet edge, "
+                 "the two at different angles. e_o > 0 needs the full FEM model (fem.mesh.symmetry auto or full) "
+                 "and a plane silo (a circular silo with an eccentric outlet is not axisymmetric); the DEM "
+                 "centres its outlet and refuses e_o > 0"),
 
       number_key("solid.unit_weight", kDerived, D::kUnitWeight, "(0, inf)",
                  "bulk unit weight gamma; give this or solid.density"),

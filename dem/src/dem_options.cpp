@@ -114,6 +114,10 @@ DemOptions dem_options(const Scene& s) {
     if (o.silo.hopper_height >= o.silo.height) throw s.error("geometry.hopper_height", "below geometry.height");
   }
   if (o.silo.outlet_width >= o.silo.width) throw s.error("geometry.outlet_width", "narrower than geometry.width");
+  if (s.number("geometry.outlet_offset") != 0.0)
+    throw s.error("geometry.outlet_offset",
+                  "0 in a DEM scene (the DEM silo's outlet is centred; an eccentric outlet "
+                  "runs in the FEM and the analytic stage)");
   if (s.string("geometry.shape") != "plane") throw s.error("geometry.shape", "\"plane\" for DEM scenes (discs are 2D)");
 
   o.count = s.integer("dem.particles.count");

@@ -28,6 +28,7 @@ FillOptions fill_test_column_options(const FillOptions& silo, const FillTestColu
   c.mesh.section = Section::kPlaneStrain;  // the lab's fill test is a plane column of discs
   c.mesh.mean_fill_height = test.height;
   c.mesh.hopper = false;
+  c.mesh.outlet_offset = 0.0;  // a closed column: it has no outlet
   c.mesh.repose = 0.0;
   c.mesh.outlet_column = false;
   c.wall_agitated_depth = 0.0;

@@ -4,15 +4,19 @@
 #include <cmath>
 
 namespace silo::fem {
-double wall_abscissa(const SiloMeshOptions& m, double z) {
+double wall_abscissa(const SiloMeshOptions& m, double z, int side) {
+  if (side < 0) return -wall_abscissa(mirrored(m), z, 1);
   if (!m.hopper || z >= m.hopper_height) return 0.5 * m.width;
   const double t = std::max(0.0, z) / m.hopper_height;
-  return 0.5 * m.outlet_width + t * 0.5 * (m.width - m.outlet_width);
+  if (m.outlet_offset == 0.0) return 0.5 * m.outlet_width + t * 0.5 * (m.width - m.outlet_width);
+  const double edge = outlet_edge(m, 1);
+  return edge + t * (0.5 * m.width - edge);
 }
 
 double continuity_mean_speed(const SiloMeshOptions& m, double z) {
-  // The flux through the outlet crosses every section: B/2 over x_wall per unit thickness, the
-  // disc's area pi (B/2)^2 over pi r_wall^2 in a circular silo.
+  // The flux through the outlet crosses every section: B over its width per unit thickness
+  // (B/2 over x_wall when centred), the disc's area pi (B/2)^2 over pi r_wall^2 in a circular silo.
+  if (m.outlet_offset != 0.0) return m.outlet_width / (wall_abscissa(m, z, 1) - wall_abscissa(m, z, -1));
   const double ratio = 0.5 * m.outlet_width / wall_abscissa(m, z);
   return m.section == Section::kAxisymmetric ? ratio * ratio : ratio;
 }
@@ -44,7 +48,7 @@ bool solid_hangs_over_outlet(const Mesh& mesh, const std::vector<char>& flowing,
   const int rows_e = mesh.node_rows - 1;
   bool any = false, flows0 = false, flows1 = rows_e < 2;
   for (std::size_t e = 0; e < mesh.elements.size(); e += static_cast<std::size_t>(rows_e))
-    if (std::abs(mesh.centroid(static_cast<int>(e)).x()) < half_b) {
+    if (std::abs(mesh.centroid(static_cast<int>(e)).x() - m.outlet_offset) < half_b) {
       any = true;
       flows0 = flows0 || flowing[e];
       if (rows_e >= 2) flows1 = flows1 || flowing[e + 1];
@@ -52,13 +56,13 @@ bool solid_hangs_over_outlet(const Mesh& mesh, const std::vector<char>& flowing,
   return any && !(flows0 && flows1);
 }
 
-std::vector<WallFlow> right_wall_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
-                                      double threshold) {
+std::vector<WallFlow> wall_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
+                                double threshold, int side) {
   const Mesh& mesh = model.mesh();
   std::vector<WallFlow> wall;
   for (std::size_t c = 0; c < model.contacts().size(); ++c) {
     const WallContact& wc = model.contacts()[c];
-    if (wc.side != 1 || wc.kind == WallKind::kBase || !model.node_active(wc.node)) continue;
+    if (wc.side != side || wc.kind == WallKind::kBase || !model.node_active(wc.node)) continue;
     if (model.is_held(2 * wc.node) && model.is_held(2 * wc.node + 1)) continue;
     WallFlow w;
     w.z = mesh.nodes[wc.node].y();
@@ -94,7 +98,10 @@ std::vector<Eigen::Vector2d> flow_channel_boundary(const Mesh& mesh, const Eleme
                                                    double threshold) {
   std::vector<Eigen::Vector2d> boundary;
   const int ny = mesh.node_rows - 1, nxe = mesh.node_columns - 1;  // element (i, j) = i ny + j
-  const int i_axis = m.half ? 0 : nxe / 2;
+  // The first element column right of the outlet's centre (a node lies there, mesh.hpp).
+  int i_axis = 0;
+  if (!m.half)
+    while (i_axis < nxe && mesh.nodes[mesh.node(i_axis, 0)].x() < m.outlet_offset - 1e-9 * m.width) ++i_axis;
   for (int j = 0; j < ny; ++j) {
     int i = i_axis;
     while (i < nxe && flow.flowing[i * ny + j]) ++i;

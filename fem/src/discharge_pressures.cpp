@@ -115,10 +115,13 @@ WallPressureChange normal_change(const std::vector<Site>& filled, const std::vec
 
 }  // namespace
 
-DischargePressures discharge_pressures(const FillResult& filled, const FillResult& discharged, const SiloMeshOptions& m,
-                                       double window) {
+DischargePressures discharge_pressures(const FillResult& filled, const FillResult& discharged,
+                                       const SiloMeshOptions& wall_mesh, double window, int side) {
   DischargePressures out;
-  const auto pf = wall_profile(filled, 1), pd = wall_profile(discharged, 1);
+  // The left wall is the right wall of the mirrored silo (wall_windows.hpp).
+  const SiloMeshOptions m = side > 0 ? wall_mesh : mirrored(wall_mesh);
+  const auto pf = side > 0 ? wall_profile(filled, 1) : mirrored_samples(wall_profile(filled, -1));
+  const auto pd = side > 0 ? wall_profile(discharged, 1) : mirrored_samples(wall_profile(discharged, -1));
   if (pf.size() != pd.size() || pf.empty()) return out;
   // A ratio needs a filled pressure that is not noise: 1% of the mean weight per height and per
   // metre of thickness, gamma W/2 on a half model; gamma R in a circular silo, whose weight is

@@ -59,6 +59,30 @@ LadeParameters lade_parameters(const Scene& s, bool lade) {
   return p;
 }
 
+// geometry.outlet_offset: checked against the width and outlet width, and against the keys
+// that need a silo symmetric about its axis (the half model, the axisymmetric section).
+double read_outlet_offset(const Scene& s) {
+  const double e = s.number("geometry.outlet_offset");
+  if (e == 0.0) return 0.0;
+  const double w = s.number("geometry.width"), b = s.number("geometry.outlet_width");
+  const double limit = 0.5 * (w - b);
+  const bool hopper = s.string("geometry.bottom") == "hopper";
+  if (e > limit * (1.0 + 1e-12) || (hopper && e >= limit))
+    throw s.error("geometry.outlet_offset", "0 <= outlet_offset " + std::string(hopper ? "<" : "<=") +
+                                                " (geometry.width - geometry.outlet_width)/2 = " + num(limit) +
+                                                " m (the outlet must lie within the base" +
+                                                (hopper ? "; a hopper wall needs a run > 0" : "") + ")");
+  if (s.string("geometry.shape") == "axisymmetric")
+    throw s.error("geometry.outlet_offset",
+                  "0 with geometry.shape = \"axisymmetric\" (a circular silo with an eccentric outlet is not "
+                  "axisymmetric; allowed with outlet_offset > 0: geometry.shape = \"plane\")");
+  if (s.string("fem.mesh.symmetry") == "half")
+    throw s.error("fem.mesh.symmetry",
+                  "\"auto\" or \"full\" with geometry.outlet_offset = " + num(e) +
+                      " m (an off-centre outlet breaks the symmetry about x = 0: the full model is needed)");
+  return e;
+}
+
 }  // namespace
 
 FillOptions fill_options(const Scene& s) {
@@ -83,6 +107,7 @@ FillOptions fill_options(const Scene& s) {
   }
   if (o.mesh.outlet_width >= o.mesh.width)
     throw s.error("geometry.outlet_width", "0 <= outlet_width < width = " + num(o.mesh.width) + " m");
+  o.mesh.outlet_offset = read_outlet_offset(s);
   if (o.mesh.hopper) {
     if (o.mesh.outlet_width <= 0.0)
       throw s.error("geometry.outlet_width", "a hopper needs an outlet: 0 < outlet_width < width");
@@ -143,8 +168,9 @@ FillOptions fill_options(const Scene& s) {
   o.gravity_steps = static_cast<int>(s.integer("fem.loading.gravity_steps"));
   o.layers = static_cast<int>(s.integer("fem.loading.layers"));
 
-  // Every built-in geometry is symmetric about x = 0, so "auto" takes the half model.
-  o.mesh.half = s.string("fem.mesh.symmetry") != "full";
+  // A centred outlet makes the scene symmetric about x = 0, so "auto" takes the half model; an
+  // off-centre one needs the full model (read_outlet_offset refuses "half").
+  o.mesh.half = s.string("fem.mesh.symmetry") != "full" && o.mesh.outlet_offset == 0.0;
   o.mesh.nx = static_cast<int>(s.integer("fem.mesh.nx"));
   o.mesh.ny = static_cast<int>(s.integer("fem.mesh.ny"));
   if (!o.mesh.half && o.mesh.nx % 2 != 0)

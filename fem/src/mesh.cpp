@@ -25,12 +25,25 @@ double Mesh::signed_area(std::size_t e) const {
   return 0.5 * area2;
 }
 
+double outlet_edge(const SiloMeshOptions& o, int side) {
+  return side > 0 ? o.outlet_offset + 0.5 * o.outlet_width : o.outlet_offset - 0.5 * o.outlet_width;
+}
+
+SiloMeshOptions mirrored(const SiloMeshOptions& o) {
+  SiloMeshOptions m = o;
+  m.outlet_offset = -o.outlet_offset;
+  return m;
+}
+
 double silo_bottom(const SiloMeshOptions& o, double x) {
   if (!o.hopper) return 0.0;
-  const double ax = std::abs(x);
-  const double half_b = 0.5 * o.outlet_width;
-  if (ax <= half_b) return 0.0;
-  return o.hopper_height * std::min(1.0, (ax - half_b) / (0.5 * (o.width - o.outlet_width)));
+  // Each hopper wall is a straight line from its outlet edge up to its wall's foot (+-W/2, h_t):
+  // its horizontal run is (W - B)/2 -+ e_o, so with e_o = 0 both walls have the same slope.
+  const double right_edge = outlet_edge(o, 1), left_edge = outlet_edge(o, -1);
+  const double half_run = 0.5 * (o.width - o.outlet_width);
+  if (x > right_edge) return o.hopper_height * std::min(1.0, (x - right_edge) / (half_run - o.outlet_offset));
+  if (x < left_edge) return o.hopper_height * std::min(1.0, (left_edge - x) / (half_run + o.outlet_offset));
+  return 0.0;
 }
 
 double silo_top(const SiloMeshOptions& o, double x) {
@@ -60,6 +73,37 @@ std::vector<double> graded(double length, int n, double grading) {
   return x;
 }
 
+// Columns of a full model whose outlet is off-centre: uniform across the outlet (an even number,
+// so that a node lies at its centre), graded towards each wall beside it, the share of the
+// remaining columns on each side following its width.
+std::vector<double> eccentric_columns(const SiloMeshOptions& o) {
+  const double half_w = 0.5 * o.width, left_edge = outlet_edge(o, -1), right_edge = outlet_edge(o, 1);
+  const double run_left = left_edge + half_w, run_right = half_w - right_edge;
+  const int per_half = o.outlet_column
+                           ? std::max(2, static_cast<int>(std::lround(0.125 * o.nx)))
+                           : std::max(1, static_cast<int>(std::lround(0.5 * o.nx * o.outlet_width / o.width)));
+  const int n_out = 2 * per_half, n_sides = o.nx - n_out;
+  if (n_sides < 2)
+    throw InputError("fem.mesh.nx = " + std::to_string(o.nx) + ": too few columns for an off-centre outlet (" +
+                     std::to_string(n_out) + " across the outlet and at least one beside it on each side)");
+  int n_right = run_right > 0.0 ? static_cast<int>(std::lround(n_sides * run_right / (run_left + run_right))) : 0;
+  if (run_right > 0.0) n_right = std::clamp(n_right, 1, n_sides - 1);
+  const int n_left = n_sides - n_right;
+  const double g = std::max(1.0, o.grading);
+  std::vector<double> cols;
+  const std::vector<double> left = graded(run_left, n_left, g);
+  for (int k = n_left; k > 0; --k) cols.push_back(left_edge - left[k]);
+  for (int k = 0; k < n_out; ++k) cols.push_back(left_edge + o.outlet_width * k / n_out);
+  cols.push_back(right_edge);
+  if (n_right > 0) {
+    const std::vector<double> right = graded(run_right, n_right, g);
+    for (int k = 1; k <= n_right; ++k) cols.push_back(right_edge + right[k]);
+  }
+  cols.front() = -half_w;
+  cols.back() = half_w;
+  return cols;
+}
+
 }  // namespace
 
 Mesh make_silo_mesh(const SiloMeshOptions& o) {
@@ -71,6 +115,12 @@ Mesh make_silo_mesh(const SiloMeshOptions& o) {
   if (!o.half && o.nx % 2 != 0)
     throw InputError("fem.mesh.nx = " + std::to_string(o.nx) +
                      " must be even for a full model (the mesh is symmetric about x = 0)");
+  if (o.outlet_offset != 0.0 && o.half)
+    throw InputError("geometry.outlet_offset = " + std::to_string(o.outlet_offset) +
+                     " m with a half model: an off-centre outlet needs fem.mesh.symmetry = \"full\" (or \"auto\")");
+  if (std::abs(o.outlet_offset) > 0.5 * (o.width - o.outlet_width) * (1.0 + 1e-12))
+    throw InputError("geometry.outlet_offset = " + std::to_string(o.outlet_offset) +
+                     " m puts the outlet past the wall: allowed 0 <= outlet_offset <= (width - outlet_width)/2");
   const int n_half = o.half ? o.nx : o.nx / 2;
   std::vector<double> xs = graded(0.5 * o.width, n_half, std::max(1.0, o.grading));
   const double xb_edge = 0.5 * o.outlet_width;
@@ -90,7 +140,9 @@ Mesh make_silo_mesh(const SiloMeshOptions& o) {
     *it = xb;
   }
   std::vector<double> cols;
-  if (o.half) {
+  if (o.outlet_offset != 0.0) {
+    cols = eccentric_columns(o);
+  } else if (o.half) {
     cols = xs;
   } else {
     for (int k = n_half; k > 0; --k) cols.push_back(-xs[k]);

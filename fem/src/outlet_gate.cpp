@@ -34,11 +34,11 @@ double gate_contact_reaction(const SolidModel& model, std::size_t first_contact)
 
 }  // namespace
 
-std::vector<int> outlet_nodes(const Mesh& mesh, const std::vector<int>& base_nodes, double outlet_width) {
-  const double half_b = 0.5 * outlet_width;
+std::vector<int> outlet_nodes(const Mesh& mesh, const std::vector<int>& base_nodes, const SiloMeshOptions& m) {
+  const double half_b = 0.5 * m.outlet_width;
   std::vector<int> nodes;
   for (int nd : base_nodes)
-    if (std::abs(mesh.nodes[nd].x()) < half_b * (1.0 - 1e-9)) nodes.push_back(nd);
+    if (std::abs(mesh.nodes[nd].x() - m.outlet_offset) < half_b * (1.0 - 1e-9)) nodes.push_back(nd);
   return nodes;
 }
 
@@ -74,7 +74,10 @@ OutletGate open_outlet_gate(SolidModel& model, const std::vector<int>& nodes, bo
     const Mesh& mesh = model.mesh();
     std::vector<double> xs;
     for (int nd : nodes) xs.push_back(mesh.nodes[nd].x());
-    const std::vector<double> w = gate_tributary_lengths(xs, 0.5 * m.outlet_width, m.half);
+    // The lengths are measured from the outlet's centre (e_o, 0 when centred).
+    std::vector<double> from_centre = xs;
+    for (double& x : from_centre) x -= m.outlet_offset;
+    const std::vector<double> w = gate_tributary_lengths(from_centre, 0.5 * m.outlet_width, m.half);
     const bool ring = m.section == Section::kAxisymmetric;  // a node's ring: 2 pi r times its length
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       WallContact c;

@@ -19,8 +19,8 @@ struct OutletGate {
   std::vector<double> wall_offsets;  // per gate contact, its wall at the filled state, m
 };
 
-// The nodes of `base_nodes` strictly inside the outlet of width `outlet_width`, in their order.
-std::vector<int> outlet_nodes(const Mesh& mesh, const std::vector<int>& base_nodes, double outlet_width);
+// The nodes of `base_nodes` strictly inside the outlet (width B, centred at e_o), in their order.
+std::vector<int> outlet_nodes(const Mesh& mesh, const std::vector<int>& base_nodes, const SiloMeshOptions& m);
 
 // What the held gate may pull on the solid, N/m: c cot(phi) over the modelled gate width, with
 // the discharge's cohesion; infinite for an elastic or frictionless solid.

@@ -61,9 +61,15 @@ void classify_flow(const SolidModel& model, const Eigen::VectorXd& v, const Silo
               "outlet; refine "
               "fem.mesh.nx/ny or use fem.discharge.gate = \"held\"\n";
   }
-  res.wall_flow = right_wall_flow(model, v, m, o.flow_threshold);
+  res.wall_flow = wall_flow(model, v, m, o.flow_threshold, 1);
   res.effective_transition_height = effective_transition_height(res.wall_flow);
   res.mass_flow = is_mass_flow(res.wall_flow, m);
+  if (!m.half) {
+    // Mass flow needs the solid to slide along both hopper walls (two slopes with an off-centre outlet).
+    res.left_wall_flow = wall_flow(model, v, m, o.flow_threshold, -1);
+    res.left_effective_transition_height = effective_transition_height(res.left_wall_flow);
+    res.mass_flow = res.mass_flow && is_mass_flow(res.left_wall_flow, m);
+  }
   res.channel_boundary = flow_channel_boundary(model.mesh(), flow, m, o.flow_threshold);
   res.flow_ratio = std::move(flow.ratio);
   res.flowing = std::move(flow.flowing);
@@ -76,7 +82,7 @@ void classify_flow(const SolidModel& model, const Eigen::VectorXd& v, const Silo
 Clock::time_point discharge_filled(FillSession& session, const FillOptions& fill, const DischargeOptions& o,
                                    DischargeResult& res, std::ostream* log) {
   SolidModel& model = *session.model;
-  const std::vector<int> nodes = outlet_nodes(model.mesh(), session.base_nodes, fill.mesh.outlet_width);
+  const std::vector<int> nodes = outlet_nodes(model.mesh(), session.base_nodes, fill.mesh);
   check_outlet_resolved(model.mesh(), nodes, fill.mesh);
   res.outlet_nodes = nodes;
   res.gate_pull_limit = gate_pull_limit(fill, o);
@@ -142,8 +148,8 @@ DischargeResult run_discharge(const FillOptions& fill_in, const DischargeOptions
   return res;
 }
 
-DischargePressures discharge_pressures(const DischargeResult& r, const SiloMeshOptions& m) {
-  return discharge_pressures(r.filled, r.discharged, m, r.pressure_window);
+DischargePressures discharge_pressures(const DischargeResult& r, const SiloMeshOptions& m, int side) {
+  return discharge_pressures(r.filled, r.discharged, m, r.pressure_window, side);
 }
 
 }  // namespace silo::fem

@@ -105,27 +105,28 @@ void add_vertical_walls(SolidModel& model, const Mesh& mesh, const FillOptions& 
 // Returns the base nodes (the discharge opens the outlet among them).
 std::vector<int> add_bottom(SolidModel& model, const Mesh& mesh, const FillOptions& o, double kn) {
   const int cols = mesh.node_columns;
-  const double half_w = 0.5 * o.mesh.width, half_b = 0.5 * o.mesh.outlet_width;
+  const double half_w = 0.5 * o.mesh.width, tol = 1e-9 * half_w;
+  const double right_edge = outlet_edge(o.mesh, 1), left_edge = outlet_edge(o.mesh, -1);
   std::vector<int> base, hopper_r, hopper_l;
   for (int i = 0; i < cols; ++i) {
     const int nd = mesh.node(i, 0);
     const double x = mesh.nodes[nd].x();
-    const bool on_base = !o.mesh.hopper || std::abs(x) <= half_b + 1e-9 * half_w;
-    const bool on_hopper = o.mesh.hopper && std::abs(x) >= half_b - 1e-9 * half_w;
+    const bool on_base = !o.mesh.hopper || (x >= left_edge - tol && x <= right_edge + tol);
     if (on_base) base.push_back(nd);
-    if (on_hopper && x > 0) hopper_r.push_back(nd);
-    if (on_hopper && x < 0) hopper_l.push_back(nd);
+    if (o.mesh.hopper && x >= right_edge - tol) hopper_r.push_back(nd);
+    if (o.mesh.hopper && x <= left_edge + tol) hopper_l.push_back(nd);
   }
   if (o.mesh.hopper) {
-    const Eigen::Vector2d along = Eigen::Vector2d(half_w - half_b, o.mesh.hopper_height).normalized();
+    // Each wall from its outlet edge up to its wall's foot: two slopes when the outlet is off-centre.
+    const Eigen::Vector2d along = Eigen::Vector2d(half_w - right_edge, o.mesh.hopper_height).normalized();
     add_wall_line(model, mesh, hopper_r,
                   {{along.y(), -along.x()}, along, o.wall_mu, WallKind::kHopper, 1, o.wall_elastic_slip}, kn);
     if (!o.mesh.half) {
+      const Eigen::Vector2d left = Eigen::Vector2d(left_edge + half_w, o.mesh.hopper_height).normalized();
       std::reverse(hopper_l.begin(), hopper_l.end());
       add_wall_line(
           model, mesh, hopper_l,
-          {{-along.y(), -along.x()}, {-along.x(), along.y()}, o.wall_mu, WallKind::kHopper, -1, o.wall_elastic_slip},
-          kn);
+          {{-left.y(), -left.x()}, {-left.x(), left.y()}, o.wall_mu, WallKind::kHopper, -1, o.wall_elastic_slip}, kn);
     }
   }
   switch (o.base) {

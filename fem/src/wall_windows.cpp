@@ -7,7 +7,7 @@ namespace silo::fem {
 
 std::vector<WallPartGeometry> right_wall_parts(const SiloMeshOptions& m) {
   std::vector<WallPartGeometry> parts;
-  const double half_w = 0.5 * m.width, half_b = 0.5 * m.outlet_width;
+  const double half_w = 0.5 * m.width, edge = outlet_edge(m, 1);
   WallPartGeometry v;
   v.kind = WallKind::kVertical;
   v.anchor = {half_w, m.hopper ? m.hopper_height : 0.0};
@@ -17,11 +17,20 @@ std::vector<WallPartGeometry> right_wall_parts(const SiloMeshOptions& m) {
     WallPartGeometry h;
     h.kind = WallKind::kHopper;
     h.anchor = {half_w, m.hopper_height};
-    h.along = Eigen::Vector2d(half_b - half_w, -m.hopper_height).normalized();  // down to the outlet edge
-    h.length = std::hypot(half_w - half_b, m.hopper_height);
+    h.along = Eigen::Vector2d(edge - half_w, -m.hopper_height).normalized();  // down to the outlet edge
+    h.length = std::hypot(half_w - edge, m.hopper_height);
     parts.push_back(h);
   }
   return parts;
+}
+
+std::vector<WallSample> mirrored_samples(const std::vector<WallSample>& samples) {
+  std::vector<WallSample> out = samples;
+  for (auto& w : out) {
+    w.x = -w.x;
+    w.side = -w.side;
+  }
+  return out;
 }
 
 namespace {

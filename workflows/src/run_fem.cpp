@@ -258,7 +258,8 @@ void write_discharge_scalars(ResultWriter& out, const fem::DischargeResult& dr) 
       {dr.solid_hangs ? 1.0 : 0.0, "",
        "1: compression-only gate, the solid hangs over the outlet (the two element rows over it do not both flow)"});
   out.write_scalar("flow_initiated", {dr.flow_initiated ? 1.0 : 0.0, "", "1: the gate reaction reached its residual"});
-  out.write_scalar("mass_flow", {dr.mass_flow ? 1.0 : 0.0, "", "1: every element beside the wall flows"});
+  out.write_scalar("mass_flow", {dr.mass_flow ? 1.0 : 0.0, "",
+                                 "1: the solid slides along the whole hopper wall (both walls on a full model)"});
   out.write_scalar("effective_transition_height",
                    {dr.effective_transition_height, "m",
                     "height where the flow channel meets the wall (0: mass flow, NaN: flow does not reach the wall)"});
@@ -381,11 +382,14 @@ void write_window_pressures(ResultWriter& out, const fem::DischargePressures& dp
   out.write_scalar("outlet_window_pressure_discharge", {dp.outlet_window_discharge, "Pa", "the same, flow initiated"});
 }
 
-// The resultants per wall part (fem/wall_windows.hpp) of one state ("filled", "discharge").
-void write_resultants(ResultWriter& out, const std::vector<fem::WallResultant>& rs, const char* state) {
+// The resultants per wall part (fem/wall_windows.hpp) of one state ("filled", "discharge"), of
+// the right wall (wall_resultant_<part>_...) or the left one (wall_resultant_left_<part>_...).
+void write_resultants(ResultWriter& out, const std::vector<fem::WallResultant>& rs, const char* state,
+                      bool left = false) {
   for (const auto& w : rs) {
     const std::string part = w.kind == fem::WallKind::kHopper ? "hopper" : "vertical";
-    const std::string k = fmt::format("wall_resultant_{}_", part), what = fmt::format("right {} wall, {}", part, state);
+    const std::string k = fmt::format("wall_resultant_{}{}_", left ? "left_" : "", part),
+                      what = fmt::format("{} {} wall, {}", left ? "left" : "right", part, state);
     out.write_scalar(k + "normal_" + state, {w.normal_force, "N/m", "normal force on the " + what});
     out.write_scalar(k + "shear_" + state,
                      {w.shear_force, "N/m", "friction force along the wall on the solid, upward, " + what});
@@ -440,6 +444,25 @@ void write_flow_field(ResultWriter& out, const fem::DischargeResult& dr) {
                     "speed of the last gate increment per unit gate speed / continuity mean speed");
 }
 
+// The left wall of a full model (two walls that differ when the outlet is off-centre): its
+// profile at flow initiation and the change, its window means and resultants.
+void write_left_wall_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr) {
+  const auto pf = fem::wall_profile(dr.filled, -1), pd = fem::wall_profile(dr.discharged, -1);
+  profile_of(pd, dr.discharged, "FEM left wall, flow initiated").write(out, "/profiles/discharge/fem_left");
+  if (pf.size() == pd.size())
+    write_pressure_change(out, "/profiles/discharge/fem_left_change", fem::wall_pressure_change(pf, pd),
+                          "discharge - filled, left wall");
+  const fem::DischargePressures dp = fem::discharge_pressures(dr, o.mesh, -1);
+  const std::string wl = fmt::format("FEM left wall, {:g} m window means", dp.window);
+  write_windows(out, "/profiles/filled/fem_left_windows", dp.windows_filled, wl);
+  write_windows(out, "/profiles/discharge/fem_left_windows", dp.windows_discharge, wl + ", flow initiated");
+  write_resultants(out, dp.resultants_filled, "filled", true);
+  write_resultants(out, dp.resultants_discharge, "discharge", true);
+  out.write_scalar("left_effective_transition_height",
+                   {dr.left_effective_transition_height, "m",
+                    "height where the flow channel meets the left wall (0: mass flow, NaN: flow does not reach it)"});
+}
+
 // Discharge outputs (fem/silo_discharge.hpp): profiles at flow initiation and their change from
 // the filled state, the gate reaction series, the flow field, the channel boundary and the
 // effective transition; for a hopper the transition peak and the pressure drop near the outlet.
@@ -458,6 +481,7 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
   write_window_pressures(out, dp, o.mesh.hopper);
   write_resultants(out, dp.resultants_filled, "filled");
   write_resultants(out, dp.resultants_discharge, "discharge");
+  if (!o.mesh.half) write_left_wall_discharge(out, o, dr);
   write_gate_series(out, dr);
   write_flow_field(out, dr);
 }

@@ -30,11 +30,13 @@ struct WallFlow {
   bool sliding = false;     ///< slip_ratio >= flow_threshold (slipping, or separated)
 };
 
-/// Half-width of the silo at height z: the vertical wall, or the hopper wall below h_t, m.
-double wall_abscissa(const SiloMeshOptions& m, double z);
+/// Abscissa of the right (side = 1) or left (side = -1) wall at height z: the vertical wall,
+/// or the hopper wall below h_t, m; the right one is the half-width when the outlet is centred.
+double wall_abscissa(const SiloMeshOptions& m, double z, int side = 1);
 
-/// The continuity mean speed at height z per unit gate speed, (B/2) / x_wall(z) (plane) or
-/// ((B/2) / r_wall(z))^2 (axisymmetric), -.
+/// The continuity mean speed at height z per unit gate speed, B over the section's width
+/// x_right(z) - x_left(z) (plane; (B/2) / x_wall(z) when centred) or ((B/2) / r_wall(z))^2
+/// (axisymmetric), -.
 double continuity_mean_speed(const SiloMeshOptions& m, double z);
 
 /// Per element of the model's mesh.
@@ -51,22 +53,22 @@ struct ElementFlow {
 /// `v`: velocity per unit gate speed, 2 per node; `m`: the mesh options of the model's mesh.
 ElementFlow element_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m, double threshold);
 
-/// Whether the solid hangs over the outlet: some element over the outlet (|x| < B/2) in the
+/// Whether the solid hangs over the outlet: some element over the outlet (|x - e_o| < B/2) in the
 /// bottom row, and either no such element of the bottom row flows or none of the second row
 /// does (an arch in the bottom row, or in the second with the bottom row following the gate).
 /// A compression-only gate's test (DischargeOptions::unilateral_gate).
 bool solid_hangs_over_outlet(const Mesh& mesh, const std::vector<char>& flowing, const SiloMeshOptions& m);
 
-/// The right wall's nodes (vertical and hopper, active, not held in both directions: the fixed
-/// outlet-edge node has no contact force of its own) by height; at the transition height the
-/// hopper node comes first.
-std::vector<WallFlow> right_wall_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
-                                      double threshold);
+/// The right (side = 1) or left (side = -1) wall's nodes (vertical and hopper, active, not held
+/// in both directions: the fixed outlet-edge node has no contact force of its own) by height;
+/// at the transition height the hopper node comes first.
+std::vector<WallFlow> wall_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
+                                double threshold, int side = 1);
 
 /// Height where the flow channel meets the right wall, m: the lowest wall node of the run of
 /// sliding nodes that reaches the top (the node below it does not slide). 0 when the solid
 /// slides along the whole wall, NaN when the top node does not slide (or there is no wall
-/// node). `wall` sorted by height (right_wall_flow).
+/// node). `wall` sorted by height (wall_flow).
 double effective_transition_height(const std::vector<WallFlow>& wall);
 
 /// Mass flow in Jenike's sense: a hopper whose solid slides along the whole hopper wall, the
@@ -75,7 +77,8 @@ double effective_transition_height(const std::vector<WallFlow>& wall);
 /// its solid beside the outlet never slides along a wall: funnel flow.
 bool is_mass_flow(const std::vector<WallFlow>& wall, const SiloMeshOptions& m);
 
-/// Per element row, where the flow ends (x, z), m: from the axis outward, where the ratio
+/// Per element row, where the flow ends (x, z), m: from the axis (the outlet's centre on a
+/// full model) towards the right wall, where the ratio
 /// first falls below the threshold, interpolated between the centroids; the wall where the
 /// whole row flows; rows that do not flow on the axis are left out.
 std::vector<Eigen::Vector2d> flow_channel_boundary(const Mesh& mesh, const ElementFlow& flow, const SiloMeshOptions& m,

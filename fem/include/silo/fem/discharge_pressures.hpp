@@ -45,10 +45,11 @@ struct DischargePressures {
 };
 
 /// The figures of `discharged` against `filled` (both of one mesh); `window` is the length of
-/// the wall windows, m (DischargeOptions::pressure_window). All zero when the two right-wall
-/// profiles do not have the same points.
+/// the wall windows, m (DischargeOptions::pressure_window), on the right (side = 1) or, on a
+/// full model, the left (side = -1) wall. All zero when the wall's two profiles do not have
+/// the same points.
 DischargePressures discharge_pressures(const FillResult& filled, const FillResult& discharged,
-                                       const SiloMeshOptions& mesh, double window);
+                                       const SiloMeshOptions& mesh, double window, int side = 1);
 
 /// A right-wall profile at flow initiation against the filled one, point by point.
 struct WallPressureChange {

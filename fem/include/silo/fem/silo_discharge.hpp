@@ -137,21 +137,25 @@ struct DischargeResult {
   /// DischargeOptions::unilateral_gate).
   bool solid_hangs = false;
   std::string message;
-  std::vector<int> outlet_nodes;     ///< gate nodes, |x| < B/2
+  std::vector<int> outlet_nodes;     ///< gate nodes, |x - e_o| < B/2
   std::vector<DischargeStep> steps;  ///< steps[0]: the filled state (displacement 0)
   /// Per element: speed of the last increment per unit gate speed divided by the continuity
   /// mean speed (B/2) / x_wall(z) at the element's height (1 for a uniform plug; 0 stagnant).
   std::vector<double> flow_ratio;
-  std::vector<char> flowing;        ///< flow_ratio >= flow_threshold
-  std::vector<char> plastic_rate;   ///< a point of the element yielded in the last increment
-  double stagnant_area = 0.0;       ///< area of the non-flowing elements, m^2 (modelled part)
-  std::vector<WallFlow> wall_flow;  ///< right wall (vertical and hopper), by height
+  std::vector<char> flowing;             ///< flow_ratio >= flow_threshold
+  std::vector<char> plastic_rate;        ///< a point of the element yielded in the last increment
+  double stagnant_area = 0.0;            ///< area of the non-flowing elements, m^2 (modelled part)
+  std::vector<WallFlow> wall_flow;       ///< right wall (vertical and hopper), by height
+  std::vector<WallFlow> left_wall_flow;  ///< left wall of a full model (empty on a half model)
   /// Height where the flow channel meets the right wall, m: the lowest wall node from which
   /// the solid moves down the wall at every node upward (WallFlow::sliding; the node below it
   /// does not). 0 when it moves along the whole wall, NaN when not at the top node.
   double effective_transition_height = std::numeric_limits<double>::quiet_NaN();
-  bool mass_flow = false;                         ///< the solid slides along the whole hopper wall (below
-                                                  ///< the transition node)
+  /// The same on the left wall of a full model (NaN on a half model).
+  double left_effective_transition_height = std::numeric_limits<double>::quiet_NaN();
+  /// The solid slides along the whole hopper wall (below the transition node); on a full model
+  /// along both hopper walls.
+  bool mass_flow = false;
   std::vector<Eigen::Vector2d> channel_boundary;  ///< per element row, where the flow ends (x, z), m
   double pressure_window = 1.0;                   ///< DischargeOptions::pressure_window, m
   int newton_iterations = 0;
@@ -161,7 +165,7 @@ struct DischargeResult {
 
 /// The wall-pressure figures of a discharge (discharge_pressures.hpp) at its filled state and
 /// its last step, over windows of r.pressure_window.
-DischargePressures discharge_pressures(const DischargeResult& r, const SiloMeshOptions& mesh);
+DischargePressures discharge_pressures(const DischargeResult& r, const SiloMeshOptions& mesh, int side = 1);
 
 /// Runs the filling of `fill` and then the discharge. Throws InputError for bad options (a
 /// frictional base, no outlet, an element row over the gate taller than the outlet width B,

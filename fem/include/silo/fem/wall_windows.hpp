@@ -50,6 +50,10 @@ struct WallPartGeometry {
 };
 std::vector<WallPartGeometry> right_wall_parts(const SiloMeshOptions& m);
 
+/// Wall samples seen in the mirror at x = 0 (x and the side negated): with mirrored(m)
+/// (mesh.hpp), the left wall's samples are a right wall's, and every function below serves it.
+std::vector<WallSample> mirrored_samples(const std::vector<WallSample>& samples);
+
 /// Windows of length `window` (m, > 0) along each part of the right wall, from samples of
 /// wall_profile(r, 1). Each node's force p w (w: its tributary length, the lumped interface
 /// of wall_interface.hpp) is spread uniformly over its tributary segment, so the window forces
