@@ -1,6 +1,7 @@
 #include "silo/fem/mesh.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -93,7 +94,8 @@ std::vector<double> eccentric_columns(const SiloMeshOptions& o) {
   std::vector<double> cols;
   const std::vector<double> left = graded(run_left, n_left, g);
   for (int k = n_left; k > 0; --k) cols.push_back(left_edge - left[k]);
-  for (int k = 0; k < n_out; ++k) cols.push_back(left_edge + o.outlet_width * k / n_out);
+  for (int k = 0; k < n_out; ++k)
+    cols.push_back(2 * k == n_out ? o.outlet_offset : left_edge + o.outlet_width * k / n_out);
   cols.push_back(right_edge);
   if (n_right > 0) {
     const std::vector<double> right = graded(run_right, n_right, g);
@@ -101,6 +103,18 @@ std::vector<double> eccentric_columns(const SiloMeshOptions& o) {
   }
   cols.front() = -half_w;
   cols.back() = half_w;
+  // The heap's apex is at x = 0 (silo_top): a node there keeps the top's kink, and so the
+  // fill's area, exact. The column nearest to 0 moves there, unless it is an outlet edge or
+  // centre (those stay: the gate and the hopper walls start at them).
+  const std::array<double, 3> fixed{left_edge, o.outlet_offset, right_edge};
+  std::size_t nearest = 0;
+  for (std::size_t k = 1; k + 1 < cols.size(); ++k) {
+    const bool is_fixed = std::any_of(fixed.begin(), fixed.end(), [&](double x) { return x == cols[k]; });
+    if (!is_fixed && (nearest == 0 || std::abs(cols[k]) < std::abs(cols[nearest]))) nearest = k;
+  }
+  const bool apex_on_fixed = std::any_of(fixed.begin(), fixed.end(), [](double x) { return x == 0.0; });
+  if (nearest > 0 && !apex_on_fixed) cols[nearest] = 0.0;
+  std::sort(cols.begin(), cols.end());
   return cols;
 }
 

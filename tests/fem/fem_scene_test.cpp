@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -163,6 +164,36 @@ TEST(FemScene, AxisymmetricFillIsAcceptedItsDischargeAndAFullModelAreRefused) {
   };
   fails_with("[fem.mesh]\nsymmetry = \"full\"\n", "fem.mesh.symmetry");
   fails_with("[fem]\nanalysis = \"fill_discharge\"\n", "geometry.shape");
+}
+
+TEST(FemScene, OutletOffsetIsCheckedAgainstTheGeometryAndTheModel) {
+  // geometry.outlet_offset (core/src/core_schema.cpp): within the base, (W - B)/2 = 2 m here
+  // (strictly inside with a hopper, whose wall needs a run), on the full model of a plane silo.
+  const Schema schema = fem_schema();
+  auto with = [](const std::string& geometry, const std::string& rest = "") {
+    std::string text = kBase;
+    text.replace(text.find("[geometry]"), 10, "[geometry]\noutlet_width = 1.0\n" + geometry);
+    return text + rest;
+  };
+  auto fails_with = [&](const std::string& text, const std::vector<std::string>& keys) {
+    try {
+      fill_options(Scene::from_text(text, "test", schema));
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      for (const auto& key : keys) EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  fails_with(with("outlet_offset = -0.5"), {"geometry.outlet_offset"});
+  fails_with(with("outlet_offset = 2.5"), {"geometry.outlet_offset", "geometry.width", "geometry.outlet_width"});
+  fails_with(with("outlet_offset = 2.0\nbottom = \"hopper\"\nhopper_height = 8.0"), {"geometry.outlet_offset"});
+  fails_with(with("outlet_offset = 1.0", "[fem.mesh]\nsymmetry = \"half\"\n"),
+             {"fem.mesh.symmetry", "geometry.outlet_offset"});
+  fails_with(with("outlet_offset = 1.0\nshape = \"axisymmetric\""), {"geometry.outlet_offset", "geometry.shape"});
+  // Accepted: "auto" takes the full model, and the outlet may touch the wall of a flat bottom.
+  const FillOptions o = fill_options(Scene::from_text(with("outlet_offset = 2.0"), "test", schema));
+  EXPECT_FALSE(o.mesh.half);
+  EXPECT_DOUBLE_EQ(o.mesh.outlet_offset, 2.0);
+  EXPECT_TRUE(fill_options(Scene::from_text(with("outlet_offset = 0.0"), "test", schema)).mesh.half);
 }
 
 TEST(FemScene, MacroMaterialIsReadUnchanged) {
