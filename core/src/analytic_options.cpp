@@ -14,6 +14,23 @@
 namespace silo {
 namespace {
 
+// geometry.outlet_offset within the base (strictly, over a hopper: its wall needs a run), in a
+// plane silo only.
+void read_outlet_offset(const Scene& s, AnalyticOptions& o) {
+  o.outlet_offset = s.number("geometry.outlet_offset");
+  if (o.outlet_offset == 0.0) return;
+  const double limit = 0.5 * (o.width - o.outlet_width);
+  if (o.outlet_offset > limit * (1.0 + 1e-12) || (o.hopper && o.outlet_offset >= limit))
+    throw s.error("geometry.outlet_offset",
+                  fmt::format("the outlet must lie within the base (allowed: 0 <= outlet_offset {} (geometry.width - "
+                              "geometry.outlet_width)/2 = {} m)",
+                              o.hopper ? "<" : "<=", limit));
+  if (o.axisymmetric)
+    throw s.error("geometry.outlet_offset",
+                  "0 with geometry.shape = \"axisymmetric\" (a circular silo with an eccentric outlet is not "
+                  "axisymmetric; allowed with outlet_offset > 0: geometry.shape = \"plane\")");
+}
+
 void read_geometry(const Scene& s, AnalyticOptions& o) {
   o.axisymmetric = s.string("geometry.shape") == "axisymmetric";
   o.width = s.number("geometry.width");
@@ -25,6 +42,7 @@ void read_geometry(const Scene& s, AnalyticOptions& o) {
     throw s.error("geometry.outlet_width", fmt::format("the outlet must be narrower than the silo "
                                                        "(allowed: 0 <= outlet_width < width = {} m)",
                                                        o.width));
+  read_outlet_offset(s, o);
   if (o.hopper) {
     if (o.outlet_width <= 0.0)
       throw s.error("geometry.outlet_width", "a hopper needs an outlet (allowed: 0 < outlet_width < width)");
@@ -102,6 +120,10 @@ void check_theory_preconditions(const Scene& s, const AnalyticOptions& o) {
                                                             o.k))
                        : s.error("solid.k", "a hopper needs K < 1 (EN 1991-4 eq. 6.1 uses 1 - K; allowed: 0 < k < 1)");
   }
+  if (o.asymmetric_hopper() && o.wants("slice"))
+    throw s.error("analytic.theories",
+                  "without \"slice\" over a hopper with geometry.outlet_offset > 0 (the slice method integrates a "
+                  "symmetric hopper; its asymmetric form is not implemented)");
   if (o.mu == 0.0 && o.wants("en1991_4"))
     throw s.error("solid.phi_w",
                   "EN 1991-4 needs wall friction (allowed: phi_w > 0 with theory en1991_4; a "
@@ -116,6 +138,11 @@ void check_theory_preconditions(const Scene& s, const AnalyticOptions& o) {
 
 bool AnalyticOptions::wants(const std::string& theory) const {
   return std::find(theories.begin(), theories.end(), theory) != theories.end();
+}
+
+bool AnalyticOptions::en_large_eccentricity() const {
+  const EnGeometry g = en_geometry(*this);
+  return g.eccentricity_outlet > 0.25 * g.d_c && classify_slenderness(g.h_c, g.d_c) == SlendernessClass::kSlender;
 }
 
 AnalyticOptions analytic_options(const Scene& s) {
@@ -151,6 +178,7 @@ EnGeometry en_geometry(const AnalyticOptions& o) {
   geo.h_c = o.fill_height - o.transition_height();
   geo.d_c = o.width;
   geo.hydraulic_radius = o.hydraulic_radius();
+  geo.eccentricity_outlet = o.outlet_offset;
   return geo;
 }
 

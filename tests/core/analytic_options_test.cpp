@@ -152,5 +152,40 @@ TEST(AnalyticOptions, CrossKeyChecksNameTheKey) {
       "");
 }
 
+TEST(AnalyticOptions, OutletOffsetFeedsEnAndIsCheckedByKey) {
+  // A flat slender silo (h_c/d_c = 25/5 = 5) with its 1 m outlet 1.5 m off the axis.
+  const std::vector<std::string> flat = {"geometry.bottom=\"flat\"", "geometry.outlet_offset=1.5"};
+  const AnalyticOptions o = options_of(kHopper, flat);
+  EXPECT_DOUBLE_EQ(o.outlet_offset, 1.5);
+  EXPECT_DOUBLE_EQ(en_geometry(o).eccentricity_outlet, 1.5);
+  // EN 1991-4 5.2.2.2 by hand: E = 2 e / d_c with e = max(e_f, e_o) = 1.5 m, so E = 0.6 and
+  // C_pe = 0.42 C_op (1 + 2 E^2) (1 - exp(-1.5 (h_c/d_c - 1))) = 0.42 0.4 1.72 (1 - e^-6) = 0.288244;
+  // the filling factor has e_f = 0: 0.21 0.4 (1 - e^-6) = 0.0837918.
+  const EnPatchLoad p = en_patch_load(en_solid(o), en_geometry(o));
+  EXPECT_NEAR(p.c_pe, 0.2882437, 1e-7);
+  EXPECT_NEAR(p.c_pf, 0.0837918, 1e-7);
+  // e_o = 1.5 m > 0.25 d_c = 1.25 m in a slender silo: EN's large-eccentricity discharge
+  // (5.2.4.1); 1.0 m is below, and so is a squat silo however eccentric.
+  EXPECT_TRUE(o.en_large_eccentricity());
+  EXPECT_FALSE(options_of(kHopper, {"geometry.bottom=\"flat\"", "geometry.outlet_offset=1.0"}).en_large_eccentricity());
+  EXPECT_FALSE(options_of(kHopper, {"geometry.bottom=\"flat\"", "geometry.outlet_offset=1.5", "solid.fill_height=4"})
+                   .en_large_eccentricity());
+  // Refused by key: negative, past the wall (naming both geometry keys), at the wall over a
+  // hopper, a circular silo, the slice method over the asymmetric hopper.
+  EXPECT_NE(error_of(kHopper, {"geometry.outlet_offset=-1"}).find("geometry.outlet_offset"), std::string::npos);
+  const std::string past = error_of(kHopper, {"geometry.bottom=\"flat\"", "geometry.outlet_offset=2.5"});
+  for (const char* key : {"'geometry.outlet_offset'", "geometry.width", "geometry.outlet_width"})
+    EXPECT_NE(past.find(key), std::string::npos) << past;
+  EXPECT_NE(error_of(kHopper, {"geometry.outlet_offset=2", "analytic.theories=[\"en1991_4\"]"})
+                .find("'geometry.outlet_offset'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kHopper, {"geometry.shape=\"axisymmetric\"", "geometry.outlet_offset=1"})
+                .find("'geometry.outlet_offset'"),
+            std::string::npos);
+  EXPECT_NE(error_of(kHopper, {"geometry.outlet_offset=1"}).find("'analytic.theories'"), std::string::npos);
+  const AnalyticOptions asym = options_of(kHopper, {"geometry.outlet_offset=1", "analytic.theories=[\"en1991_4\"]"});
+  EXPECT_TRUE(asym.asymmetric_hopper());
+}
+
 }  // namespace
 }  // namespace silo

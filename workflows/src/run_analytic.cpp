@@ -66,6 +66,32 @@ void write_en_factors(ResultWriter& out, const EnSolid& solid, const EnGeometry&
   const auto patch = en_patch_load(solid, geo);
   out.write_scalar("en_patch_c_pf", {patch.c_pf, "", "EN filling patch-load factor (recorded, not applied in 2D)"});
   out.write_scalar("en_patch_c_pe", {patch.c_pe, "", "EN discharge patch-load factor (recorded, not applied in 2D)"});
+  out.write_scalar("en_outlet_eccentricity",
+                   {geo.eccentricity_outlet / geo.d_c, "", "e_o/d_c (EN 1991-4 5.2.4.1: large above 0.25)"});
+}
+
+// EN 1991-4 5.2.4.1: an outlet eccentricity above 0.25 d_c in a slender silo calls for EN's
+// large-eccentricity discharge (a flow channel against the wall, 5.2.4.2-5.2.4.3), which is not
+// implemented: the result says so rather than pass the symmetric profiles off as EN's answer.
+void write_en_eccentricity_notes(ResultWriter& out, const AnalyticOptions& o, std::ostream& log) {
+  const bool large = o.en_large_eccentricity();
+  out.write_scalar(
+      "en_large_eccentricity",
+      {large ? 1.0 : 0.0, "", "1: e_o > 0.25 d_c in a slender silo, EN 1991-4 5.2.4 applies and is not implemented"});
+  if (large && o.discharge) {
+    const std::string note =
+        "EN 1991-4 5.2.4 (large eccentricity discharge, e_o > 0.25 d_c in a slender silo) applies and is not "
+        "implemented: these discharge profiles are EN's symmetric ones and do not cover the flow channel's pressures";
+    out.set_attribute("/profiles/discharge", "en_large_eccentricity", note);
+    log << "en1991_4: WARNING: " << note << "\n";
+  }
+  if (o.asymmetric_hopper()) {
+    const std::string note =
+        "the hopper is asymmetric (geometry.outlet_offset > 0): EN 1991-4's hopper loads (section 6, a symmetric "
+        "hopper) are not computed";
+    out.set_attribute("/profiles/filled", "en_hopper_not_computed", note);
+    log << "en1991_4: " << note << "\n";
+  }
 }
 
 // The filling (and discharge) profiles of one load case of EN 1991-4 Table 3.1 on the vertical walls.
@@ -148,13 +174,14 @@ void write_en_hopper(ResultWriter& out, const AnalyticOptions& o, const EnSolid&
   write_walters_switch(out, o);
 }
 
-void write_en1991_4(ResultWriter& out, const AnalyticOptions& o, const std::vector<double>& zs) {
+void write_en1991_4(ResultWriter& out, const AnalyticOptions& o, const std::vector<double>& zs, std::ostream& log) {
   const EnSolid solid = en_solid(o);
   const EnGeometry geo = en_geometry(o);
   write_en_factors(out, solid, geo);
   for (EnLoadCase c : {EnLoadCase::kMaxNormalPressure, EnLoadCase::kMaxWallFriction, EnLoadCase::kMaxVerticalLoad})
     write_en_load_case(out, o, solid, geo, c, zs);
-  if (o.hopper) write_en_hopper(out, o, solid, geo);
+  if (o.hopper && !o.asymmetric_hopper()) write_en_hopper(out, o, solid, geo);
+  write_en_eccentricity_notes(out, o, log);
 }
 
 void write_slice_equilibrium(ResultWriter& out, const AnalyticOptions& o, const SliceOptions& filling,
@@ -198,7 +225,7 @@ int run_analytic_scene(const Scene& scene, const RunContext& ctx) {
   const auto zs = heights(o.fill_height, o.transition_height(), o.points);
   write_solid_scalars(out, o);
   if (o.wants("janssen")) write_janssen(out, o, zs, log);
-  if (o.wants("en1991_4")) write_en1991_4(out, o, zs);
+  if (o.wants("en1991_4")) write_en1991_4(out, o, zs, log);
   if (o.wants("slice")) write_slice(out, o, log);
 
   prov.wall_time_s = clock.seconds();

@@ -21,6 +21,7 @@ struct AnalyticOptions {
   bool hopper = false;                                       ///< geometry.bottom = "hopper"
   double hopper_height = 8.0;                                ///< h_t, m
   double outlet_width = 0.0;                                 ///< B, m
+  double outlet_offset = 0.0;                                ///< e_o, the outlet's centre from the axis, m
   double unit_weight = 13.9e3;                               ///< gamma, N/m^3
   double k = 0.469;                                          ///< mean lateral pressure ratio
   bool k_from_phi = true;                                    ///< K was not given or measured: EN 1.1 (1 - sin phi_i)
@@ -42,14 +43,22 @@ struct AnalyticOptions {
   /// Height of the bottom of the vertical section (0, or h_t over a hopper).
   double transition_height() const { return hopper ? hopper_height : 0.0; }
   bool wants(const std::string& theory) const;
+  /// A hopper whose outlet is off-centre: two walls of different slopes, which EN 1991-4's
+  /// hopper loads and the slice method (both for a symmetric hopper) do not cover.
+  bool asymmetric_hopper() const { return hopper && outlet_offset > 0.0; }
+  /// EN 1991-4 5.2.4.1: a slender silo (h_c/d_c >= 2) whose outlet eccentricity exceeds
+  /// e_o,cr = 0.25 d_c discharges with a flow channel against one wall, EN's "large
+  /// eccentricity" procedure (5.2.4.2-5.2.4.3), which this code does not implement.
+  bool en_large_eccentricity() const;
 };
 
 /// Reads the scene's keys; a non-empty analytic.material_file (a [material] table, relative to
 /// the scene) replaces the solid's density, angles and K (lateral_pressure_ratio). Throws
 /// InputError (through scene.error) for cross-key violations: both or neither of unit_weight and
 /// density, fill height above the walls or below the hopper transition, outlet wider than the
-/// silo, hopper too tall or without an outlet, a missing material file, K >= 1 over a hopper, a
-/// frictionless wall for EN 1991-4, a hopper discharge with phi_w >= phi_i.
+/// silo, hopper too tall or without an outlet, an outlet offset past the wall or in a circular
+/// silo, the slice method over an asymmetric hopper, a missing material file, K >= 1 over a
+/// hopper, a frictionless wall for EN 1991-4, a hopper discharge with phi_w >= phi_i.
 AnalyticOptions analytic_options(const Scene& scene);
 
 /// Janssen over the vertical section, R = A/U.
@@ -58,7 +67,8 @@ JanssenParams janssen_params(const AnalyticOptions& o);
 /// EN 1991-4's solid: the mean values with Table E.1's factors; k_m = 0 (EN's own
 /// 1.1 (1 - sin phi_i)) when K was neither given nor measured.
 EnSolid en_solid(const AnalyticOptions& o);
-/// EN 1991-4's vertical section: h_c from the transition to the equivalent surface, d_c = W.
+/// EN 1991-4's vertical section: h_c from the transition to the equivalent surface, d_c = W,
+/// the outlet eccentricity e_o (the patch loads' E = 2 e / d_c, en_patch_load).
 EnGeometry en_geometry(const AnalyticOptions& o);
 /// EN 1991-4 section 6's hopper (wedge, or cone if axisymmetric) with the characteristic K and mu
 /// of a load case and the mean vertical stress p_vft at the transition; x is measured from the
