@@ -87,8 +87,13 @@ std::vector<double> eccentric_columns(const SiloMeshOptions& o) {
   if (n_sides < 2)
     throw InputError("fem.mesh.nx = " + std::to_string(o.nx) + ": too few columns for an off-centre outlet (" +
                      std::to_string(n_out) + " across the outlet and at least one beside it on each side)");
+  // At least 3 columns beside the outlet on a side that has a wall run: with 2, a steep short
+  // hopper wall keeps a single free contact node between the held outlet edge and the corner, and
+  // the first gravity step of a linear elastic fill was seen not to converge (W = 5 m, B = 1 m,
+  // e_o = 1.5 m, h_t = 3.46 m, nx = 16, rough base, grading 3); with 3 it converges in 5 iterations.
+  const int min_side = std::min(3, n_sides / 2);
   int n_right = run_right > 0.0 ? static_cast<int>(std::lround(n_sides * run_right / (run_left + run_right))) : 0;
-  if (run_right > 0.0) n_right = std::clamp(n_right, 1, n_sides - 1);
+  if (run_right > 0.0) n_right = std::clamp(n_right, min_side, n_sides - min_side);
   const int n_left = n_sides - n_right;
   const double g = std::max(1.0, o.grading);
   std::vector<double> cols;

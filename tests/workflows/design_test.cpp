@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "design_loads.hpp"
@@ -202,7 +203,8 @@ std::map<fs::path, fs::file_time_type> log_times(const fs::path& dir) {
 std::string tiny_example(const fs::path& out, const std::string& slenderness) {
   return "design " + (source_dir() / "data/design/table1_sand.toml").string() + " -o " + out.string() +
          " --threads 2 --set design.slenderness=" + slenderness +
-         " --set design.hopper_half_angles=[0,30] --set design.outlet_widths=[1.0]"
+         " --set design.hopper_half_angles=[0,30] --set design.outlet_widths=[1.0] --set "
+         "design.outlet_eccentricities=[0]"
          " --set design.uncertainty.se_phi_w=0 --set design.uncertainty.se_k=0"
          " --set design.uncertainty.se_janbu_number=0";
 }
@@ -249,6 +251,61 @@ TEST(Design, ExampleAtATinySizeWritesItsTableAndReadsRepeatedRunsFromTheCache) {
   EXPECT_NE(twins.output.find("12 runs: 0 computed, 12 from the cache"), std::string::npos) << twins.output;
 }
 
+TEST(Design, TinyExampleWithAnEccentricOutletReportsTheWorseWallAndWhatEnDoesNotCover) {
+  // data/design/table1_sand_tiny.toml: h_c/d_c = 2.5, flat or 30 deg hopper, the outlet centred
+  // or at e_o = 0.3 d_c = 1.5 m. EN 1991-4 5.2.4.1: e_o > 0.25 d_c = 1.25 m in a slender silo
+  // (h_c/d_c >= 2) is a large eccentricity, flagged; the asymmetric hopper has no EN hopper load.
+  const fs::path out = scratch("eccentric") / "out";
+  const Outcome o = run_silo("design " + (source_dir() / "data/design/table1_sand_tiny.toml").string() + " -o " +
+                             out.string() + " --threads 2");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("8 runs: 8 computed, 0 from the cache, 0 failed"), std::string::npos) << o.output;
+  const ResultReader r(out / "design.h5");
+  const std::vector<double> ecc = read(r, "/cases/outlet_eccentricity_eo_over_dc"),
+                            offset = read(r, "/cases/outlet_offset_m"), large = read(r, "/cases/en_large_eccentricity");
+  ASSERT_EQ(ecc.size(), 4u);
+  const std::vector<std::string> notes = [&] {
+    std::vector<std::string> v;
+    std::istringstream in(r.read_text("/cases/note"));
+    for (std::string line; std::getline(in, line);) v.push_back(line);
+    return v;
+  }();
+  ASSERT_EQ(notes.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const bool eccentric = i % 2 == 1;  // outlet positions innermost
+    EXPECT_DOUBLE_EQ(ecc[i], eccentric ? 0.3 : 0.0);
+    EXPECT_NEAR(offset[i], eccentric ? 1.5 : 0.0, 1e-12);
+    EXPECT_EQ(large[i], eccentric ? 1.0 : 0.0) << "case " << i;
+    EXPECT_EQ(notes[i].find("5.2.4") != std::string::npos, eccentric) << notes[i];
+  }
+  EXPECT_NE(notes[3].find("asymmetric hopper"), std::string::npos) << notes[3];
+  for (const char* s : {"filled", "discharge"}) {
+    const auto wall = read(r, std::string("/cases/ratio_fem_en_") + s + "_wall");
+    const auto hop = read(r, std::string("/cases/ratio_fem_en_") + s + "_hopper");
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(std::isfinite(wall[i]) && wall[i] > 0.0) << s << " case " << i;
+    EXPECT_TRUE(std::isfinite(hop[2])) << s;   // the centred hopper: EN's hopper load
+    EXPECT_FALSE(std::isfinite(hop[3])) << s;  // the asymmetric one: none, not a symmetric stand-in
+    // The eccentric case's vertical-wall maximum is the worse of its two walls' window means.
+    for (std::size_t i : {1u, 3u}) {
+      const std::string g = fmt::format("/cases/case_{:03d}/{}/", i, s);
+      double worst = 0.0;
+      for (const char* wall_group : {"fem_windows", "fem_left_windows"}) {
+        ASSERT_TRUE(r.exists(g + wall_group + "/normal")) << g << wall_group;
+        const auto p = read(r, g + wall_group + "/normal"), z0 = read(r, g + wall_group + "/z0_over_h"),
+                   z1 = read(r, g + wall_group + "/z1_over_h");
+        const double h = read(r, "/cases/fill_height_m")[i], t = read(r, "/cases/hopper_height_m")[i];
+        // The wall zone: a window whose centre is above the transition band (half-height
+        // design.transition_band d_c = 0.25 x 5 m), the whole wall of a flat bottom.
+        for (std::size_t k = 0; k < p.size(); ++k)
+          if (t == 0.0 || 0.5 * (z0[k] + z1[k]) * h > t + 0.25 * 5.0) worst = std::max(worst, p[k]);
+      }
+      EXPECT_NEAR(read(r, std::string("/cases/fem_") + s + "_wall_max_pa")[i], worst, 1e-9 * worst) << g;
+    }
+  }
+  for (const char* f : {"design.csv", "design.html", "envelopes_dc5_B1.png", "envelopes_dc5_B1_e0.3.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+}
+
 TEST(Design, BadDesignScenesAreRefusedWithExitTwoAndLeaveNoFolder) {
   std::size_t count = 0;
   for (const auto& e : fs::directory_iterator(source_dir() / "data" / "bad")) {
@@ -271,7 +328,7 @@ TEST(Design, BadDesignScenesAreRefusedWithExitTwoAndLeaveNoFolder) {
 }
 
 TEST(Design, ShippedDesignScenesAreValid) {
-  for (const char* f : {"table1_sand.toml", "table1_sand_fem.toml"}) {
+  for (const char* f : {"table1_sand.toml", "table1_sand_tiny.toml", "table1_sand_fem.toml"}) {
     const Outcome o = run_silo("check " + (source_dir() / "data/design" / f).string());
     EXPECT_EQ(o.exit_code, 0) << f << "\n" << o.output;
   }

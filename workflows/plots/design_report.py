@@ -33,93 +33,113 @@ def column(f, name):
     return np.asarray(f["/cases/" + name][()]) if "/cases/" + name in f else None
 
 
+def optional_column(f, name):
+    """A column that older design files do not have: zeros then (a centred outlet)."""
+    path = "/cases/" + name
+    return f[path][()] if path in f else np.zeros(len(f["/cases/case"][()]))
+
+
+def outlet_text(b, e):
+    """B and, when off-centre, the outlet's centre e_o/d_c (design.outlet_eccentricities)."""
+    return "B = %g m" % b if e == 0 else "B = %g m at e_o = %g d_c" % (b, e)
+
+
 def bottom_text(beta):
     return "flat bottom" if beta == 0 else "hopper %g deg" % beta
 
 
 def draw_envelopes(f, out, discharge):
-    """One figure per (width, outlet): rows slenderness, columns bottoms; p/(gamma R) against z/h."""
+    """One figure per (width, outlet, its position): rows slenderness, columns bottoms; p/(gamma R)
+    against z/h. An eccentric case's full model has two walls: the right one (the outlet's side)
+    in full lines, the left one dash-dotted."""
     width, outlet = column(f, "width_m"), column(f, "outlet_width_m")
+    ecc = optional_column(f, "outlet_eccentricity_eo_over_dc")
     slender, beta = column(f, "slenderness_hc_over_dc"), column(f, "hopper_half_angle_deg")
     hopper_h, fill_h = column(f, "hopper_height_m"), column(f, "fill_height_m")
     files = []
-    for w in np.unique(width):
-        for b in np.unique(outlet):
-            pick = np.where((width == w) & (outlet == b))[0]
-            rows, cols = list(np.unique(slender[pick])), list(np.unique(beta[pick]))
-            fig, axes = plt.subplots(len(rows), len(cols), figsize=(3.6 * len(cols), 2.9 * len(rows)),
-                                     squeeze=False, sharey=True)
-            for i in pick:
-                ax = axes[rows.index(slender[i])][cols.index(beta[i])]
-                g = "/cases/case_%03d" % i
-                style = [("filled", "fem", "C0", "-", "FEM filling"), ("filled", "en", "C0", "--", "EN filling"),
-                         ("discharge", "fem", "C3", "-", "FEM discharge"),
-                         ("discharge", "en", "C3", "--", "EN discharge")]
-                scale = 0.0  # the x range: EN, the FEM's window means and its band, not a corner's peak
-                for state, src, colour, ls, label in style:
-                    if state == "discharge" and not discharge:
-                        continue
-                    path = "%s/%s/%s" % (g, state, src)
-                    if path + "/z_over_h" not in f:
-                        continue
-                    zh, ph = f[path + "/z_over_h"][()], f[path + "/p_over_gamma_r"][()]
-                    se = f[path + "/p_over_gamma_r_se"][()]
-                    win = "%s/%s/fem_windows" % (g, state)
-                    if src == "fem" and win + "/p_over_gamma_r" in f:
-                        ax.plot(ph, zh, color=colour, ls="-", lw=0.6, alpha=0.6)
-                        z0, z1 = f[win + "/z0_over_h"][()], f[win + "/z1_over_h"][()]
-                        pw = f[win + "/p_over_gamma_r"][()]
-                        for k in range(len(pw)):
-                            ax.plot([pw[k], pw[k]], [z0[k], z1[k]], color=colour, lw=2.2,
-                                    label=label + " (window means)" if k == 0 else None)
-                        scale = max(scale, float(np.max(pw)))
-                    else:
-                        ax.plot(ph, zh, color=colour, ls=ls, lw=1.4, label=label)
-                        scale = max(scale, float(np.nanmax(ph)))
-                    if src == "fem" and np.all(np.isfinite(se)):
-                        ax.fill_betweenx(zh, ph - se, ph + se, color=colour, alpha=0.2, lw=0,
-                                         label="FEM +-1 se (calibration)" if state == "filled" else None)
-                if beta[i] > 0:
-                    ax.axhline(hopper_h[i] / fill_h[i], color="0.5", lw=0.7, ls=":")
-                ax.set_title("h_c/d_c = %g, %s" % (slender[i], bottom_text(beta[i])), fontsize=9)
-                ax.grid(alpha=0.3)
-                ax.set_xlim(0, 1.25 * scale if scale > 0 else None)
-            for r in range(len(rows)):
-                axes[r][0].set_ylabel("height z / h [-]")
-            for c in range(len(cols)):
-                axes[-1][c].set_xlabel("wall normal pressure p / (gamma R) [-]")
-            handles, labels = axes[-1][-1].get_legend_handles_labels()
-            fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
-            # Three short lines, so that the title fits the figure's width.
-            fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m\n"
-                         "R: hydraulic radius (d_c/2 between two walls, d_c/4 in a circle); h: equivalent surface "
-                         "above the outlet; dotted: transition\n"
-                         "thin FEM lines: pointwise pressures (a corner's peak runs off the scale); thick: means over "
-                         "windows of pi d_c/16 (EN 5.2.1.2)" % (w, b),
-                         fontsize=8, y=0.998)
-            fig.tight_layout(rect=(0, 0.04, 1, 0.955))
-            name = "envelopes_dc%g_B%g.png" % (w, b)
-            fig.savefig(os.path.join(out, name), dpi=110)
-            plt.close(fig)
-            files.append(name)
+    for w, b, e in sorted(set(zip(width, outlet, ecc))):
+        pick = np.where((width == w) & (outlet == b) & (ecc == e))[0]
+        rows, cols = list(np.unique(slender[pick])), list(np.unique(beta[pick]))
+        fig, axes = plt.subplots(len(rows), len(cols), figsize=(3.6 * len(cols), 2.9 * len(rows)),
+                                 squeeze=False, sharey=True)
+        for i in pick:
+            ax = axes[rows.index(slender[i])][cols.index(beta[i])]
+            g = "/cases/case_%03d" % i
+            wall = ", right wall" if e > 0 else ""
+            style = [("filled", "fem", "C0", "-", "FEM filling" + wall), ("filled", "en", "C0", "--", "EN filling"),
+                     ("discharge", "fem", "C3", "-", "FEM discharge" + wall),
+                     ("discharge", "en", "C3", "--", "EN discharge")]
+            if e > 0:
+                style += [("filled", "fem_left", "C0", "-.", "FEM filling, left wall"),
+                          ("discharge", "fem_left", "C3", "-.", "FEM discharge, left wall")]
+            scale = 0.0  # the x range: EN, the FEM's window means and its band, not a corner's peak
+            for state, src, colour, ls, label in style:
+                if state == "discharge" and not discharge:
+                    continue
+                path = "%s/%s/%s" % (g, state, src)
+                if path + "/z_over_h" not in f:
+                    continue
+                zh, ph = f[path + "/z_over_h"][()], f[path + "/p_over_gamma_r"][()]
+                se = f[path + "/p_over_gamma_r_se"][()]
+                win = "%s/%s/%s_windows" % (g, state, src)
+                if src.startswith("fem") and win + "/p_over_gamma_r" in f:
+                    ax.plot(ph, zh, color=colour, ls=ls, lw=0.6, alpha=0.6)
+                    z0, z1 = f[win + "/z0_over_h"][()], f[win + "/z1_over_h"][()]
+                    pw = f[win + "/p_over_gamma_r"][()]
+                    for k in range(len(pw)):
+                        ax.plot([pw[k], pw[k]], [z0[k], z1[k]], color=colour, lw=2.2 if src == "fem" else 1.4,
+                                ls=ls, label=label + " (window means)" if k == 0 else None)
+                    scale = max(scale, float(np.max(pw)))
+                else:
+                    ax.plot(ph, zh, color=colour, ls=ls, lw=1.4, label=label)
+                    scale = max(scale, float(np.nanmax(ph)))
+                if src == "fem" and np.all(np.isfinite(se)):
+                    ax.fill_betweenx(zh, ph - se, ph + se, color=colour, alpha=0.2, lw=0,
+                                     label="FEM +-1 se (calibration)" if state == "filled" else None)
+            if beta[i] > 0:
+                ax.axhline(hopper_h[i] / fill_h[i], color="0.5", lw=0.7, ls=":")
+            ax.set_title("h_c/d_c = %g, %s" % (slender[i], bottom_text(beta[i])), fontsize=9)
+            ax.grid(alpha=0.3)
+            ax.set_xlim(0, 1.25 * scale if scale > 0 else None)
+        for r in range(len(rows)):
+            axes[r][0].set_ylabel("height z / h [-]")
+        for c in range(len(cols)):
+            axes[-1][c].set_xlabel("wall normal pressure p / (gamma R) [-]")
+        handles, labels = axes[-1][-1].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+        # Three short lines, so that the title fits the figure's width.
+        where = "centred" if e == 0 else "its centre e_o = %g m from the axis towards the right wall" % (e * w)
+        fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m, %s\n"
+                     "R: hydraulic radius (d_c/2 between two walls, d_c/4 in a circle); h: equivalent surface "
+                     "above the outlet; dotted: transition\n"
+                     "thin FEM lines: pointwise pressures (a corner's peak runs off the scale); thick: means over "
+                     "windows of pi d_c/16 (EN 5.2.1.2)" % (w, b, where),
+                     fontsize=8, y=0.998)
+        fig.tight_layout(rect=(0, 0.04, 1, 0.955))
+        name = "envelopes_dc%g_B%g.png" % (w, b) if e == 0 else "envelopes_dc%g_B%g_e%g.png" % (w, b, e)
+        fig.savefig(os.path.join(out, name), dpi=110)
+        plt.close(fig)
+        files.append(name)
     return files
 
 
 def draw_ratio_slenderness(f, out, states):
     slender, beta, outlet = column(f, "slenderness_hc_over_dc"), column(f, "hopper_half_angle_deg"), column(
         f, "outlet_width_m")
+    ecc = optional_column(f, "outlet_eccentricity_eo_over_dc")
+    outlets = sorted(set(zip(outlet, ecc)))
     fig, axes = plt.subplots(1, len(states), figsize=(5.5 * len(states), 4.2), squeeze=False)
     for k, state in enumerate(states):
         ax = axes[0][k]
         r = column(f, "ratio_fem_en_%s_wall" % state)
         se = column(f, "ratio_fem_en_%s_wall_se" % state)
         for j, b in enumerate(np.unique(beta)):
-            for m, o in enumerate(np.unique(outlet)):
-                pick = np.where((beta == b) & (outlet == o))[0]
+            for m, (o, e) in enumerate(outlets):
+                pick = np.where((beta == b) & (outlet == o) & (ecc == e))[0]
                 pick = pick[np.argsort(slender[pick])]
                 ax.errorbar(slender[pick], r[pick], yerr=np.nan_to_num(se[pick]), color="C%d" % j,
                             ls=["-", "--", ":"][m % 3], marker="os^"[m % 3], ms=4, capsize=2,
-                            label="%s, B = %g m" % (bottom_text(b), o))
+                            label="%s, %s" % (bottom_text(b), outlet_text(o, e)))
         ax.axhline(1.0, color="k", lw=0.8)
         ax.set_xlabel("slenderness h_c / d_c [-]")
         ax.set_ylabel("FEM / EN maximum on the vertical wall [-]")
@@ -135,6 +155,8 @@ def draw_ratio_slenderness(f, out, states):
 def draw_ratio_angle(f, out, states):
     slender, beta = column(f, "slenderness_hc_over_dc"), column(f, "hopper_half_angle_deg")
     outlet = column(f, "outlet_width_m")
+    ecc = optional_column(f, "outlet_eccentricity_eo_over_dc")
+    outlets = sorted(set(zip(outlet, ecc)))
     hop = beta > 0
     if not np.any(hop):
         return None
@@ -145,12 +167,12 @@ def draw_ratio_angle(f, out, states):
             r = column(f, "ratio_fem_en_%s_%s" % (state, zone))
             se = column(f, "ratio_fem_en_%s_%s_se" % (state, zone))
             for j, s in enumerate(np.unique(slender)):
-                for m, o in enumerate(np.unique(outlet)):
-                    pick = np.where(hop & (slender == s) & (outlet == o))[0]
+                for m, (o, e) in enumerate(outlets):
+                    pick = np.where(hop & (slender == s) & (outlet == o) & (ecc == e))[0]
                     pick = pick[np.argsort(beta[pick])]
                     ax.errorbar(beta[pick], r[pick], yerr=np.nan_to_num(se[pick]), color="C%d" % j,
                                 ls=["-", "--", ":"][m % 3], marker="os^"[m % 3], ms=4, capsize=2,
-                                label="h_c/d_c = %g, B = %g m" % (s, o))
+                                label="h_c/d_c = %g, %s" % (s, outlet_text(o, e)))
             ax.axhline(1.0, color="k", lw=0.8)
             ax.set_xlabel("hopper half-angle beta [deg]")
             ax.set_ylabel("FEM / EN maximum [-]")
@@ -248,6 +270,8 @@ def write_html(f, out, figures, states):
     fem = text_lines(f, "/cases/flow_pattern_fem")
     notes = text_lines(f, "/cases/note")
     exceeds = column(f, "fem_exceeds_en")
+    ecc, offset = optional_column(f, "outlet_eccentricity_eo_over_dc"), optional_column(f, "outlet_offset_m")
+    large = optional_column(f, "en_large_eccentricity")
     d = f["/design"].attrs
     prov = f["/provenance"].attrs
 
@@ -260,16 +284,22 @@ def write_html(f, out, figures, states):
         cells = ""
         for s in states:
             for z in ZONES:
-                cells += cell(column(f, "ratio_fem_en_%s_%s" % (s, z))[i], column(f, "ratio_fem_en_%s_%s_se" % (s, z))[i])
+                c = cell(column(f, "ratio_fem_en_%s_%s" % (s, z))[i], column(f, "ratio_fem_en_%s_%s_se" % (s, z))[i])
+                if s == "discharge" and large[i] == 1:  # EN's large-eccentricity discharge is not covered
+                    c = c.replace("</td>", " &dagger;</td>")
+                cells += c
         mark = " class='exceeds'" if exceeds[i] == 1 else ""
-        rows.append("<tr%s><td>%d</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>%s<td>%s</td></tr>" % (
-            mark, i, html.escape(lab), html.escape(en_class[i]), jen[i], fem[i] or "-", cells, html.escape(notes[i])))
+        where = "centred" if ecc[i] == 0 else "e<sub>o</sub> = %g m (%g d<sub>c</sub>)%s" % (
+            offset[i], ecc[i], " &dagger;" if large[i] == 1 else "")
+        rows.append("<tr%s><td>%d</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>%s<td>%s</td></tr>" % (
+            mark, i, html.escape(lab), where, html.escape(en_class[i]), jen[i], fem[i] or "-", cells,
+            html.escape(notes[i])))
     head = "".join("<th>%s<br>%s</th>" % (STATE_TEXT[s], ZONE_TEXT[z]) for s in states for z in ZONES)
     n_exceed = int(np.sum(exceeds == 1))
     body = """<!DOCTYPE html><html><head><meta charset="utf-8"><title>silo design %(name)s</title>
 <style>body{font-family:sans-serif;margin:1.5em;max-width:1400px} table{border-collapse:collapse;font-size:12px}
-td,th{border:1px solid #bbb;padding:2px 6px;text-align:right} td:nth-child(2){text-align:left;white-space:nowrap}
-td:last-child{text-align:left;font-size:11px;max-width:28em;color:#555} td:nth-child(n+6):not(:last-child){white-space:nowrap} th{text-align:center}
+td,th{border:1px solid #bbb;padding:2px 6px;text-align:right} td:nth-child(2),td:nth-child(3){text-align:left;white-space:nowrap}
+td:last-child{text-align:left;font-size:11px;max-width:28em;color:#555} td:nth-child(n+7):not(:last-child){white-space:nowrap} th{text-align:center}
 tr.exceeds td:first-child{background:#f4c7c3} td.unsafe{background:#f9d6d2} td.unsafe.sure{background:#e8867b;font-weight:bold}
 td.na{color:#999} img{max-width:100%%;border:1px solid #ddd;margin:0.5em 0}</style></head><body>
 <h1>Design study %(name)s</h1>
@@ -280,8 +310,14 @@ from the cache, %(failed)s failed); silo %(version)s, commit %(commit)s, %(start
 unsafe side): their number is shaded. Each cell is FEM maximum / EN maximum in the zone &plusmn; one standard
 error carried from the calibration (one-at-a-time runs at &plusmn;1 se); pink: above 1, red: above 1 by more
 than one standard error. Flow pattern: Jenike's plane-flow criterion for the material, and the FEM
-discharge's own classification (mass: every element beside the hopper wall flows).</p>
-<table><tr><th>case</th><th>geometry</th><th>EN class</th><th>flow (Jenike)</th><th>flow (FEM)</th>%(head)s<th>note</th></tr>
+discharge's own classification (mass: the solid slides along the whole hopper wall, both walls of an
+eccentric case's full model). Outlet: centred, or its centre e<sub>o</sub> from the axis towards the right wall;
+an eccentric case's FEM maxima are the worse of its two walls. &dagger;: e<sub>o</sub> &gt; 0.25 d<sub>c</sub> in a
+slender silo, where EN 1991-4 5.2.4 prescribes its large-eccentricity discharge loads (a flow channel against the
+wall), which are not implemented: the discharge ratios marked compare the FEM with EN's symmetric discharge loads
+and do not say whether EN's eccentric procedure is safe. Over an asymmetric hopper no EN hopper load is computed
+(EN 1991-4 section 6 is written for a symmetric hopper): its transition and hopper cells are empty.</p>
+<table><tr><th>case</th><th>geometry</th><th>outlet</th><th>EN class</th><th>flow (Jenike)</th><th>flow (FEM)</th>%(head)s<th>note</th></tr>
 %(rows)s</table>
 %(figures)s
 </body></html>""" % {

@@ -102,19 +102,33 @@ WindowProfile read_windows(const ResultReader& r, const std::string& group) {
   return w;
 }
 
+// The worse of two walls' zone maxima (NaN where a wall has no value: the half model's left).
+ZoneValues worse(const ZoneValues& a, const ZoneValues& b) {
+  ZoneValues out = a;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (std::isnan(out[i]) || b[i] > out[i]) out[i] = b[i];
+  return out;
+}
+
+double larger(double a, double b) { return std::isnan(a) || b > a ? b : a; }
+
 void read_state(const ResultReader& fem, const ResultReader& an, const std::string& state, const DesignCase& c,
                 double band, StateLoads& out) {
-  out.fem = read_profile(fem, "/profiles/" + state + "/fem_right");
-  const PressureProfile wall = en_vertical_wall(an, state),
-                        hopper = read_profile(an, "/profiles/" + state + "/en1991_4_hopper");
+  const std::string g = "/profiles/" + state;
+  out.fem = read_profile(fem, g + "/fem_right");
+  out.fem_left = read_profile(fem, g + "/fem_left");  // a full model's (an eccentric case's) left wall
+  const PressureProfile wall = en_vertical_wall(an, state), hopper = read_profile(an, g + "/en1991_4_hopper");
   out.en = wall;  // EN's envelope: the vertical wall's, then the hopper's from the transition down
   out.en.z.insert(out.en.z.end(), hopper.z.begin(), hopper.z.end());
   out.en.p.insert(out.en.p.end(), hopper.p.begin(), hopper.p.end());
-  out.slice = read_profile(an, "/profiles/" + state + "/slice");
+  out.slice = read_profile(an, g + "/slice");
   if (out.fem.empty() || out.en.empty())
     throw RunError("no " + state + " FEM or EN profile in " + fem.path().string() + " / " + an.path().string());
-  out.fem_windows = read_windows(fem, "/profiles/" + state + "/fem_right_windows");
-  out.fem_peak = zone_maxima(out.fem, c, band);
+  out.fem_windows = read_windows(fem, g + "/fem_right_windows");
+  out.fem_left_windows = read_windows(fem, g + "/fem_left_windows");
+  const WindowProfile& left_windows = out.fem_left_windows;
+  // The worse wall in each zone: the two walls differ when the outlet is off-centre.
+  out.fem_peak = worse(zone_maxima(out.fem, c, band), zone_maxima(out.fem_left, c, band));
   out.en_peak = zone_maxima(out.en, c, band);
   if (out.fem_windows.empty()) {
     out.fem_max = out.fem_peak;
@@ -123,10 +137,15 @@ void read_state(const ResultReader& fem, const ResultReader& an, const std::stri
     out.en_windows = en_over_windows(wall, hopper, out.fem_windows);
     out.fem_max = zone_maxima(out.fem_windows, c, band);
     out.en_max = zone_maxima(out.en_windows, c, band);
+    if (!left_windows.empty()) {
+      out.fem_max = worse(out.fem_max, zone_maxima(left_windows, c, band));
+      out.en_max = worse(out.en_max, zone_maxima(en_over_windows(wall, hopper, left_windows), c, band));
+    }
   }
   out.slice_max = zone_maxima(out.slice, c, band);
-  out.fem_wall_force =
-      scalar_or_nan(fem, std::string("wall_resultant_vertical_normal_") + (state == "filled" ? "filled" : "discharge"));
+  const std::string st = state == "filled" ? "filled" : "discharge";
+  out.fem_wall_force = larger(scalar_or_nan(fem, "wall_resultant_vertical_normal_" + st),
+                              scalar_or_nan(fem, "wall_resultant_left_vertical_normal_" + st));
   out.en_wall_force = vertical_wall_force(out.en, c.hopper_height);
 }
 
@@ -176,6 +195,8 @@ CaseLoads read_case_loads(const fs::path& fem_result, const fs::path& analytic_r
         scalar_or_nan(fem, "converged") == 1.0 && (!discharge || scalar_or_nan(fem, "discharge_converged") == 1.0);
     out.fem_mass_flow = discharge ? scalar_or_nan(fem, "mass_flow") : NAN;
     out.fem_k = scalar_or_nan(fem, "k_global");
+    out.en_large_eccentricity = scalar_or_nan(an, "en_large_eccentricity") == 1.0;
+    out.en_hopper_missing = c.hopper() && !an.exists("/profiles/filled/en1991_4_hopper/z");
     out.en_slenderness = an.has_attribute("/profiles/filled", "en_slenderness")
                              ? an.string_attribute("/profiles/filled", "en_slenderness")
                              : "";

@@ -49,14 +49,17 @@ ZoneValues zone_maxima(const WindowProfile& w, const DesignCase& c, double band)
 /// The profiles of one state (filled or discharge) of one case at one material.
 struct StateLoads {
   PressureProfile fem, en, slice;
-  WindowProfile fem_windows;  ///< empty when the FEM wrote none (a filling-only run)
-  WindowProfile en_windows;   ///< EN's envelope averaged over the FEM's windows
+  PressureProfile fem_left;        ///< the left wall of a full model (an eccentric case), else empty
+  WindowProfile fem_windows;       ///< empty when the FEM wrote none (a filling-only run)
+  WindowProfile fem_left_windows;  ///< the left wall's, a full model's (an eccentric case), else empty
+  WindowProfile en_windows;        ///< EN's envelope averaged over the FEM's windows
   /// The maxima compared: the largest window mean of the FEM and of EN over the same windows
-  /// (both pointwise when the FEM wrote no windows); the slice method's pointwise.
+  /// (both pointwise when the FEM wrote no windows), of the worse wall when the FEM models two;
+  /// the slice method's pointwise.
   ZoneValues fem_max = no_zone_values(), en_max = no_zone_values(), slice_max = no_zone_values();
   ZoneValues fem_peak = no_zone_values();  ///< the FEM's pointwise maxima, mesh dependent at a corner
   ZoneValues en_peak = no_zone_values();   ///< EN's pointwise maxima
-  double fem_wall_force = NAN;             ///< normal force on one vertical wall, N/m (the FEM's resultant)
+  double fem_wall_force = NAN;             ///< normal force on one vertical wall (the worse), N/m (the FEM's resultant)
   double en_wall_force = NAN;              ///< EN's envelope integrated over the vertical wall, N/m
 };
 
@@ -69,6 +72,10 @@ struct CaseLoads {
   double fem_mass_flow = NAN;  ///< the FEM discharge's classification: 1 mass flow, 0 not, NaN no discharge
   double fem_k = NAN;          ///< the FEM's own lateral ratio k_global (vertical wall, middle 80 %)
   std::string en_slenderness;  ///< EN 1991-4 class of h_c/d_c
+  /// EN 1991-4 5.2.4's large-eccentricity discharge applies (e_o > 0.25 d_c, slender) and is
+  /// not implemented: EN's discharge loads here do not cover it.
+  bool en_large_eccentricity = false;
+  bool en_hopper_missing = false;  ///< an asymmetric hopper: EN's hopper loads are not computed
 };
 
 /// Reads a case's FEM and analytic results (nominal or varied material). A run that failed or a

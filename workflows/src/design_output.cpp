@@ -51,6 +51,8 @@ void geometry_columns(Table& t, const DesignPlan& p, const DesignCase& c) {
   t.number("hopper_half_angle_deg").push_back(c.half_angle);
   t.number("hopper_height_m").push_back(c.hopper_height);
   t.number("outlet_width_m").push_back(c.outlet_width);
+  t.number("outlet_eccentricity_eo_over_dc").push_back(c.eccentricity);
+  t.number("outlet_offset_m").push_back(c.outlet_offset());
   t.number("fill_height_m").push_back(c.fill_height);
   t.number("wall_height_m").push_back(c.wall_height);
   t.number("mesh_nx").push_back(mesh.nx);
@@ -61,6 +63,8 @@ void load_columns(Table& t, const DesignPlan& p, const DesignCase& c, const std:
   const CaseLoads& l = per_variant.front();
   const MacroMaterial& m = p.variants.front().material;
   t.text("en_slenderness_class").push_back(l.en_slenderness);
+  // EN 1991-4 5.2.4.1 (e_o > 0.25 d_c, slender): EN's large-eccentricity discharge, not implemented.
+  t.number("en_large_eccentricity").push_back(l.en_large_eccentricity ? 1.0 : 0.0);
   t.number("jenike_limit_deg").push_back(jenike_limit_deg(m.phi_deg, m.phi_wall_deg, c.axisymmetric));
   t.text("flow_pattern_jenike").push_back(predicted_flow_pattern(c, m.phi_deg, m.phi_wall_deg));
   t.text("flow_pattern_fem").push_back(std::isnan(l.fem_mass_flow) ? "" : (l.fem_mass_flow == 1.0 ? "mass" : "funnel"));
@@ -97,6 +101,13 @@ void load_columns(Table& t, const DesignPlan& p, const DesignCase& c, const std:
   t.number("fem_exceeds_en").push_back(exceeds ? 1.0 : 0.0);
   t.number("converged").push_back(l.converged ? 1.0 : 0.0);
   std::string note = l.note;
+  const auto add_note = [&](const std::string& n) { note += (note.empty() ? "" : "; ") + n; };
+  if (l.en_large_eccentricity)
+    add_note(
+        "EN 1991-4 5.2.4 large eccentricity discharge applies and is not implemented: EN's discharge loads "
+        "here are the symmetric ones");
+  if (l.en_hopper_missing)
+    add_note("asymmetric hopper: no EN hopper load (EN 1991-4 section 6 is for a symmetric one)");
   for (std::size_t v = 1; v < per_variant.size(); ++v)
     if (!per_variant[v].ok || !per_variant[v].converged)
       note += fmt::format("{}the {} run failed: no se where its loads are missing", note.empty() ? "" : "; ",
@@ -188,10 +199,10 @@ void write_envelopes(ResultWriter& w, const DesignPlan& p, const DesignLoads& lo
     const std::string base = fmt::format("/cases/case_{:03d}", c.index);
     for (int s = 0; s < 2; ++s) {
       if (s == 1 && !p.discharge) continue;
-      for (const char* src : {"fem", "en", "slice"}) {
+      for (const std::string src : {"fem", "fem_left", "en", "slice"}) {
         const auto pick = [&](const CaseLoads& l) -> const PressureProfile* {
           const StateLoads& st = state_of(l, s);
-          return std::string(src) == "fem" ? &st.fem : std::string(src) == "en" ? &st.en : &st.slice;
+          return src == "fem" ? &st.fem : src == "fem_left" ? &st.fem_left : src == "en" ? &st.en : &st.slice;
         };
         std::vector<const PressureProfile*> profiles;
         for (const auto& l : per) profiles.push_back(l.ok ? pick(l) : nullptr);
@@ -199,6 +210,8 @@ void write_envelopes(ResultWriter& w, const DesignPlan& p, const DesignLoads& lo
         write_profile(w, base + "/" + kStates[s] + "/" + src, *profiles.front(), se, c, per.front().unit_weight);
       }
       write_windows(w, base + "/" + kStates[s] + "/fem_windows", state_of(per.front(), s).fem_windows, c,
+                    per.front().unit_weight);
+      write_windows(w, base + "/" + kStates[s] + "/fem_left_windows", state_of(per.front(), s).fem_left_windows, c,
                     per.front().unit_weight);
     }
   }

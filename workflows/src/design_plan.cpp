@@ -48,13 +48,29 @@ const std::vector<double>& sweep(const Scene& s, const std::string& key) {
 
 std::string number_text(double v) { return fmt::format("{:g}", v); }
 
-// The grid of the swept lists, widths outermost and outlets innermost.
+// e_o / d_c of an outlet of width b in a silo of width w: within the base, and strictly inside
+// it over a hopper (each hopper wall needs a run); refused naming the sweep key.
+void check_eccentricity(const Scene& s, double e, double w, double b, bool hopper) {
+  const double limit = 0.5 * (1.0 - b / w);
+  if (e > limit * (1.0 + 1e-12) || (hopper && e >= limit))
+    throw s.error("design.outlet_eccentricities",
+                  fmt::format("e_o/d_c = {:g} puts the outlet (B = {:g} m) past the wall of the d_c = {:g} m silo; "
+                              "allowed: 0 <= e_o/d_c {} (1 - B/d_c)/2 = {:g}",
+                              e, b, w, hopper ? "<" : "<=", limit));
+}
+
+// The grid of the swept lists, widths outermost and outlet positions innermost.
 std::vector<DesignCase> design_cases(const Scene& s, const MacroMaterial& m) {
   const bool circular = s.string("design.shape") == "axisymmetric";
   const auto& widths = sweep(s, "design.widths");
   const auto& slender = sweep(s, "design.slenderness");
   const auto& angles = sweep(s, "design.hopper_half_angles");
   const auto& outlets = sweep(s, "design.outlet_widths");
+  const auto& eccentricities = sweep(s, "design.outlet_eccentricities");
+  if (circular && std::any_of(eccentricities.begin(), eccentricities.end(), [](double e) { return e > 0.0; }))
+    throw s.error("design.outlet_eccentricities",
+                  "[0] with design.shape = \"axisymmetric\" (a circular silo with an eccentric outlet is not "
+                  "axisymmetric)");
   for (double a : angles)
     if (a > 0.0 && a < 5.0)
       throw s.error("design.hopper_half_angles",
@@ -65,30 +81,34 @@ std::vector<DesignCase> design_cases(const Scene& s, const MacroMaterial& m) {
   for (double w : widths)
     for (double sl : slender)
       for (double a : angles)
-        for (double b : outlets) {
-          if (b >= w)
-            throw s.error(
-                "design.outlet_widths",
-                fmt::format("B = {:g} m is not narrower than the width d_c = {:g} m; allowed: 0 < B < d_c", b, w));
-          DesignCase c;
-          c.index = cases.size();
-          c.width = w;
-          c.slenderness = sl;
-          c.half_angle = a;
-          c.outlet_width = b;
-          c.axisymmetric = circular;
-          c.hopper_height = a > 0.0 ? 0.5 * (w - b) / std::tan(a * kDeg) : 0.0;
-          c.fill_height = c.hopper_height + sl * w;
-          // The FEM's heap at the angle of repose has its mean at fill_height and rises
-          // (d_c / 2) tan(phi_r) from the wall to its apex: a triangle over the width puts the apex
-          // half the rise above the mean, a cone over the circle (mean over its area) two thirds.
-          const double rise = 0.5 * w * std::tan(m.phi_repose_deg * kDeg);
-          c.wall_height = c.fill_height + (circular ? 2.0 / 3.0 : 0.5) * rise + 0.02 * w;
-          c.label = fmt::format("hc/dc {}, {}, B {} m, dc {} m", number_text(sl),
-                                a > 0.0 ? fmt::format("hopper {} deg", number_text(a)) : std::string("flat"),
-                                number_text(b), number_text(w));
-          cases.push_back(c);
-        }
+        for (double b : outlets)
+          for (double e : eccentricities) {
+            if (b >= w)
+              throw s.error(
+                  "design.outlet_widths",
+                  fmt::format("B = {:g} m is not narrower than the width d_c = {:g} m; allowed: 0 < B < d_c", b, w));
+            check_eccentricity(s, e, w, b, a > 0.0);
+            DesignCase c;
+            c.index = cases.size();
+            c.width = w;
+            c.slenderness = sl;
+            c.half_angle = a;
+            c.outlet_width = b;
+            c.eccentricity = e;
+            c.axisymmetric = circular;
+            c.hopper_height = a > 0.0 ? 0.5 * (w - b) / std::tan(a * kDeg) : 0.0;
+            c.fill_height = c.hopper_height + sl * w;
+            // The FEM's heap at the angle of repose has its mean at fill_height and rises
+            // (d_c / 2) tan(phi_r) from the wall to its apex: a triangle over the width puts the apex
+            // half the rise above the mean, a cone over the circle (mean over its area) two thirds.
+            const double rise = 0.5 * w * std::tan(m.phi_repose_deg * kDeg);
+            c.wall_height = c.fill_height + (circular ? 2.0 / 3.0 : 0.5) * rise + 0.02 * w;
+            c.label = fmt::format("hc/dc {}, {}, B {} m{}, dc {} m", number_text(sl),
+                                  a > 0.0 ? fmt::format("hopper {} deg", number_text(a)) : std::string("flat"),
+                                  number_text(b), e > 0.0 ? fmt::format(" at e_o {} m", number_text(e * w)) : "",
+                                  number_text(w));
+            cases.push_back(c);
+          }
   return cases;
 }
 
@@ -155,7 +175,7 @@ DesignMesh design_mesh(const DesignCase& c, const std::string& quality) {
   const bool full = quality == "full";
   const double row = (full ? 0.45 : 0.9) * c.outlet_width;
   DesignMesh m;
-  m.nx = full ? 20 : 8;
+  m.nx = (full ? 20 : 8) * (c.eccentric() ? 2 : 1);
   m.ny = std::max(full ? 60 : 30, static_cast<int>(std::ceil(c.wall_height / row)));
   return m;
 }
@@ -172,6 +192,7 @@ std::vector<std::string> geometry_overrides(const DesignCase& c) {
       fmt::format("solid.fill_height={:.17g}", c.fill_height),
   };
   if (c.hopper()) o.push_back(fmt::format("geometry.hopper_height={:.17g}", c.hopper_height));
+  if (c.eccentric()) o.push_back(fmt::format("geometry.outlet_offset={:.17g}", c.outlet_offset()));
   return o;
 }
 
@@ -183,6 +204,14 @@ std::vector<std::string> fem_overrides(const DesignPlan& p, const DesignCase& c,
   o.push_back(std::string("fem.analysis=") + (p.discharge ? "fill_discharge" : "fill"));
   o.push_back(fmt::format("fem.mesh.nx={}", mesh.nx));
   o.push_back(fmt::format("fem.mesh.ny={}", mesh.ny));
+  if (c.eccentric()) {
+    o.push_back("fem.mesh.symmetry=full");  // an off-centre outlet breaks the mirror
+    // Backtracking at every Newton iteration: with the calibrated sand's Janbu stiffness the
+    // first gravity step of the eccentric 30 deg hopper (d_c = 5 m, B = 1 m, e_o = 1.3-1.5 m,
+    // quick mesh) did not converge with the watchdog's full steps, even after 8 cut-backs; with
+    // the line search at every iteration it converges in 40 iterations (KINSOL too).
+    o.push_back("fem.solver.watchdog=0");
+  }
   // The FEM's mesh-objective wall loads over windows of EN 1991-4's patch band, s = pi d_c / 16
   // (EN 5.2.1.2), the height over which EN itself lets a wall pressure vary.
   if (p.discharge) o.push_back(fmt::format("fem.discharge.pressure_window={:.17g}", std::numbers::pi * c.width / 16));
@@ -194,6 +223,9 @@ std::vector<std::string> analytic_overrides(const DesignPlan& p, const DesignCas
   auto o = geometry_overrides(c);
   o.push_back("analytic.material_file=" + v.file.string());
   o.push_back(std::string("analytic.discharge=") + (p.discharge ? "true" : "false"));
+  // The slice method integrates a symmetric hopper: an asymmetric one is refused there
+  // (core/src/analytic_options.cpp), so those cases run Janssen and EN 1991-4 only.
+  if (c.eccentric() && c.hopper()) o.push_back("analytic.theories=[\"janssen\", \"en1991_4\"]");
   o.insert(o.end(), p.analytic_set.begin(), p.analytic_set.end());
   return o;
 }

@@ -22,11 +22,17 @@ struct DesignCase {
   double slenderness = 0.0;    ///< h_c / d_c
   double half_angle = 0.0;     ///< hopper half-angle beta from the vertical, deg (0: flat bottom)
   double outlet_width = 0.0;   ///< B, m
+  double eccentricity = 0.0;   ///< e_o / d_c of the outlet's centre (0: centred; design.outlet_eccentricities)
   double hopper_height = 0.0;  ///< transition height above the outlet h_t, m (0: flat)
   double fill_height = 0.0;    ///< equivalent solid surface above the outlet, h_t + h_c, m
   double wall_height = 0.0;    ///< top of the walls, above the heap's apex, m
   bool axisymmetric = false;   ///< a circular silo (d_c its diameter), else a plane one
   bool hopper() const { return half_angle > 0.0; }
+  /// e_o, the outlet's centre from the axis, m (geometry.outlet_offset): towards the right wall.
+  double outlet_offset() const { return eccentricity * width; }
+  /// An off-centre outlet: the FEM runs the full model and, over a hopper, the two hopper walls
+  /// have different slopes (half_angle is the centred hopper's, which sets h_t).
+  bool eccentric() const { return eccentricity > 0.0; }
   /// Hydraulic radius R = A / U of the vertical section: d_c / 2 between two walls, d_c / 4 in a
   /// circle; the scale gamma R of the wall pressures (Janssen's asymptote is gamma R / mu).
   double hydraulic_radius() const { return axisymmetric ? 0.25 * width : 0.5 * width; }
@@ -83,7 +89,8 @@ DesignPlan read_design(const Scene& design, const std::filesystem::path& output_
 /// base scene), then lists the runs with their cache keys.
 void materialise_design(DesignPlan& plan, std::ostream& log);
 
-/// FEM mesh of a case: element columns across the modelled half width and rows from the outlet
+/// FEM mesh of a case: element columns across the half width (twice as many across the full
+/// width of an eccentric case's full model) and rows from the outlet
 /// to the top, so that the row over the outlet gate is at most a fraction of B (fem/ refuses a
 /// row taller than B, silo_discharge.hpp).
 struct DesignMesh {

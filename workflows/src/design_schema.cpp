@@ -19,7 +19,14 @@ std::vector<KeySpec> sweep_keys() {
                       "bottoms swept: 0 for a flat bottom, else the half-angle beta of a plane (wedge) hopper from the "
                       "vertical, 5 to 70 deg, running from d_c down to the outlet"),
       number_list_key("design.outlet_widths", std::vector<double>{1.0}, Dimension::kLength, "(0, 1000]",
-                      "outlet widths B swept (centred: the FEM and the analytic stage have no outlet offset)"),
+                      "outlet widths B swept"),
+      number_list_key("design.outlet_eccentricities", std::vector<double>{0.0}, "[0, 0.5)",
+                      "outlet positions swept, as e_o/d_c: the outlet's centre e_o (geometry.outlet_offset) from the "
+                      "axis towards the right wall over d_c, 0 centred, at most (1 - B/d_c)/2 (strictly below over "
+                      "a hopper). An eccentric case runs the full FEM model (twice the columns), its hopper is "
+                      "asymmetric (each wall from its foot at h_t, set by the half-angle of the centred hopper, to "
+                      "its own outlet edge), its analytic run leaves out the slice method, and EN's large-"
+                      "eccentricity procedure (e_o > 0.25 d_c, slender) is flagged as not implemented"),
   };
 }
 
