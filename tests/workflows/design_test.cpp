@@ -306,6 +306,28 @@ TEST(Design, TinyExampleWithAnEccentricOutletReportsTheWorseWallAndWhatEnDoesNot
     EXPECT_TRUE(fs::exists(out / f)) << f;
 }
 
+TEST(OutletOffset, EachKindRefusesWhatItDoesNotModelNamingTheKey) {
+  // geometry.outlet_offset through `silo check` (exit 2): the DEM silo centres its outlet, the
+  // FEM's half model is symmetric about the axis, a circular silo is axisymmetric; the analytic
+  // stage and the FEM's full model take it.
+  const fs::path ex = source_dir() / "data/exercises";
+  const auto check = [&](const std::string& scene, const std::string& sets) {
+    return run_silo("check " + (ex / scene).string() + " " + sets);
+  };
+  const Outcome dem = check("ex2_fill_dem.toml", "--set geometry.outlet_offset=1.0");
+  EXPECT_EQ(dem.exit_code, 2) << dem.output;
+  EXPECT_NE(dem.output.find("geometry.outlet_offset"), std::string::npos) << dem.output;
+  const Outcome half = check("ex2_fill_fem.toml", "--set geometry.outlet_offset=1.0 --set fem.mesh.symmetry=half");
+  EXPECT_EQ(half.exit_code, 2) << half.output;
+  EXPECT_NE(half.output.find("fem.mesh.symmetry"), std::string::npos) << half.output;
+  const Outcome round =
+      check("ex2_analytic.toml", "--set geometry.outlet_offset=1.0 --set geometry.shape=axisymmetric");
+  EXPECT_EQ(round.exit_code, 2) << round.output;
+  EXPECT_NE(round.output.find("geometry.outlet_offset"), std::string::npos) << round.output;
+  EXPECT_EQ(check("ex2_fill_fem.toml", "--set geometry.outlet_offset=1.0").exit_code, 0);
+  EXPECT_EQ(check("ex2_analytic.toml", "--set geometry.outlet_offset=1.0").exit_code, 0);
+}
+
 TEST(Design, BadDesignScenesAreRefusedWithExitTwoAndLeaveNoFolder) {
   std::size_t count = 0;
   for (const auto& e : fs::directory_iterator(source_dir() / "data" / "bad")) {
@@ -324,7 +346,8 @@ TEST(Design, BadDesignScenesAreRefusedWithExitTwoAndLeaveNoFolder) {
     EXPECT_NE(o.output.find(name), std::string::npos) << name << " is not named:\n" << o.output;
     EXPECT_FALSE(fs::exists(out)) << name << " left " << out;
   }
-  EXPECT_GE(count, 3u);  // an empty sweep, a hopper angle out of range, a missing material file
+  EXPECT_GE(count,
+            4u);  // an empty sweep, a hopper angle out of range, a missing material file, an outlet past the wall
 }
 
 TEST(Design, ShippedDesignScenesAreValid) {

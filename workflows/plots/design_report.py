@@ -60,7 +60,9 @@ def draw_envelopes(f, out, discharge):
     for w, b, e in sorted(set(zip(width, outlet, ecc))):
         pick = np.where((width == w) & (outlet == b) & (ecc == e))[0]
         rows, cols = list(np.unique(slender[pick])), list(np.unique(beta[pick]))
-        fig, axes = plt.subplots(len(rows), len(cols), figsize=(3.6 * len(cols), 2.9 * len(rows)),
+        # 2.9 inches a row of axes, and room below for the legend and above for the title.
+        height = 2.9 * len(rows) + 1.5
+        fig, axes = plt.subplots(len(rows), len(cols), figsize=(max(7.5, 3.6 * len(cols)), height),
                                  squeeze=False, sharey=True)
         for i in pick:
             ax = axes[rows.index(slender[i])][cols.index(beta[i])]
@@ -106,16 +108,18 @@ def draw_envelopes(f, out, discharge):
         for c in range(len(cols)):
             axes[-1][c].set_xlabel("wall normal pressure p / (gamma R) [-]")
         handles, labels = axes[-1][-1].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+        ncol = 2 if len(cols) < 3 else 3
+        fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
         # Three short lines, so that the title fits the figure's width.
-        where = "centred" if e == 0 else "its centre e_o = %g m from the axis towards the right wall" % (e * w)
+        where = "centred" if e == 0 else "centre e_o = %g m right of the axis" % (e * w)
         fig.suptitle("Wall pressure envelopes, d_c = %g m, outlet B = %g m, %s\n"
                      "R: hydraulic radius (d_c/2 between two walls, d_c/4 in a circle); h: equivalent surface "
                      "above the outlet; dotted: transition\n"
                      "thin FEM lines: pointwise pressures (a corner's peak runs off the scale); thick: means over "
                      "windows of pi d_c/16 (EN 5.2.1.2)" % (w, b, where),
                      fontsize=8, y=0.998)
-        fig.tight_layout(rect=(0, 0.04, 1, 0.955))
+        legend_rows = -(-len(labels) // ncol)
+        fig.tight_layout(rect=(0, (0.1 + 0.17 * legend_rows) / height, 1, 1 - 0.55 / height))
         name = "envelopes_dc%g_B%g.png" % (w, b) if e == 0 else "envelopes_dc%g_B%g_e%g.png" % (w, b, e)
         fig.savefig(os.path.join(out, name), dpi=110)
         plt.close(fig)
