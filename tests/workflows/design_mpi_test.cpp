@@ -22,7 +22,8 @@ TEST(MpiFarm, DesignRunsOverRanksGiveTheSingleProcessTable) {
   const fs::path dir = scratch_folder("design");
   const std::string design = "design " + (source_dir() / "data/design/table1_sand.toml").string() +
                              " --set design.slenderness=[1.0,2.5] --set design.hopper_half_angles=[0,30]"
-                             " --set design.outlet_widths=[1.0] --set design.uncertainty.se_phi_w=0"
+                             " --set design.outlet_widths=[1.0] --set design.outlet_eccentricities=[0]"
+                             " --set design.uncertainty.se_phi_w=0"
                              " --set design.uncertainty.se_k=0 --set design.uncertainty.se_janbu_number=0 -o ";
   const Outcome single = run_silo(design + (dir / "single").string() + " --threads 2");
   ASSERT_EQ(single.exit_code, 0) << single.output;

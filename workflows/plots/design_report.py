@@ -289,7 +289,7 @@ def write_html(f, out, figures, states):
         for s in states:
             for z in ZONES:
                 c = cell(column(f, "ratio_fem_en_%s_%s" % (s, z))[i], column(f, "ratio_fem_en_%s_%s_se" % (s, z))[i])
-                if s == "discharge" and large[i] == 1:  # EN's large-eccentricity discharge is not covered
+                if s == "discharge" and large[i] == 1 and "'na'" not in c:  # EN 5.2.4 not covered
                     c = c.replace("</td>", " &dagger;</td>")
                 cells += c
         mark = " class='exceeds'" if exceeds[i] == 1 else ""

@@ -66,14 +66,18 @@ void write_en_factors(ResultWriter& out, const EnSolid& solid, const EnGeometry&
   const auto patch = en_patch_load(solid, geo);
   out.write_scalar("en_patch_c_pf", {patch.c_pf, "", "EN filling patch-load factor (recorded, not applied in 2D)"});
   out.write_scalar("en_patch_c_pe", {patch.c_pe, "", "EN discharge patch-load factor (recorded, not applied in 2D)"});
-  out.write_scalar("en_outlet_eccentricity",
-                   {geo.eccentricity_outlet / geo.d_c, "", "e_o/d_c (EN 1991-4 5.2.4.1: large above 0.25)"});
 }
 
 // EN 1991-4 5.2.4.1: an outlet eccentricity above 0.25 d_c in a slender silo calls for EN's
 // large-eccentricity discharge (a flow channel against the wall, 5.2.4.2-5.2.4.3), which is not
 // implemented: the result says so rather than pass the symmetric profiles off as EN's answer.
+// Written for an off-centre outlet only: a centred one's result stays what it was before the
+// key existed (and so does core's model version, which keys every cached run).
 void write_en_eccentricity_notes(ResultWriter& out, const AnalyticOptions& o, std::ostream& log) {
+  if (o.outlet_offset == 0.0) return;
+  const EnGeometry geo = en_geometry(o);
+  out.write_scalar("en_outlet_eccentricity",
+                   {geo.eccentricity_outlet / geo.d_c, "", "e_o/d_c (EN 1991-4 5.2.4.1: large above 0.25)"});
   const bool large = o.en_large_eccentricity();
   out.write_scalar(
       "en_large_eccentricity",

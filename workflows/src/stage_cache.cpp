@@ -47,6 +47,9 @@ std::string scene_key_text(const Scene& scene) {
   std::string out;
   for (const auto& [key, entry] : scene.entries()) {
     if (!discharges && key.rfind("dem.discharge.", 0) == 0 && key != "dem.discharge.enabled") continue;
+    // A centred outlet is what every scene was before the key existed (the DEM takes no other):
+    // leaving it out keeps those keys, and the DEM's cached ensembles.
+    if (key == "geometry.outlet_offset" && entry.value == Value(0.0)) continue;
     out += key + " = " + format_value(entry.value) + "\n";
   }
   return out;

@@ -14,6 +14,6 @@ namespace silo {
 
 /// core/: the silo theories (Janssen, EN 1991-4, hoppers, the slice method), the Janssen and
 /// Beverloo fits, units and the macro material file that the engines read and write.
-inline constexpr const char* kCoreModelVersion = "core/3";
+inline constexpr const char* kCoreModelVersion = "core/2";
 
 }  // namespace silo
