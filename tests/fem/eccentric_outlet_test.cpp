@@ -10,6 +10,7 @@
 
 #include "sand_silo_fixture.hpp"
 #include "silo/core/error.hpp"
+#include "silo/fem/discharge_flow.hpp"
 #include "silo/fem/silo_discharge.hpp"
 #include "silo/fem/silo_fill.hpp"
 
@@ -59,6 +60,21 @@ TEST(EccentricOutlet, MeshFollowsTheAsymmetricHopper) {
   EXPECT_NEAR(area, 79.0, 1e-10 * 79.0);
   // mirrored(): the left wall of e_o is the right wall of -e_o.
   EXPECT_DOUBLE_EQ(silo_bottom(mirrored(m), 0.875), silo_bottom(m, -0.875));
+}
+
+TEST(EccentricOutlet, FlowContinuityUsesTheSectionBetweenTheTwoWalls) {
+  // Half-way up the asymmetric hopper of MeshFollowsTheAsymmetricHopper the walls stand at
+  // x = 1.75 + 0.75/2 = 2.125 m and x = 0.75 - 3.25/2 = -0.875 m: a section 3 m wide, through
+  // which the outlet's flux B per unit gate speed passes at the mean speed 1/3; on the vertical
+  // wall the section is W = 5 m (speed 0.2), as for the centred outlet (0.5 B / 2.5 m).
+  const SiloMeshOptions m = eccentric_hopper_mesh();
+  EXPECT_NEAR(wall_abscissa(m, 4.0, 1), 2.125, 1e-12);
+  EXPECT_NEAR(wall_abscissa(m, 4.0, -1), -0.875, 1e-12);
+  EXPECT_NEAR(continuity_mean_speed(m, 4.0), 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(continuity_mean_speed(m, 12.0), 0.2, 1e-12);
+  SiloMeshOptions centred = m;
+  centred.outlet_offset = 0.0;
+  EXPECT_NEAR(continuity_mean_speed(centred, 12.0), 0.2, 1e-12);
 }
 
 TEST(EccentricOutlet, MeshRefusesAHalfModelAndAnOutletPastTheWall) {
