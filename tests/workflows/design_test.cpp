@@ -16,6 +16,7 @@
 #include "design_uncertainty.hpp"
 #include "silo/core/macro_material_io.hpp"
 #include "silo/core/result_store.hpp"
+#include "silo/core/units.hpp"
 #include "silo_process.hpp"
 
 namespace fs = std::filesystem;
@@ -119,6 +120,19 @@ TEST(DesignArithmetic, JenikeFlowPatternOfTheSweep) {
   EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "funnel");
   c.half_angle = 0.0;
   EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "funnel");
+  // An asymmetric hopper: the 30 deg hopper of hopper_case (h_t = 3 m, d_c = 4 m, B = 1 m) with
+  // its outlet 1 m off the axis has walls of atan(2.5/3) = 39.8 deg and atan(0.5/3) = 9.5 deg:
+  // inside the plane limit of 46 deg, mass flow; at 1.4 m the shallow wall's atan(2.9/3) =
+  // 44.0 deg still is, and a 35 deg wall friction's lower limit then is not.
+  c = hopper_case();
+  c.eccentricity = 0.25;
+  EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "mass");
+  c.eccentricity = 0.35;
+  EXPECT_EQ(predicted_flow_pattern(c, 35.0, 18.0), "mass");
+  EXPECT_LT(jenike_limit_deg(35.0, 25.0), std::atan(2.9 / 3.0) / kDeg);
+  EXPECT_EQ(predicted_flow_pattern(c, 35.0, 25.0), "funnel");
+  c.eccentricity = 0.0;  // centred, the same hopper is in mass flow at that friction
+  EXPECT_EQ(predicted_flow_pattern(c, 35.0, 25.0), "mass");
 }
 
 std::vector<double> read(const ResultReader& r, const std::string& path) { return r.read_vector(path); }

@@ -213,7 +213,10 @@ double jenike_limit_deg(double phi_i_deg, double phi_w_deg, bool conical) {
 
 std::string predicted_flow_pattern(const DesignCase& c, double phi_i_deg, double phi_w_deg) {
   if (!c.hopper()) return "funnel";
-  return c.half_angle <= jenike_limit_deg(phi_i_deg, phi_w_deg, c.axisymmetric) ? "mass" : "funnel";
+  const double widest =
+      c.eccentric() ? std::atan((0.5 * c.width + c.outlet_offset() - 0.5 * c.outlet_width) / c.hopper_height) / kDeg
+                    : c.half_angle;
+  return widest <= jenike_limit_deg(phi_i_deg, phi_w_deg, c.axisymmetric) ? "mass" : "funnel";
 }
 
 }  // namespace silo::cli

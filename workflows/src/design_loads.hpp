@@ -87,7 +87,9 @@ CaseLoads read_case_loads(const std::filesystem::path& fem_result, const std::fi
 /// (wedge) hopper of this material, or a conical one (fem::jenike_mass_flow_limit).
 double jenike_limit_deg(double phi_i_deg, double phi_w_deg, bool conical = false);
 
-/// "mass" or "funnel": Jenike's prediction for the case (a flat bottom: funnel).
+/// "mass" or "funnel": Jenike's prediction for the case (a flat bottom: funnel). An eccentric
+/// case's asymmetric hopper flows in mass flow only if both walls do: its shallower wall, of
+/// half-angle atan((d_c/2 + e_o - B/2) / h_t), decides.
 std::string predicted_flow_pattern(const DesignCase& c, double phi_i_deg, double phi_w_deg);
 
 }  // namespace silo::cli
