@@ -299,6 +299,10 @@ TEST(Design, TinyExampleWithAnEccentricOutletReportsTheWorseWallAndWhatEnDoesNot
     for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(std::isfinite(wall[i]) && wall[i] > 0.0) << s << " case " << i;
     EXPECT_TRUE(std::isfinite(hop[2])) << s;   // the centred hopper: EN's hopper load
     EXPECT_FALSE(std::isfinite(hop[3])) << s;  // the asymmetric one: none, not a symmetric stand-in
+    // Nor in the transition band, where EN would be its vertical wall's alone.
+    const auto band = read(r, std::string("/cases/ratio_fem_en_") + s + "_transition");
+    EXPECT_TRUE(std::isfinite(band[2])) << s;
+    EXPECT_FALSE(std::isfinite(band[3])) << s;
     // The eccentric case's vertical-wall maximum is the worse of its two walls' window means.
     for (std::size_t i : {1u, 3u}) {
       const std::string g = fmt::format("/cases/case_{:03d}/{}/", i, s);

@@ -142,6 +142,13 @@ void read_state(const ResultReader& fem, const ResultReader& an, const std::stri
       out.en_max = worse(out.en_max, zone_maxima(en_over_windows(wall, hopper, left_windows), c, band));
     }
   }
+  if (c.hopper() && hopper.empty()) {
+    // An asymmetric hopper has no EN hopper load (run_analytic.cpp): EN's values in the
+    // transition band would be its vertical wall's alone, against the FEM's hopper corner, so
+    // the transition and the hopper have no EN maximum rather than a partial one.
+    for (Zone z : {Zone::kTransition, Zone::kHopper})
+      out.en_max[static_cast<std::size_t>(z)] = out.en_peak[static_cast<std::size_t>(z)] = NAN;
+  }
   out.slice_max = zone_maxima(out.slice, c, band);
   const std::string st = state == "filled" ? "filled" : "discharge";
   out.fem_wall_force = larger(scalar_or_nan(fem, "wall_resultant_vertical_normal_" + st),
