@@ -194,6 +194,7 @@ def draw_flow_map(f, out):
     phi_i, phi_w0 = f["/flow_map"].attrs["phi_i_deg"], f["/flow_map"].attrs["phi_w_deg"]
     var = f["/flow_map/variant_phi_w_deg"][()]
     beta = column(f, "hopper_half_angle_deg")
+    ecc = optional_column(f, "outlet_eccentricity_eo_over_dc")
     fem = text_lines(f, "/cases/flow_pattern_fem")
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     flow = f["/flow_map"].attrs["flow"] if "flow" in f["/flow_map"].attrs else "plane"
@@ -203,8 +204,9 @@ def draw_flow_map(f, out):
     lo, hi = float(np.min(var)), float(np.max(var))
     if hi > lo:
         ax.axhspan(lo, hi, color="0.6", alpha=0.25, label="phi_w +-1 se")
-    for n, b in enumerate(np.unique(beta[beta > 0])):
-        idx = [i for i in range(len(beta)) if beta[i] == b]
+    centred = ecc == 0
+    for n, b in enumerate(np.unique(beta[(beta > 0) & centred])):
+        idx = [i for i in range(len(beta)) if beta[i] == b and centred[i]]
         mass = sum(1 for i in idx if fem[i] == "mass")
         known = sum(1 for i in idx if fem[i])
         label = "FEM: mass flow in %d of %d cases" % (mass, known) if known else "FEM: no discharge"
@@ -212,12 +214,24 @@ def draw_flow_map(f, out):
         ax.plot([b], [phi_w0], marker="o", ms=9, color="C0", mfc="C0" if filled else "white", ls="none")
         ax.annotate("%g deg: %s" % (b, label), (b, phi_w0), textcoords="offset points",
                     xytext=(6, 10 if n % 2 == 0 else -18), fontsize=8)
+    # An eccentric case's asymmetric hopper at its two walls' half-angles joined by a bar: Jenike's
+    # mass flow needs both inside the limit (design_loads.hpp's predicted_flow_pattern).
+    if "/cases/hopper_left_half_angle_deg" in f:
+        left, right = column(f, "hopper_left_half_angle_deg"), column(f, "hopper_right_half_angle_deg")
+        first = True
+        for i in np.where((beta > 0) & ~centred)[0]:
+            y = phi_w0 - 2.5
+            mass = fem[i] == "mass"
+            ax.plot([right[i], left[i]], [y, y], color="C1", lw=1.2, marker="s", ms=5,
+                    mfc="C1" if mass else "white", label="eccentric hopper: its two walls (FEM mass flow filled)"
+                    if first else None)
+            first = False
     ax.set_xlim(0, 90)
     ax.set_ylim(0, float(np.max(phi_w)))
     ax.set_xlabel("hopper half-angle beta [deg]")
     ax.set_ylabel("wall friction angle phi_w [deg]")
     ax.set_title("Flow pattern over the sweep (filled marker: the FEM discharge is in mass flow in every\n"
-                 "case of that half-angle; flat bottoms, beta = 90 deg, are funnel flow)", fontsize=9)
+                 "centred case of that half-angle; flat bottoms, beta = 90 deg, are funnel flow)", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()

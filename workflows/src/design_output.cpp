@@ -11,6 +11,7 @@
 #include "silo/core/provenance.hpp"
 #include "silo/core/result_store.hpp"
 #include "silo/core/scene_record.hpp"
+#include "silo/core/units.hpp"
 
 namespace fs = std::filesystem;
 
@@ -50,6 +51,12 @@ void geometry_columns(Table& t, const DesignPlan& p, const DesignCase& c) {
   t.number("slenderness_hc_over_dc").push_back(c.slenderness);
   t.number("hopper_half_angle_deg").push_back(c.half_angle);
   t.number("hopper_height_m").push_back(c.hopper_height);
+  // Each hopper wall's half-angle from the vertical (the two differ when the outlet is off-centre).
+  for (int side : {-1, 1}) {
+    const double run = 0.5 * c.width - side * c.outlet_offset() - 0.5 * c.outlet_width;
+    t.number(side < 0 ? "hopper_left_half_angle_deg" : "hopper_right_half_angle_deg")
+        .push_back(c.hopper() ? (c.eccentric() ? std::atan(run / c.hopper_height) / kDeg : c.half_angle) : 0.0);
+  }
   t.number("outlet_width_m").push_back(c.outlet_width);
   t.number("outlet_eccentricity_eo_over_dc").push_back(c.eccentricity);
   t.number("outlet_offset_m").push_back(c.outlet_offset());
