@@ -94,9 +94,9 @@ void add_fem_schema(Schema& s) {
       integer_key("fem.mesh.ny", 60, "[1, 100000]", "elements from the bottom to the top surface"),
       number_key("fem.mesh.grading", 3.0, "[1, 100]", "widest / narrowest element column, the narrowest at the walls"),
       string_key("fem.mesh.symmetry", "auto", {"auto", "half", "full"},
-                 "auto: half model about x = 0 when the scene is symmetric (it is for every built-in "
-                 "geometry), else full; geometry.shape = \"axisymmetric\" models the half-plane 0 <= r <= W/2 "
-                 "only (auto or half)"),
+                 "auto: half model about x = 0 when the scene is symmetric (a centred outlet), else full "
+                 "(geometry.outlet_offset > 0, which refuses half); geometry.shape = \"axisymmetric\" models the "
+                 "half-plane 0 <= r <= W/2 only (auto or half)"),
       string_key("fem.mesh.top", "repose", {"repose", "flat"},
                  "top surface: a heap at solid.phi_r with mean height solid.fill_height, or flat"),
       boolean_key("fem.mesh.bbar", true, "B-bar (mean dilatation) 4-node quads; false: plain, locks in plastic flow"),
