@@ -232,8 +232,11 @@ TEST(EccentricOutlet, EccentricHopperDischargesInMassFlowOnBothWalls) {
   EXPECT_TRUE(r.mass_flow);
   ASSERT_FALSE(r.left_wall_flow.empty());
   for (const auto* wall : {&r.wall_flow, &r.left_wall_flow})
-    for (const auto& w : *wall)
-      if (w.kind == WallKind::kHopper && w.z < o.mesh.hopper_height - 1e-9) EXPECT_TRUE(w.sliding) << "z = " << w.z;
+    for (const auto& w : *wall) {
+      if (w.kind == WallKind::kHopper && w.z < o.mesh.hopper_height - 1e-9) {
+        EXPECT_TRUE(w.sliding) << "z = " << w.z;
+      }
+    }
 }
 
 }  // namespace
