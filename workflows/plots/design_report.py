@@ -100,6 +100,11 @@ def draw_envelopes(f, out, discharge):
                                      label="FEM +-1 se (calibration)" if state == "filled" else None)
             if beta[i] > 0:
                 ax.axhline(hopper_h[i] / fill_h[i], color="0.5", lw=0.7, ls=":")
+            if discharge and "%s/discharge/fem/z_over_h" % g not in f:
+                # Say why the red curves are missing, so that no reader takes a failed run for a
+                # silo without discharge loads (design.csv names the failed run).
+                ax.text(0.97, 0.03, "FEM discharge failed", transform=ax.transAxes, ha="right", va="bottom",
+                        fontsize=8, color="C3")
             ax.set_title("h_c/d_c = %g, %s" % (slender[i], bottom_text(beta[i])), fontsize=9)
             ax.grid(alpha=0.3)
             ax.set_xlim(0, 1.25 * scale if scale > 0 else None)
