@@ -27,11 +27,11 @@ void add_run_keys(Schema& s) {
                  "parameters of the [parameters] lower bounds"),
       string_key("calibration.model", "dem_virtual_lab", {"dem_virtual_lab", "disc_surrogate"},
                  "forward model: the DEM virtual tests, or the cheap disc surrogate (pipeline tests)"),
-      string_key("calibration.dem_scene", "",
-                 "DEM scene (kind dem, path relative to this file) whose particles (dem.particles: "
-                 "diameter, cov, truncation, density) and contact law (dem.contact: pp restitution, "
-                 "ks/kn, pw kn/pp kn, rolling factor and damping; dem.time_step.fraction) the virtual "
-                 "lab uses; its friction and kn are the [parameters]. Empty: the Table 3 particles"),
+      input_file_key("calibration.dem_scene",
+                     "DEM scene (kind dem, path relative to this file) whose particles (dem.particles: "
+                     "diameter, cov, truncation, density) and contact law (dem.contact: pp restitution, "
+                     "ks/kn, pw kn/pp kn, rolling factor and damping; dem.time_step.fraction) the virtual "
+                     "lab uses; its friction and kn are the [parameters]. Empty: the Table 3 particles"),
       string_key("calibration.search", "joint", {"joint", "decoupled"},
                  "inverse search: joint (all parameters and targets at once, the full lab plan of the "
                  "targets), or decoupled (friction and rolling_resistance for phi_i, phi_r and k0 on "

@@ -51,9 +51,9 @@ void add_core_schema(Schema& s) {
                       {"janssen", "en1991_4", "slice"},
                       "closed-form Janssen (vertical section), EN 1991-4 characteristic values (walls and "
                       "hopper), differential slice method over the whole wall polyline (CVODE)"),
-      string_key("analytic.material_file", "",
-                 "macro material (TOML [material] table, as silo calibrate writes; relative to the scene) "
-                 "replacing solid.density, phi_i, phi_w, phi_r and, when measured, k (k_janssen, else 1.1 k0)"),
+      input_file_key("analytic.material_file",
+                     "macro material (TOML [material] table, as silo calibrate writes; relative to the scene) "
+                     "replacing solid.density, phi_i, phi_w, phi_r and, when measured, k (k_janssen, else 1.1 k0)"),
       integer_key("analytic.points", 201, "[3, 1e6]", "points of each profile over the height"),
       boolean_key("analytic.discharge", true, "also write discharge pressures (EN factors, hopper F_e)"),
       boolean_key("analytic.plot", true, "write a PNG of the profiles beside the result file"),

@@ -157,6 +157,11 @@ KeySpec boolean_key(std::string key, KeyDefault<bool> def, std::string help) {
 KeySpec string_key(std::string key, KeyDefault<std::string> def, std::string help) {
   return table_row(std::move(key), ValueType::kString, std::move(def), std::move(help));
 }
+KeySpec input_file_key(std::string key, std::string help) {
+  KeySpec s = string_key(std::move(key), std::string(), std::move(help));
+  s.input_file = true;
+  return s;
+}
 KeySpec string_key(std::string key, KeyDefault<std::string> def, std::vector<std::string> choices, std::string help) {
   KeySpec s = table_row(std::move(key), ValueType::kString, std::move(def), std::move(help));
   s.choices = std::move(choices);

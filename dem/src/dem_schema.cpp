@@ -42,8 +42,8 @@ void add_dem_schema(Schema& s) {
       number_key("dem.particles.truncation", 2.0, "[0, 5]",
                  "the distribution is truncated at mean +- truncation standard deviations (redrawn beyond)"),
 
-      string_key(
-          "dem.discs_file", "",
+      input_file_key(
+          "dem.discs_file",
           "disc material TOML ([discs] table, as silo calibrate writes beside its macro material), relative to the "
           "scene; replaces dem.particles.density, diameter, cov, truncation, every dem.contact key (linear law, "
           "per-pair restitution) and dem.time_step.fraction, so the silo runs the discs the virtual lab measured"),
@@ -81,7 +81,7 @@ void add_dem_schema(Schema& s) {
                  "feed: central-chute filling through the feed-hopper slot; packing: start at rest from a CSV "
                  "of x, y, d (dem.fill.packing_file); checkpoint: resume a run (dem.fill.checkpoint_file) and "
                  "run dem.run.steps more"),
-      string_key("dem.fill.packing_file", "", "CSV with columns x, y, d (m), '#' comments; relative to the scene file"),
+      input_file_key("dem.fill.packing_file", "CSV with columns x, y, d (m), '#' comments; relative to the scene file"),
       number_key("dem.fill.slot_fraction", 0.3, "(0, 1]",
                  "feed-hopper slot width as a fraction of W (the benchmark's 0.3 W, centred)"),
       number_key("dem.fill.slot_height", kDerived, D::kLength, "(0, inf)",

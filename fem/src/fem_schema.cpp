@@ -8,10 +8,10 @@ namespace {
 // (fem_scene.cpp), refused with any other model. The elasticity is the Janbu keys' (K_ur = N).
 void add_lade_schema(Schema& s) {
   s.declare({
-      string_key("fem.material.lade_file", "",
-                 "Lade's constants from a TOML file with a [lade] table of the fem.material.lade key names "
-                 "(data/materials/table1_sand_lade.toml: the benchmark's Table 1 sand), relative to the scene; "
-                 "instead of the fem.material.lade keys"),
+      input_file_key("fem.material.lade_file",
+                     "Lade's constants from a TOML file with a [lade] table of the fem.material.lade key names "
+                     "(data/materials/table1_sand_lade.toml: the benchmark's Table 1 sand), relative to the scene; "
+                     "instead of the fem.material.lade keys"),
       number_key("fem.material.lade.collapse_modulus", kDerived, "(0, 1]",
                  "C (Table 1's C_c: 0.00028) of the collapse work W_c = C p_a (f_c/p_a^2)^p"),
       number_key("fem.material.lade.collapse_exponent", kDerived, "(0, 3]",
@@ -43,9 +43,9 @@ void add_lade_schema(Schema& s) {
 void add_fem_schema(Schema& s) {
   using D = Dimension;
   s.declare({
-      string_key("fem.material_file", "",
-                 "macro material TOML ([material] table, as silo calibrate writes), relative to the scene; "
-                 "replaces solid.density, phi_i, phi_w, phi_r and the fem.material strength and Janbu keys"),
+      input_file_key("fem.material_file",
+                     "macro material TOML ([material] table, as silo calibrate writes), relative to the scene; "
+                     "replaces solid.density, phi_i, phi_w, phi_r and the fem.material strength and Janbu keys"),
       string_key("fem.material.model", "mohr_coulomb", {"mohr_coulomb", "drucker_prager", "lade", "elastic"},
                  "plasticity: Mohr-Coulomb (benchmark Table 1), Drucker-Prager matched to it in plane "
                  "strain, Lade's (1977) double-hardening model (every fem.material.lade key required; "

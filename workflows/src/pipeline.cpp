@@ -495,16 +495,18 @@ fs::path output_folder(const Scene& pipe, const PipelineOptions& opt) {
   return out;
 }
 
-// The input files a stage scene may name, relative to itself. The stage runs a copy of its scene
-// in out/scenes, so it is handed each such file by its absolute path, and the file's content
-// joins the stage's key (an edited material file runs the stage again; its name alone would not).
+// The input files a stage scene names (KeySpec::input_file), relative to itself. The stage runs a
+// copy of its scene in out/scenes, so it is handed each such file by its absolute path, and the
+// file's content joins the stage's key (an edited material file runs the stage again; its name
+// alone would not).
 void pin_input_files(const Scene& scene, std::vector<std::string>& overrides, std::string& key_text) {
-  for (const char* key : {"fem.material_file", "fem.material.lade_file", "analytic.material_file", "dem.discs_file"}) {
-    if (!scene.has(key) || scene.string(key).empty()) continue;
+  for (const auto& [key, entry] : scene.entries()) {
+    const KeySpec* spec = full_schema().find(key);
+    if (!spec || !spec->input_file || scene.string(key).empty()) continue;
     const fs::path file = fs::absolute(scene.file_path(key)).lexically_normal();
     const auto text = read_text_file(file);
     if (!text) throw scene.error(key, "a readable file (" + file.string() + " cannot be read)");
-    overrides.push_back(std::string(key) + "=" + file.string());
+    overrides.push_back(key + "=" + file.string());
     key_text += fmt::format("{}_content={}\n", key, content_hash(*text));
   }
 }

@@ -37,6 +37,9 @@ struct KeySpec {
   bool max_inclusive = true;
   std::vector<std::string> choices;  ///< allowed strings (kString, kStringList)
   std::string help;
+  /// A string naming an input file, a relative path read from the scene file's folder
+  /// (Scene::file_path); a run that moves the scene (a pipeline stage) hands it over absolute.
+  bool input_file = false;
 
   /// "0 < value <= 90 deg", "one of: flat, hopper", "any"; used in every error message.
   std::string allowed_text() const;
@@ -108,6 +111,8 @@ KeySpec integer_key(std::string key, KeyDefault<std::int64_t> def, std::string_v
 KeySpec boolean_key(std::string key, KeyDefault<bool> def, std::string help);
 KeySpec string_key(std::string key, KeyDefault<std::string> def, std::string help);
 KeySpec string_key(std::string key, KeyDefault<std::string> def, std::vector<std::string> choices, std::string help);
+/// A string key naming an input file relative to the scene (KeySpec::input_file); "" for none.
+KeySpec input_file_key(std::string key, std::string help);
 KeySpec number_list_key(std::string key, KeyDefault<std::vector<double>> def, Dimension unit, std::string_view interval,
                         std::string help);
 KeySpec number_list_key(std::string key, KeyDefault<std::vector<double>> def, std::string_view interval,
