@@ -39,7 +39,7 @@ LadeParameters lade_constants(const Scene& s, bool lade) {
           key,
           "required with fem.material.model = \"lade\" (Lade 1977's constants have no defaults; "
           "Table 1: data/materials/table1_sand_lade.toml, or the keys of data/exercises/ex2_fill_fem_lade.toml)");
-    if (lade && !from_file && (k.required || s.given(key))) p.*(k.field) = s.number(key);
+    if (lade && !from_file) p.*(k.field) = s.number(key);  // the attraction has its default
   }
   return p;
 }
