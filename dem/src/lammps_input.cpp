@@ -7,6 +7,7 @@
 #include <string>
 
 #include "silo/core/error.hpp"
+#include "silo/core/units.hpp"
 
 namespace silo::dem {
 
@@ -118,7 +119,7 @@ std::string walls_text(const DemOptions& o, const std::string& pw) {
   }
   const FillOptions& f = o.fill;
   if (f.hopper_height > 0) {
-    const double spread = f.hopper_height * std::tan(f.hopper_angle_deg * 3.141592653589793 / 180.0);
+    const double spread = f.hopper_height * std::tan(f.hopper_angle_deg * kDeg);
     const double xl = f.slot_centre - 0.5 * f.slot_width, xr = f.slot_centre + 0.5 * f.slot_width;
     s += feed_wall_region("feed_left", xl, f.slot_height, -spread, f.hopper_height, true);
     s += feed_wall_region("feed_right", xr, f.slot_height, spread, f.hopper_height, false);

@@ -12,12 +12,14 @@
 
 #include "dem_filled_report.hpp"
 #include "dem_result_groups.hpp"
+#include "pipeline.hpp"
 #include "run_dem_discharge.hpp"
 #include "run_lammps_process.hpp"
 #include "runners.hpp"
 #include "silo/core/error.hpp"
 #include "silo/core/provenance.hpp"
 #include "silo/core/result_store.hpp"
+#include "silo/core/text_file.hpp"
 #include "silo/dem/dem_options.hpp"
 #include "silo/dem/discharge.hpp"
 #include "silo/dem/discharge_record.hpp"
@@ -32,23 +34,6 @@ namespace silo::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// FNV-1a of the input text (in.silo and the feed it includes): which deck computed the result.
-std::string input_hash(const dem::LammpsDeck& deck) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (const std::string* t : {&deck.input, &deck.feed})
-    for (unsigned char c : *t) {
-      h ^= c;
-      h *= 1099511628211ULL;
-    }
-  return fmt::format("{:016x}", h);
-}
-
-void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream f(file);
-  f << text;
-  if (!f) throw RunError("cannot write " + file.string());
-}
 
 double kinetic_energy(const dem::Particles& p) {
   double e = 0.0;
@@ -214,10 +199,13 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   o.fill.seed = seed;
   const dem::LammpsDeck deck = dem::lammps_deck(o, d);
 
+  // The folder is this run's alone: a dump left by an earlier run of the same result (a longer
+  // discharge, an interrupted run) would otherwise be read as a sample of this one.
   const fs::path work = ctx.output.string() + ".lammps";
+  fs::remove_all(work);
   fs::create_directories(work);
-  write_text(work / dem::LammpsFiles::kInput, deck.input);
-  write_text(work / dem::LammpsFiles::kFeed, deck.feed);
+  write_text_file_atomically(work / dem::LammpsFiles::kInput, deck.input, "LAMMPS input");
+  write_text_file_atomically(work / dem::LammpsFiles::kFeed, deck.feed, "LAMMPS feed");
   log << fmt::format("lammps: {} discs in {} feed batches of {} steps, dt = {:.4g} s; input in {}\n",
                      deck.schedule.placed, deck.schedule.batches.size(), deck.schedule.batch_steps, o.engine.dt,
                      work.string());
@@ -239,6 +227,14 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   log << fmt::format(
       "lammps: {} at t = {:.4g} s (kinetic energy per disc {:.3g} J/m, threshold {:.3g}); {} discs lost\n",
       fill.settled ? "settled" : "NOT settled", fill.settle_time, fill.ke_per_particle, fill.ke_threshold, lost);
+  // A disc LAMMPS lost (it left the box through a wall: a time step or stiffness the contacts
+  // cannot hold) leaves a silo that is not the scene's; the built-in engine stops on the same
+  // failure (dem.safety).
+  if (lost > 0)
+    throw RunError(
+        fmt::format("lammps: {} of {} discs were lost before the discharge (they left the box through a "
+                    "wall; see {}): lower dem.time_step.fraction or raise the wall stiffness",
+                    lost, deck.schedule.placed, (work / dem::LammpsFiles::kLog).string()));
 
   ResultWriter out(ctx.output);
   write_scene_group(out, scene);
@@ -251,7 +247,7 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   prov.write(out);
   out.set_attribute("/provenance", "engine", std::string("lammps"));
   out.set_attribute("/provenance", "lammps_version", lammps_version(work / dem::LammpsFiles::kLog));
-  out.set_attribute("/provenance", "lammps_input_hash", input_hash(deck));
+  out.set_attribute("/provenance", "lammps_input_hash", content_hash(deck.input + deck.feed));
   out.set_attribute("/provenance", "lammps_ranks", static_cast<std::int64_t>(ctx.ranks));
   scalar(out, "wall_time_s", prov.wall_time_s, "s", "wall time of the run");
   out.commit();
