@@ -3,6 +3,7 @@
 set(SILO_EMBED_HEADER ${SILO_GENERATED_DIR}/silo/embedded.hpp)
 file(GLOB silo_embedded_data RELATIVE ${PROJECT_SOURCE_DIR}/data CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/data/exercises/*.toml ${PROJECT_SOURCE_DIR}/data/pipelines/*.toml
+     ${PROJECT_SOURCE_DIR}/data/pipelines/accuracy/*.toml
      ${PROJECT_SOURCE_DIR}/data/calibration/*.toml)
 set(silo_embedded_paths "")
 foreach(rel ${silo_embedded_data})
@@ -38,6 +39,7 @@ add_library(silo_workflows
   src/full_schema.cpp
   src/pipeline.cpp
   src/pipeline_links.cpp
+  src/profile_accuracy.cpp
   src/compare.cpp
   src/design.cpp
   src/design_jobs.cpp

@@ -120,6 +120,38 @@ TEST(PipelineVariants, AFileTheSceneNamesIsReadBesideItAndKeysTheStage) {
   EXPECT_NE(missing.output.find("sand_lade.toml"), std::string::npos) << missing.output;
 }
 
+// A profile's measured cost in accuracy (pipeline.quick.accuracy, a file bench/profile_trade.py
+// writes) is checked before anything runs and quoted in the report, figure for figure; a file
+// that is missing or holds an unknown key is refused naming the pipeline key, with no output.
+TEST(PipelineAccuracy, TheMeasuredTradeIsQuotedAndABadFileRefusedBeforeAnythingRuns) {
+  const fs::path dir = scratch("accuracy");
+  std::ofstream(dir / "trade.toml") << "[profile_accuracy]\nname = \"measured in a test\"\n"
+                                    << "fem_filled_rms_relative = 0.0123\ntime_ratio = 14.5\n";
+  const fs::path file = write_fem_pipeline(dir, "acc", "ex1a_fem.toml", "accuracy = \"trade.toml\"\n");
+  const Outcome ok = run_silo("pipeline " + file.string() + " -o " + (dir / "out").string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  const std::string summary = read(dir / "out" / "summary.md");
+  EXPECT_NE(summary.find("## What the quick profile costs in accuracy"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("measured in a test"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| 1.23 % |"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| 14.5 |"), std::string::npos) << summary;
+
+  const fs::path missing = write_fem_pipeline(dir, "missing", "ex1a_fem.toml", "accuracy = \"nowhere.toml\"\n");
+  const Outcome m = run_silo("pipeline " + missing.string() + " -o " + (dir / "out_missing").string());
+  EXPECT_EQ(m.exit_code, 2) << m.output;
+  EXPECT_NE(m.output.find("pipeline.quick.accuracy"), std::string::npos) << m.output;
+  EXPECT_NE(m.output.find("nowhere.toml"), std::string::npos) << m.output;
+  EXPECT_FALSE(fs::exists(dir / "out_missing"));
+
+  std::ofstream(dir / "typo_trade.toml") << "[profile_accuracy]\nfem_filed_rms_relative = 0.01\n";
+  const fs::path typo = write_fem_pipeline(dir, "typo", "ex1a_fem.toml", "accuracy = \"typo_trade.toml\"\n");
+  const Outcome t = run_silo("pipeline " + typo.string() + " -o " + (dir / "out_typo").string());
+  EXPECT_EQ(t.exit_code, 2) << t.output;
+  EXPECT_NE(t.output.find("fem_filed_rms_relative"), std::string::npos) << t.output;
+  EXPECT_NE(t.output.find("typo_trade.toml"), std::string::npos) << t.output;
+  EXPECT_FALSE(fs::exists(dir / "out_typo"));
+}
+
 TEST(PipelineParts, PartsRunIntoTheirFoldersWithOneCacheAndOneReportWithTheScaleComparison) {
   const fs::path dir = scratch("parts");
   write_fem_pipeline(dir, "small", "ex1a_fem.toml", "");

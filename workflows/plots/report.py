@@ -787,6 +787,42 @@ def cost_section(results, reused, total_seconds):
             + ["", f"Total: {fmt(total_seconds, 's')}"])
 
 
+ACCURACY_ROWS = (  # key in the [profile_accuracy] table (bench/profile_trade.py), what it measures, unit
+    ("fem_filled_rms_relative", "FEM filled wall pressure: RMS difference over 10-90 % of the fill depth", "%"),
+    ("fem_discharge_rms_relative", "FEM discharge wall pressure: RMS difference", "%"),
+    ("dem_filled_rms_relative", "DEM filled wall pressure (ensemble mean): RMS difference", "%"),
+    ("dem_t1_rms_relative", "DEM wall pressure at t = 1 s: RMS difference", "%"),
+    ("flow_rate_relative", "DEM flow rate: relative difference", "%"),
+    ("flow_rate_se_relative", "DEM flow rate: standard error of that difference", "%"),
+    ("jammed_fraction_quick", "DEM discharge members that jammed, this profile", ""),
+    ("jammed_fraction_full", "DEM discharge members that jammed, full profile", ""),
+    ("phi_i_difference_deg", "calibrated phi_i: difference", "deg"),
+    ("members_rms_relative", "alone: fewer DEM members (subsets of the full ensemble)", "%"),
+    ("fem_fill_numerics_rms_relative", "alone: the FEM filling's mesh and layers", "%"),
+    ("fem_fill_material_rms_relative", "alone: the calibration's material, in the full FEM filling", "%"),
+    ("filled_verdict_agrees", "filled verdict the same as the full profile's (1 yes, 0 no)", ""),
+    ("time_ratio", "full profile's wall time / this profile's", ""),
+)
+
+
+def accuracy_section(path, profile):
+    """The profile's measured cost in accuracy against the full profile, quoted as measured."""
+    import tomllib
+    with open(path, "rb") as f:
+        t = tomllib.load(f)["profile_accuracy"]
+    rows = []
+    for key, label, unit in ACCURACY_ROWS:
+        if key in t:
+            v = t[key] * 100 if unit == "%" else t[key]
+            rows.append((label, f"{v:.3g}{' ' + unit if unit else ''}"))
+    source = t.get("name", "")
+    intro = (f"What the {profile} profile costs against the full one, as measured ({source}); a measurement "
+             "of one pair of runs, not of this run. Pressures are compared against the depth below the surface.")
+    cols = ["quantity (this profile against the full profile)", "measured"]
+    return (f"What the {profile} profile costs in accuracy", f"<p>{html.escape(intro)}</p>" + html_table(cols, rows),
+            [intro, ""] + md_table(cols, rows))
+
+
 def profile_section(results, state, title, figs_dir):
     img = profile_figure(results, state, title)
     if not img:
@@ -1011,6 +1047,7 @@ def parse_args():
     ap.add_argument("--silo", default="", help="the silo that ran the pipeline, e.g. 'silo 0.1.0, commit 1a2b3c4'")
     ap.add_argument("--reused", action="append", default=[],
                     help="a stage whose result the pipeline took from its cache (repeatable)")
+    ap.add_argument("--accuracy", default="", help="the profile's [profile_accuracy] file (bench/profile_trade.py)")
     ap.add_argument("stages", nargs="+")
     return ap.parse_args()
 
@@ -1026,6 +1063,7 @@ def main():
         verdict_section(consistency if a.validation == "same_material" else None, cal, results),
         consistency_section(consistency, a.validation, figs_dir) if consistency is not None else None,
         cost_section(results, a.reused, a.total_seconds),
+        accuracy_section(a.accuracy, a.profile) if a.accuracy else None,
         profile_section(results, "filled", "Wall pressures after filling", figs_dir),
         profile_section(results, "discharge", "Wall pressures during discharge", figs_dir),
         instants_section(results, figs_dir),

@@ -3,6 +3,7 @@
 #include "child_run.hpp"
 #include "ensemble.hpp"
 #include "pipeline_links.hpp"
+#include "profile_accuracy.hpp"
 #include "stage_cache.hpp"
 
 #include <fcntl.h>
@@ -87,6 +88,11 @@ std::vector<KeySpec> profile_keys(const std::string& profile) {
     rows.push_back(integer_key(k + "_seeds", 1, "[1, 1000]",
                                fmt::format("{} profile: ensemble members of the {} stage", profile, st.name)));
   }
+  rows.push_back(string_key(
+      fmt::format("pipeline.{}.accuracy", profile), std::string(""),
+      fmt::format("{} profile: file of this profile's answers measured against the full profile's "
+                  "(bench/profile_trade.sh writes it), relative to this file; the report quotes it; empty: none",
+                  profile)));
   rows.push_back(string_list_key(
       fmt::format("pipeline.{}.fem_fill_variants", profile), none, {},
       fmt::format("{} profile: variants of the FEM filling, each \"NAME: KEY=VALUE; KEY=VALUE\" (e.g. "
@@ -688,14 +694,18 @@ std::string pipeline_consistency(const std::vector<Stage>& stages, std::vector<P
 // report.html and summary.md by the embedded report script (workflows/plots/report.py).
 void write_report(const std::vector<Stage>& stages, const std::vector<std::string>& reused, const fs::path& out,
                   const std::string& profile, double total_seconds, const std::string& verdict,
-                  const fs::path& consistency_file, bool same_material, std::ostream& log) {
+                  const fs::path& consistency_file, bool same_material, const std::optional<std::string>& accuracy,
+                  std::ostream& log) {
   const fs::path script = out / "cache" / "report.py";
   write_text_file_atomically(script, std::string(embedded::report_py), "pipeline report script");
+  const fs::path accuracy_file = out / "cache" / "profile_accuracy.toml";
+  if (accuracy) write_text_file_atomically(accuracy_file, *accuracy, "profile accuracy");
   std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' --out '{}' --profile {} --total-seconds {:.1f}", SILO_PYTHON,
                                 script.string(), out.string(), profile, total_seconds);
   if (!verdict.empty()) cmd += fmt::format(" --consistency '{}'", consistency_file.string());
   cmd += fmt::format(" --validation {}", same_material ? "same_material" : "reproduction");
   cmd += fmt::format(" --silo 'silo {}, commit {}'", silo_version(), silo_git_commit());
+  if (accuracy) cmd += fmt::format(" --accuracy '{}'", accuracy_file.string());
   for (const auto& name : reused) cmd += " --reused " + name;
   for (const auto& st : stages) cmd += fmt::format(" '{}={}'", st.name, st.result.string());
   const fs::path report_log = out / "logs" / "report.log";
@@ -844,6 +854,7 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
     throw InputError(
         fmt::format("{}: profile '{}' names no stage scene (pipeline.{}.<stage>)", origin, profile, profile));
   if (same_material) link_scenes(parsed, log);
+  const std::optional<std::string> accuracy = read_profile_accuracy(pipe, profile, file, file.empty(), origin);
   // The output folder only once every stage's scene has been read and checked: a refused pipeline
   // leaves nothing behind.
   const fs::path out = output_folder(pipe, opt);
@@ -863,7 +874,8 @@ int run_pipeline(const fs::path& file, const PipelineOptions& opt, std::ostream&
   const std::string verdict = pipeline_consistency(stages, parsed, consistency_file, same_material, log);
   if (const int sig = stop_signal()) throw Interrupted(sig, "pipeline");
   if (pipe.boolean("pipeline.report"))
-    write_report(stages, reused, out, profile, total.seconds(), verdict, consistency_file, same_material, log);
+    write_report(stages, reused, out, profile, total.seconds(), verdict, consistency_file, same_material, accuracy,
+                 log);
   return 0;
 }
 
