@@ -76,9 +76,12 @@ LammpsSnapshot read_lammps_dump(const std::filesystem::path& file, const std::ve
   LammpsSnapshot s;
   std::string line;
   Columns c;
+  std::int64_t declared = -1;  // ITEM: NUMBER OF ATOMS: a dump cut short reads as fewer discs otherwise
   while (std::getline(in, line)) {
     if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
       in >> s.step;
+    } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
+      in >> declared;
     } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
       std::istringstream names(line.substr(11));
       std::string n;
@@ -90,6 +93,7 @@ LammpsSnapshot read_lammps_dump(const std::filesystem::path& file, const std::ve
   const std::size_t ix = c("x", file), iy = c("y", file), ivx = c("vx", file), ivy = c("vy", file),
                     iw = c("omegaz", file), ifx = c("fx", file), ify = c("fy", file), ir = c("radius", file),
                     im = c("mass", file);
+  const std::size_t iid = c("id", file);
   std::vector<double> row(c.at.size());
   Particles& p = s.particles;
   while (std::getline(in, line)) {
@@ -97,7 +101,7 @@ LammpsSnapshot read_lammps_dump(const std::filesystem::path& file, const std::ve
     std::istringstream ls(line);
     for (double& v : row)
       if (!(ls >> v)) throw RunError(fmt::format("{}: a short row: '{}'", file.string(), line));
-    s.ids.push_back(static_cast<std::int64_t>(row[c("id", file)]));
+    s.ids.push_back(static_cast<std::int64_t>(row[iid]));
     const double d = 2.0 * row[ir];
     // rho from the dumped mass, so that add() gives back LAMMPS' m = rho pi r^2 exactly enough.
     p.add(row[ix], row[iy], d, row[im] / (std::numbers::pi * row[ir] * row[ir]), row[ivx], row[ivy]);
@@ -109,6 +113,10 @@ LammpsSnapshot read_lammps_dump(const std::filesystem::path& file, const std::ve
     p.fy.back() = row[ify];
     add_contacts(row, c, file, static_cast<std::int32_t>(p.size() - 1), walls, outlet_width, s.contacts);
   }
+  if (declared < 0) throw RunError(fmt::format("{}: not a LAMMPS dump (no ITEM: NUMBER OF ATOMS)", file.string()));
+  if (static_cast<std::int64_t>(p.size()) != declared)
+    throw RunError(fmt::format("{}: the dump declares {} atoms and holds {} rows (cut short?)", file.string(), declared,
+                               p.size()));
   return s;
 }
 

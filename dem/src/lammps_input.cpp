@@ -130,6 +130,18 @@ std::string walls_text(const DemOptions& o, const std::string& pw) {
 }
 
 // Settling as fill_and_settle: the criterion is not checked before min_settle_time after the feed.
+// dem.safety.speed_limit as the built-in engine applies it (dem/src/engine.cpp): a disc faster
+// than the limit means a blow-up, and the run stops with an error. Checked every 100 steps: a
+// blow-up grows by orders of magnitude within a few steps, so it is caught long before the
+// limit's value matters; fix halt's message names the fix, which run_lammps.cpp reads back.
+std::string speed_limit_text(const DemOptions& o) {
+  std::string s = "variable disc_speed atom sqrt(vx*vx+vy*vy)\ncompute fastest all reduce max v_disc_speed\n";
+  s += "variable fastest equal c_fastest\n";
+  s += fmt::format("fix {} all halt 100 v_fastest > {:.17g} error hard message yes\n", kLammpsSpeedLimitFix,
+                   o.engine.speed_limit);
+  return s;
+}
+
 std::string settle_text(const DemOptions& o, std::int64_t feed_steps, double ke_threshold) {
   const double dt = o.engine.dt;
   const std::int64_t check = std::max<std::int64_t>(1, std::llround(o.fill.check_interval / dt));
@@ -300,6 +312,7 @@ LammpsDeck lammps_deck(const DemOptions& o, const DischargeRunOptions& d) {
   s += "fix nve all nve/sphere disc\nfix flat all enforce2d\n";
   s += fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n", o.engine.skin);
   s += fmt::format("timestep {:.17g}\nthermo_modify lost ignore norm no\n", o.engine.dt);
+  s += speed_limit_text(o);
   s += fmt::format("include {}\n", LammpsFiles::kFeed);
   s += settle_text(o, deck.feed_steps, ke_threshold);
   s += write_dump(LammpsFiles::kSettled, o.silo.hopper_height > 0);

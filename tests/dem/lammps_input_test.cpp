@@ -191,5 +191,30 @@ TEST(LammpsDump, ContactsAreTheDiscsForceOnTheRightSegment) {
   EXPECT_LT(walls[s.contacts[2].segment].ax + walls[s.contacts[2].segment].bx, 0.0);  // the left base part
 }
 
+// A dump cut short (a run killed while writing, a full disc) holds fewer rows than it declares:
+// it must not read as a silo with fewer discs.
+TEST(LammpsDump, ADumpWithFewerRowsThanItDeclaresIsAnError) {
+  const std::filesystem::path f = std::filesystem::temp_directory_path() / "silo_lammps_short_dump_test.dump";
+  {
+    std::ofstream out(f);
+    out << "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS ff ff pp\n-1 1\n0 1\n-0.5 0.5\n"
+        << "ITEM: ATOMS id x y vx vy omegaz fx fy radius mass\n"
+        << "1 0.1 0.05 0 0 0 0 0 0.05 7.85\n"
+        << "2 -0.2 0.05 0 0 0 0 0 0.05 7.85\n";
+  }
+  SiloGeometry g;
+  g.width = 1.0;
+  g.height = 1.0;
+  g.outlet_width = 0.4;
+  const auto walls = build_silo_walls(g);
+  try {
+    read_lammps_dump(f, walls, g.outlet_width);
+    ADD_FAILURE() << "a dump declaring 3 atoms with 2 rows was read";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares 3 atoms and holds 2 rows"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(f);
+}
+
 }  // namespace
 }  // namespace silo::dem

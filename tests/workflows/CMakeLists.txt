@@ -74,6 +74,21 @@ add_test(NAME lammps_check_refuses_rolling_resistance
                  --set dem.contact.pp.rolling_friction=0.1)
 set_tests_properties(lammps_check_refuses_rolling_resistance PROPERTIES LABELS "default;lammps"
   PASS_REGULAR_EXPRESSION "dem.contact.pp.rolling_friction: not available with --engine lammps")
+# Keys the LAMMPS input does not apply are refused where a scene gives them.
+add_test(NAME lammps_refuses_overlap_stop
+         COMMAND $<TARGET_FILE:silo> check ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml --engine lammps
+                 --set dem.safety.overlap_stop=0.7)
+set_tests_properties(lammps_refuses_overlap_stop PROPERTIES LABELS "default;lammps"
+  PASS_REGULAR_EXPRESSION "dem.safety.overlap_stop: not available with --engine lammps")
+# dem.safety.speed_limit stops a LAMMPS run as it stops the built-in engine's: here a limit below
+# the feed's inlet speed, so that the first check (100 steps in) halts the run with the key named.
+add_test(NAME lammps_speed_limit_stops_the_run
+         COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/lammps_speed_limit.h5 --engine lammps
+                 --set dem.safety.speed_limit=0.01)
+set_tests_properties(lammps_speed_limit_stops_the_run PROPERTIES LABELS "default;lammps" TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "a disc exceeded dem.safety.speed_limit = 0.01 m/s"
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 add_test(NAME lammps_engine_name_checked
          COMMAND $<TARGET_FILE:silo> run ${PROJECT_SOURCE_DIR}/data/dem/small_silo.toml
                  -o ${CMAKE_CURRENT_BINARY_DIR}/lammps_refused.h5 --engine lammmps)

@@ -233,6 +233,13 @@ std::vector<std::string> member_arguments(const fs::path& scene_path, const RunC
   return args;
 }
 
+// Members at once: a LAMMPS member runs --ranks processes of its own, so that many fewer start
+// together (members x ranks <= threads, at least one member) and the cores are not oversubscribed.
+int member_jobs(const RunContext& ctx) {
+  const int processes_each = ctx.engine == "lammps" ? std::max(1, ctx.ranks) : 1;
+  return ensemble_jobs(ctx.seeds, std::max(1, ctx.threads / processes_each));
+}
+
 // Runs every member, `jobs` at a time, each as a child `silo` into `work`. A member that fails
 // is reported and the others go on. A stop signal stops the running members and throws
 // Interrupted.
@@ -241,7 +248,7 @@ std::vector<MemberOutcome> run_members_in_children(const fs::path& scene_path, c
                                                    const WallClock& clock) {
   std::ostream& log = *ctx.log;
   const int n = ctx.seeds;
-  const int jobs = ensemble_jobs(n, ctx.threads);
+  const int jobs = member_jobs(ctx);
   const int threads_each = ensemble_threads_per_member(n, ctx.threads);
   std::vector<MemberOutcome> outcomes(static_cast<std::size_t>(n));
   std::vector<WallClock> started(static_cast<std::size_t>(n));
@@ -428,7 +435,7 @@ int run_ensemble(const fs::path& scene_path, const Scene& scene, const RunContex
     if (!gathers) return 0;  // this rank's members are with rank 0
   } else {
     log << fmt::format("ensemble: {} members (seeds {}..{}), {} at a time with {} thread(s) each\n", n, base_seed,
-                       base_seed + static_cast<std::uint64_t>(n) - 1, ensemble_jobs(n, ctx.threads),
+                       base_seed + static_cast<std::uint64_t>(n) - 1, member_jobs(ctx),
                        ensemble_threads_per_member(n, ctx.threads));
     members = run_members_in_children(scene_path, ctx, work, base_seed, clock);
   }

@@ -184,6 +184,43 @@ bool report_lammps_discharge(const fs::path& work, const dem::LammpsDischargePla
 
 }  // namespace
 
+namespace {
+
+// Keys the LAMMPS input does not apply: refused where the scene gives them, said in the log
+// where they hold their defaults (a scene models only what it asks for, and what it asks
+// for is either done or refused).
+void refuse_unapplied_keys(const Scene& scene, std::ostream& log) {
+  if (scene.given("dem.safety.overlap_stop"))
+    throw InputError(fmt::format(
+        "{}: dem.safety.overlap_stop: not available with --engine lammps: LAMMPS has no limit on a contact's "
+        "overlap (a blow-up stops the run by dem.safety.speed_limit or as lost discs); remove the key or run it "
+        "with --engine builtin",
+        scene.origin()));
+  if (scene.given("dem.output.checkpoint") && scene.boolean("dem.output.checkpoint"))
+    throw InputError(fmt::format(
+        "{}: dem.output.checkpoint: not available with --engine lammps: a LAMMPS run writes no silo checkpoint; "
+        "allowed: false",
+        scene.origin()));
+  log << "lammps: not applied: dem.safety.overlap_stop (LAMMPS has no overlap limit; dem.safety.speed_limit and "
+         "the lost-disc check stop a blow-up) and dem.output.checkpoint (no checkpoint is written)\n";
+}
+
+// LAMMPS' own failure, or the speed limit's stop told as the built-in engine tells it.
+void run_lammps_checked(const fs::path& work, int ranks, double speed_limit, std::ostream& log) {
+  try {
+    run_lammps_process(work, dem::LammpsFiles::kInput, dem::LammpsFiles::kLog, ranks, log);
+  } catch (const RunError& e) {
+    const std::string what = e.what();
+    if (what.find(dem::kLammpsSpeedLimitFix) == std::string::npos) throw;
+    throw RunError(
+        fmt::format("lammps: a disc exceeded dem.safety.speed_limit = {} m/s (a blow-up: lower "
+                    "dem.time_step.fraction or check the contact stiffness); {}",
+                    speed_limit, what));
+  }
+}
+
+}  // namespace
+
 int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   std::ostream& log = *ctx.log;
   dem::DemOptions o = dem::dem_options(scene);
@@ -193,6 +230,7 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   } catch (const InputError& e) {
     throw InputError(scene.origin() + ": " + e.what());
   }
+  refuse_unapplied_keys(scene, log);
   if (ctx.check_only) return 0;
   const std::uint64_t seed = ctx.seed.value_or(static_cast<std::uint64_t>(scene.integer("scene.seed")));
   o.fill.diameters = dem::sample_diameters(o.sizes, static_cast<std::size_t>(o.count), seed);
@@ -214,7 +252,7 @@ int run_lammps_scene(const Scene& scene, const RunContext& ctx) {
   prov.threads = 1;
   prov.command = ctx.command;
   WallClock clock;
-  run_lammps_process(work, dem::LammpsFiles::kInput, dem::LammpsFiles::kLog, ctx.ranks, log);
+  run_lammps_checked(work, ctx.ranks, o.engine.speed_limit, log);
   const double lammps_wall_s = clock.seconds();
 
   const std::vector<dem::WallSegment> walls = dem::build_silo_walls(o.silo);

@@ -58,6 +58,10 @@ struct LammpsFiles {
   static std::string discharge(std::int64_t k);  ///< the discharge's sample k, "discharge_<k>.dump"
 };
 
+/// The ID of the fix that stops a LAMMPS run whose fastest disc exceeds dem.safety.speed_limit;
+/// LAMMPS' error message names it.
+inline constexpr const char* kLammpsSpeedLimitFix = "silo_speed_limit";
+
 /// The walls whose contacts are dumped, in the order of their dump columns.
 inline constexpr const char* kLammpsContactWalls[] = {"left", "right", "base", "hopper_left", "hopper_right"};
 
