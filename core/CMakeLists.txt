@@ -7,6 +7,7 @@ silo_add_module(core SOURCES
   src/result_store.cpp
   src/provenance.cpp
   src/wall_profile.cpp
+  src/outlet_offset.cpp
   src/janssen.cpp
   src/en1991_4.cpp
   src/hopper.cpp

@@ -1,5 +1,7 @@
 #include "silo/core/analytic_options.hpp"
 
+#include "silo/core/outlet_offset.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -19,16 +21,9 @@ namespace {
 void read_outlet_offset(const Scene& s, AnalyticOptions& o) {
   o.outlet_offset = s.number("geometry.outlet_offset");
   if (o.outlet_offset == 0.0) return;
-  const double limit = 0.5 * (o.width - o.outlet_width);
-  if (o.outlet_offset > limit * (1.0 + 1e-12) || (o.hopper && o.outlet_offset >= limit))
-    throw s.error("geometry.outlet_offset",
-                  fmt::format("the outlet must lie within the base (allowed: 0 <= outlet_offset {} (geometry.width - "
-                              "geometry.outlet_width)/2 = {} m)",
-                              o.hopper ? "<" : "<=", limit));
-  if (o.axisymmetric)
-    throw s.error("geometry.outlet_offset",
-                  "0 with geometry.shape = \"axisymmetric\" (a circular silo with an eccentric outlet is not "
-                  "axisymmetric; allowed with outlet_offset > 0: geometry.shape = \"plane\")");
+  const std::string bad = outlet_offset_violation(o.outlet_offset, o.width, o.outlet_width, o.hopper);
+  if (!bad.empty()) throw s.error("geometry.outlet_offset", bad);
+  if (o.axisymmetric) throw s.error("geometry.outlet_offset", kOutletOffsetAxisymmetric);
 }
 
 void read_geometry(const Scene& s, AnalyticOptions& o) {

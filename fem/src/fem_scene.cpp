@@ -3,6 +3,7 @@
 #include "silo/core/units.hpp"
 
 #include "silo/core/macro_material_io.hpp"
+#include "silo/core/outlet_offset.hpp"
 #include "silo/fem/lade_file.hpp"
 
 #include <algorithm>
@@ -79,18 +80,11 @@ LadeParameters lade_parameters(const Scene& s, bool lade) {
 double read_outlet_offset(const Scene& s) {
   const double e = s.number("geometry.outlet_offset");
   if (e == 0.0) return 0.0;
-  const double w = s.number("geometry.width"), b = s.number("geometry.outlet_width");
-  const double limit = 0.5 * (w - b);
   const bool hopper = s.string("geometry.bottom") == "hopper";
-  if (e > limit * (1.0 + 1e-12) || (hopper && e >= limit))
-    throw s.error("geometry.outlet_offset", "0 <= outlet_offset " + std::string(hopper ? "<" : "<=") +
-                                                " (geometry.width - geometry.outlet_width)/2 = " + num(limit) +
-                                                " m (the outlet must lie within the base" +
-                                                (hopper ? "; a hopper wall needs a run > 0" : "") + ")");
-  if (s.string("geometry.shape") == "axisymmetric")
-    throw s.error("geometry.outlet_offset",
-                  "0 with geometry.shape = \"axisymmetric\" (a circular silo with an eccentric outlet is not "
-                  "axisymmetric; allowed with outlet_offset > 0: geometry.shape = \"plane\")");
+  const std::string bad =
+      outlet_offset_violation(e, s.number("geometry.width"), s.number("geometry.outlet_width"), hopper);
+  if (!bad.empty()) throw s.error("geometry.outlet_offset", bad);
+  if (s.string("geometry.shape") == "axisymmetric") throw s.error("geometry.outlet_offset", kOutletOffsetAxisymmetric);
   if (s.string("fem.mesh.symmetry") == "half")
     throw s.error("fem.mesh.symmetry",
                   "\"auto\" or \"full\" with geometry.outlet_offset = " + num(e) +

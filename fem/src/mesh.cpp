@@ -6,6 +6,7 @@
 #include <string>
 
 #include "silo/core/error.hpp"
+#include "silo/core/outlet_offset.hpp"
 
 namespace silo::fem {
 
@@ -137,9 +138,9 @@ Mesh make_silo_mesh(const SiloMeshOptions& o) {
   if (o.outlet_offset != 0.0 && o.half)
     throw InputError("geometry.outlet_offset = " + std::to_string(o.outlet_offset) +
                      " m with a half model: an off-centre outlet needs fem.mesh.symmetry = \"full\" (or \"auto\")");
-  if (std::abs(o.outlet_offset) > 0.5 * (o.width - o.outlet_width) * (1.0 + 1e-12))
-    throw InputError("geometry.outlet_offset = " + std::to_string(o.outlet_offset) +
-                     " m puts the outlet past the wall: allowed 0 <= outlet_offset <= (width - outlet_width)/2");
+  if (const std::string bad = outlet_offset_violation(std::abs(o.outlet_offset), o.width, o.outlet_width, o.hopper);
+      !bad.empty())
+    throw InputError("geometry.outlet_offset = " + std::to_string(o.outlet_offset) + " m: allowed " + bad);
   const int n_half = o.half ? o.nx : o.nx / 2;
   std::vector<double> xs = graded(0.5 * o.width, n_half, std::max(1.0, o.grading));
   const double xb_edge = 0.5 * o.outlet_width;
