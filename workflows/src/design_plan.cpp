@@ -14,6 +14,7 @@
 #include "silo/core/error.hpp"
 #include "silo/core/lateral_pressure_ratio.hpp"
 #include "silo/core/macro_material_io.hpp"
+#include "silo/core/outlet_offset.hpp"
 #include "silo/core/text_file.hpp"
 #include "silo/core/units.hpp"
 #include "stage_cache.hpp"
@@ -52,7 +53,7 @@ std::string number_text(double v) { return fmt::format("{:g}", v); }
 // it over a hopper (each hopper wall needs a run); refused naming the sweep key.
 void check_eccentricity(const Scene& s, double e, double w, double b, bool hopper) {
   const double limit = 0.5 * (1.0 - b / w);
-  if (e > limit * (1.0 + 1e-12) || (hopper && e >= limit))
+  if (!outlet_offset_violation(e * w, w, b, hopper).empty())  // the scenes' rule (core/outlet_offset.hpp)
     throw s.error("design.outlet_eccentricities",
                   fmt::format("e_o/d_c = {:g} puts the outlet (B = {:g} m) past the wall of the d_c = {:g} m silo; "
                               "allowed: 0 <= e_o/d_c {} (1 - B/d_c)/2 = {:g}",
