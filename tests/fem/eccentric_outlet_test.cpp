@@ -239,5 +239,42 @@ TEST(EccentricOutlet, EccentricHopperDischargesInMassFlowOnBothWalls) {
     }
 }
 
+// The other side of the rule: mass flow needs both hopper walls sliding. e_o = 1.5 m over a 2 m
+// hopper in the 5 m silo with B = 1 m: the right wall at atan(0.5/2) = 14 deg from the vertical,
+// inside Jenike's plane-flow limit of the sand (46 deg), the left at atan(3.5/2) = 60 deg, past
+// it. The solid must stand on the shallow wall (not sliding at its foot) and the whole be funnel
+// flow, which a classification that looked at the steep wall alone would call mass flow.
+TEST(EccentricOutlet, AShallowWallPastJenikesLimitMakesTheEccentricHopperFunnelFlow) {
+  FillOptions o = test::table1_sand_silo(true);
+  o.mesh.half = false;
+  o.mesh.nx = 20;
+  o.mesh.hopper_height = 2.0;
+  o.mesh.mean_fill_height = 10.0;
+  o.mesh.outlet_offset = 1.5;
+  // Backtracking at every iteration: under the watchdog the first gravity step of this squat
+  // eccentric hopper does not converge (the filling has no watchdog-to-backtracking fallback;
+  // silo design sets the same for eccentric cases, docs/design.md).
+  o.solver.watchdog = 0;
+  const double limit = jenike_mass_flow_limit(o.phi, std::atan(o.wall_mu), true);
+  EXPECT_LT(std::atan(0.5 / 2.0), limit);
+  EXPECT_GT(std::atan(3.5 / 2.0), limit);
+  DischargeOptions d;
+  d.psi = 5.0 * kDeg;  // the exercise hopper's choice (ex3_discharge_fem.toml): at psi = 0 the rate problem cycles
+  const DischargeResult r = run_discharge(o, d);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_FALSE(r.mass_flow);
+  ASSERT_FALSE(r.left_wall_flow.empty());
+  bool left_stands = false;
+  for (const auto& w : r.left_wall_flow)
+    if (w.kind == WallKind::kHopper && w.z < 0.5 * o.mesh.hopper_height && !w.sliding) left_stands = true;
+  EXPECT_TRUE(left_stands) << "the shallow wall's lower half slides everywhere";
+  // The steep wall slides: a classification that read it alone would say mass flow, so the
+  // funnel flow above comes from the shallow wall.
+  for (const auto& w : r.wall_flow)
+    if (w.kind == WallKind::kHopper && w.z < o.mesh.hopper_height - 1e-9) {
+      EXPECT_TRUE(w.sliding) << "z = " << w.z;
+    }
+}
+
 }  // namespace
 }  // namespace silo::fem
