@@ -367,6 +367,31 @@ TEST(Cli, FemReadsACalibratedMaterialUnchanged) {
   EXPECT_NE(missing.output.find("fem.material_file"), std::string::npos) << missing.output;
 }
 
+// A full model of a centred hopper is symmetric about its axis: every window figure written for
+// the left wall (the one an eccentric outlet loads differently) equals the right wall's, to the
+// Newton tolerance's share of the pressures (1e-9 of the force scale; 1e-6 relative leaves room
+// for the two sides' different round-off in the window sums).
+TEST(Cli, FullModelWritesTheLeftWallsWindowFiguresAsTheRightsWhenCentred) {
+  const fs::path dir = scratch("left_wall");
+  fs::create_directories(dir);
+  const Outcome o = run_silo("run " + (source_dir() / "data/exercises/ex3_discharge_fem.toml").string() +
+                             " --no-plot --set fem.mesh.symmetry=full --set fem.mesh.nx=12 --set fem.mesh.ny=36 -o " +
+                             (dir / "full.h5").string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const auto j = nlohmann::json::parse(run_silo("show --json " + (dir / "full.h5").string()).output);
+  const auto& sc = j["scalars"];
+  std::size_t compared = 0;
+  for (const char* name :
+       {"transition_window_hopper_filled", "transition_window_hopper_discharge", "outlet_window_pressure_filled",
+        "outlet_window_pressure_discharge", "discharge_window_pressure_ratio_max"}) {
+    ASSERT_TRUE(sc.contains(name) && sc.contains(std::string("left_") + name)) << name << "\n" << j.dump();
+    const double right = sc[name].get<double>(), left = sc[std::string("left_") + name].get<double>();
+    EXPECT_NEAR(left, right, 1e-6 * std::max(1.0, std::abs(right))) << name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 5u);
+}
+
 TEST(Cli, AnalyticReadsACalibratedMaterialUnchanged) {
   const fs::path dir = scratch("analytic_material");
   fs::create_directories(dir);

@@ -348,6 +348,38 @@ void write_windows(ResultWriter& out, const std::string& g, const std::vector<fe
   out.set_attribute(g, "label", label);
 }
 
+// The largest rise and ratio of a wall's window means on its vertical part; `prefix` "" and
+// `wall` "" for the right wall, "left_" and "left " for the left one of a full model.
+void write_window_extremes(ResultWriter& out, const fem::DischargePressures& dp, const std::string& prefix,
+                           const std::string& wall) {
+  out.write_scalar(
+      prefix + "discharge_window_pressure_change_max",
+      {dp.window_change_max, "Pa",
+       fmt::format("largest rise of a window-mean wall pressure, {}vertical wall (mesh-objective)", wall)});
+  out.write_scalar(prefix + "discharge_window_pressure_change_z0",
+                   {dp.window_change_z0, "m", "its window's lower end"});
+  out.write_scalar(prefix + "discharge_window_pressure_change_z1",
+                   {dp.window_change_z1, "m", "its window's upper end"});
+  out.write_scalar(
+      prefix + "discharge_window_pressure_ratio_max",
+      {dp.window_ratio_max, "",
+       fmt::format("largest ratio of window-mean wall pressures, discharge / filled, {}vertical wall", wall)});
+  out.write_scalar(prefix + "discharge_window_pressure_ratio_z0", {dp.window_ratio_z0, "m", "its window's lower end"});
+}
+
+// A hopper wall's window means at the transition and the outlet, filled and at flow initiation.
+void write_hopper_windows(ResultWriter& out, const fem::DischargePressures& dp, const std::string& prefix,
+                          const std::string& wall) {
+  write_state_pair(out, prefix + "transition_window_vertical", dp.transition_vertical_filled,
+                   dp.transition_vertical_discharge, "Pa",
+                   fmt::format("window mean on the {}vertical wall just above the transition", wall));
+  write_state_pair(out, prefix + "transition_window_hopper", dp.transition_hopper_filled,
+                   dp.transition_hopper_discharge, "Pa",
+                   fmt::format("window mean on the {}hopper wall just below the transition", wall));
+  write_state_pair(out, prefix + "outlet_window_pressure", dp.outlet_window_filled, dp.outlet_window_discharge, "Pa",
+                   fmt::format("window mean on the {}hopper wall at the outlet", wall));
+}
+
 // Mesh-objective figures (fem/wall_windows.hpp): window means of the wall pressure, filled and
 // at flow initiation, and their change.
 void write_window_pressures(ResultWriter& out, const fem::DischargePressures& dp, bool hopper) {
@@ -360,22 +392,8 @@ void write_window_pressures(ResultWriter& out, const fem::DischargePressures& dp
     write_pressure_change(out, "/profiles/discharge/fem_right_windows_change",
                           fem::window_pressure_change(dp.windows_filled, dp.windows_discharge),
                           "discharge - filled, right wall, window means");
-  out.write_scalar(
-      "discharge_window_pressure_change_max",
-      {dp.window_change_max, "Pa", "largest rise of a window-mean wall pressure, vertical wall (mesh-objective)"});
-  out.write_scalar("discharge_window_pressure_change_z0", {dp.window_change_z0, "m", "its window's lower end"});
-  out.write_scalar("discharge_window_pressure_change_z1", {dp.window_change_z1, "m", "its window's upper end"});
-  out.write_scalar(
-      "discharge_window_pressure_ratio_max",
-      {dp.window_ratio_max, "", "largest ratio of window-mean wall pressures, discharge / filled, vertical wall"});
-  out.write_scalar("discharge_window_pressure_ratio_z0", {dp.window_ratio_z0, "m", "its window's lower end"});
-  if (!hopper) return;
-  write_state_pair(out, "transition_window_vertical", dp.transition_vertical_filled, dp.transition_vertical_discharge,
-                   "Pa", "window mean on the vertical wall just above the transition");
-  write_state_pair(out, "transition_window_hopper", dp.transition_hopper_filled, dp.transition_hopper_discharge, "Pa",
-                   "window mean on the hopper wall just below the transition");
-  write_state_pair(out, "outlet_window_pressure", dp.outlet_window_filled, dp.outlet_window_discharge, "Pa",
-                   "window mean on the hopper wall at the outlet");
+  write_window_extremes(out, dp, "", "");
+  if (hopper) write_hopper_windows(out, dp, "", "");
 }
 
 // The resultants per wall part (fem/wall_windows.hpp) of one state ("filled", "discharge"), of
@@ -454,6 +472,8 @@ void write_left_wall_discharge(ResultWriter& out, const fem::FillOptions& o, con
   write_windows(out, "/profiles/discharge/fem_left_windows", dp.windows_discharge, wl + ", flow initiated");
   write_resultants(out, dp.resultants_filled, "filled", true);
   write_resultants(out, dp.resultants_discharge, "discharge", true);
+  write_window_extremes(out, dp, "left_", "left ");
+  if (o.mesh.hopper) write_hopper_windows(out, dp, "left_", "left ");
   out.write_scalar("left_effective_transition_height",
                    {dr.left_effective_transition_height, "m",
                     "height where the flow channel meets the left wall (0: mass flow, NaN: flow does not reach it)"});
