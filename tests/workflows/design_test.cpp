@@ -293,6 +293,11 @@ TEST(Design, TinyExampleWithAnEccentricOutletReportsTheWorseWallAndWhatEnDoesNot
     EXPECT_EQ(notes[i].find("5.2.4") != std::string::npos, eccentric) << notes[i];
   }
   EXPECT_NE(notes[3].find("asymmetric hopper"), std::string::npos) << notes[3];
+  // EN's discharge patch factor grows with the eccentricity, E = 2 e / d_c with e = max(e_f, e_o)
+  // (EN 1991-4 5.2.2.2): each eccentric case's above its centred twin's.
+  const std::vector<double> c_pe = read(r, "/cases/en_patch_c_pe");
+  ASSERT_EQ(c_pe.size(), 4u);
+  for (std::size_t i = 0; i < 4; i += 2) EXPECT_GT(c_pe[i + 1], c_pe[i]) << "cases " << i << ", " << i + 1;
   for (const char* s : {"filled", "discharge"}) {
     const auto wall = read(r, std::string("/cases/ratio_fem_en_") + s + "_wall");
     const auto hop = read(r, std::string("/cases/ratio_fem_en_") + s + "_hopper");

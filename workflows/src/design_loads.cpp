@@ -204,6 +204,8 @@ CaseLoads read_case_loads(const fs::path& fem_result, const fs::path& analytic_r
     out.fem_k = scalar_or_nan(fem, "k_global");
     out.en_large_eccentricity = scalar_or_nan(an, "en_large_eccentricity") == 1.0;
     out.en_hopper_missing = c.hopper() && !an.exists("/profiles/filled/en1991_4_hopper/z");
+    out.en_patch_c_pf = scalar_or_nan(an, "en_patch_c_pf");
+    out.en_patch_c_pe = scalar_or_nan(an, "en_patch_c_pe");
     out.en_slenderness = an.has_attribute("/profiles/filled", "en_slenderness")
                              ? an.string_attribute("/profiles/filled", "en_slenderness")
                              : "";

@@ -76,6 +76,9 @@ struct CaseLoads {
   /// not implemented: EN's discharge loads here do not cover it.
   bool en_large_eccentricity = false;
   bool en_hopper_missing = false;  ///< an asymmetric hopper: EN's hopper loads are not computed
+  /// EN 1991-4's patch-load factors (5.2.1.2, 5.2.2.2; en_patch_load), recorded by the analytic
+  /// stage but not in the zone maxima: a plane section has no circumferential patch.
+  double en_patch_c_pf = NAN, en_patch_c_pe = NAN;
 };
 
 /// Reads a case's FEM and analytic results (nominal or varied material). A run that failed or a

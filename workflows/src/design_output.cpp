@@ -72,6 +72,10 @@ void load_columns(Table& t, const DesignPlan& p, const DesignCase& c, const std:
   t.text("en_slenderness_class").push_back(l.en_slenderness);
   // EN 1991-4 5.2.4.1 (e_o > 0.25 d_c, slender): EN's large-eccentricity discharge, not implemented.
   t.number("en_large_eccentricity").push_back(l.en_large_eccentricity ? 1.0 : 0.0);
+  // EN's patch loads (C_pf, C_pe times the local p_hf, p_he) are not in the zone maxima: the
+  // designer adds them, and an eccentric outlet raises C_pe (E = 2 e / d_c, EN 1991-4 5.2.2.2).
+  t.number("en_patch_c_pf").push_back(l.en_patch_c_pf);
+  t.number("en_patch_c_pe").push_back(l.en_patch_c_pe);
   t.number("jenike_limit_deg").push_back(jenike_limit_deg(m.phi_deg, m.phi_wall_deg, c.axisymmetric));
   t.text("flow_pattern_jenike").push_back(predicted_flow_pattern(c, m.phi_deg, m.phi_wall_deg));
   t.text("flow_pattern_fem").push_back(std::isnan(l.fem_mass_flow) ? "" : (l.fem_mass_flow == 1.0 ? "mass" : "funnel"));
@@ -113,6 +117,11 @@ void load_columns(Table& t, const DesignPlan& p, const DesignCase& c, const std:
     add_note(
         "EN 1991-4 5.2.4 large eccentricity discharge applies and is not implemented: EN's discharge loads "
         "here are the symmetric ones");
+  if (c.eccentric() && !l.en_large_eccentricity && std::isfinite(l.en_patch_c_pe))
+    add_note(
+        fmt::format("EN's discharge patch load (C_pe = {:.3g}, raised by e_o; EN 1991-4 5.2.2.2) is not in the "
+                    "EN zone maxima: a plane section has no circumferential patch",
+                    l.en_patch_c_pe));
   if (l.en_hopper_missing)
     add_note("asymmetric hopper: no EN hopper load (EN 1991-4 section 6 is for a symmetric one)");
   for (std::size_t v = 1; v < per_variant.size(); ++v)
