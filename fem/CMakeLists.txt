@@ -22,6 +22,7 @@ silo_add_module(fem SOURCES
   src/outlet_gate.cpp
   src/gate_active_set.cpp
   src/gate_stepper.cpp
+  src/newmark.cpp
   src/discharge_flow.cpp
   src/discharge_pressures.cpp
   src/wall_windows.cpp
