@@ -23,6 +23,7 @@ silo_add_module(fem SOURCES
   src/gate_active_set.cpp
   src/gate_stepper.cpp
   src/newmark.cpp
+  src/dynamic_discharge.cpp
   src/discharge_flow.cpp
   src/discharge_pressures.cpp
   src/wall_windows.cpp

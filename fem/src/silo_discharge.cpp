@@ -9,6 +9,7 @@
 #include <string>
 
 #include "discharge_checks.hpp"
+#include "discharge_stage.hpp"
 #include "fill_session.hpp"
 #include "gate_stepper.hpp"
 #include "outlet_gate.hpp"
@@ -22,17 +23,6 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-// The filling's material with the discharge's dilatancy (at most phi) and cohesion, where the
-// options give them (DischargeOptions::psi, ::cohesion).
-void use_discharge_material(SolidModel& model, const FillOptions& fill, const DischargeOptions& o) {
-  if ((std::isnan(o.psi) && std::isnan(o.cohesion)) || fill.model == MaterialModel::kElastic) return;
-  const double psi = std::isnan(o.psi) ? fill.psi : std::min(o.psi, fill.phi);
-  const double c = std::isnan(o.cohesion) ? fill.cohesion : o.cohesion;
-  model.set_material(fill.model == MaterialModel::kMohrCoulomb
-                         ? std::shared_ptr<const Material>(make_mohr_coulomb(fill.elastic, fill.phi, psi, c))
-                         : std::shared_ptr<const Material>(make_drucker_prager(fill.elastic, fill.phi, psi, c)));
-}
-
 // Flow initiated (DischargeOptions::residual_tolerance): over the last quarter of the imposed
 // displacement the reaction moved by less than the tolerance times the filled gate load
 // (steps[0]). Needs three steps.
@@ -43,38 +33,6 @@ bool reaction_reached_residual(const std::vector<DischargeStep>& steps, double t
   for (const auto& st : steps)
     if (st.displacement <= 0.75 * d_end + 1e-12) r_quarter = st.reaction;
   return std::abs(r_quarter - steps.back().reaction) <= tolerance * std::abs(steps.front().reaction);
-}
-
-// The flow of the last increment (velocity v per unit gate displacement) classified into res
-// (discharge_flow.hpp).
-void classify_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
-                   const DischargeOptions& o, DischargeResult& res, std::ostream* log) {
-  ElementFlow flow = element_flow(model, v, m, o.flow_threshold);
-  if (o.unilateral_gate) {
-    res.solid_hangs = solid_hangs_over_outlet(model.mesh(), flow.flowing, m);
-    // A solid hanging over the gate lets the reaction fall to zero without any flow: a residual
-    // reaction is then not a flow mechanism.
-    if (res.solid_hangs) res.flow_initiated = false;
-    if (res.solid_hangs && log)
-      *log << "fem discharge: WARNING: the solid hangs over the outlet (no element of the bottom row, or of the "
-              "second row, over the compression-only gate flows): the mesh is too coarse for the free surface over the "
-              "outlet; refine "
-              "fem.mesh.nx/ny or use fem.discharge.gate = \"held\"\n";
-  }
-  res.wall_flow = wall_flow(model, v, m, o.flow_threshold, 1);
-  res.effective_transition_height = effective_transition_height(res.wall_flow);
-  res.mass_flow = is_mass_flow(res.wall_flow, m);
-  if (!m.half) {
-    // Mass flow needs the solid to slide along both hopper walls (two slopes with an off-centre outlet).
-    res.left_wall_flow = wall_flow(model, v, m, o.flow_threshold, -1);
-    res.left_effective_transition_height = effective_transition_height(res.left_wall_flow);
-    res.mass_flow = res.mass_flow && is_mass_flow(res.left_wall_flow, m);
-  }
-  res.channel_boundary = flow_channel_boundary(model.mesh(), flow, m, o.flow_threshold);
-  res.flow_ratio = std::move(flow.ratio);
-  res.flowing = std::move(flow.flowing);
-  res.plastic_rate = std::move(flow.plastic_rate);
-  res.stagnant_area = flow.stagnant_area;
 }
 
 // The discharge of a converged filling (session): the gate opened and lowered in steps, then
@@ -111,6 +69,45 @@ Clock::time_point discharge_filled(FillSession& session, const FillOptions& fill
 }
 
 }  // namespace
+
+void use_discharge_material(SolidModel& model, const FillOptions& fill, const DischargeOptions& o) {
+  if ((std::isnan(o.psi) && std::isnan(o.cohesion)) || fill.model == MaterialModel::kElastic) return;
+  const double psi = std::isnan(o.psi) ? fill.psi : std::min(o.psi, fill.phi);
+  const double c = std::isnan(o.cohesion) ? fill.cohesion : o.cohesion;
+  model.set_material(fill.model == MaterialModel::kMohrCoulomb
+                         ? std::shared_ptr<const Material>(make_mohr_coulomb(fill.elastic, fill.phi, psi, c))
+                         : std::shared_ptr<const Material>(make_drucker_prager(fill.elastic, fill.phi, psi, c)));
+}
+
+void classify_flow(const SolidModel& model, const Eigen::VectorXd& v, const SiloMeshOptions& m,
+                   const DischargeOptions& o, DischargeResult& res, std::ostream* log) {
+  ElementFlow flow = element_flow(model, v, m, o.flow_threshold);
+  if (o.unilateral_gate) {
+    res.solid_hangs = solid_hangs_over_outlet(model.mesh(), flow.flowing, m);
+    // A solid hanging over the gate lets the reaction fall to zero without any flow: a residual
+    // reaction is then not a flow mechanism.
+    if (res.solid_hangs) res.flow_initiated = false;
+    if (res.solid_hangs && log)
+      *log << "fem discharge: WARNING: the solid hangs over the outlet (no element of the bottom row, or of the "
+              "second row, over the compression-only gate flows): the mesh is too coarse for the free surface over the "
+              "outlet; refine "
+              "fem.mesh.nx/ny or use fem.discharge.gate = \"held\"\n";
+  }
+  res.wall_flow = wall_flow(model, v, m, o.flow_threshold, 1);
+  res.effective_transition_height = effective_transition_height(res.wall_flow);
+  res.mass_flow = is_mass_flow(res.wall_flow, m);
+  if (!m.half) {
+    // Mass flow needs the solid to slide along both hopper walls (two slopes with an off-centre outlet).
+    res.left_wall_flow = wall_flow(model, v, m, o.flow_threshold, -1);
+    res.left_effective_transition_height = effective_transition_height(res.left_wall_flow);
+    res.mass_flow = res.mass_flow && is_mass_flow(res.left_wall_flow, m);
+  }
+  res.channel_boundary = flow_channel_boundary(model.mesh(), flow, m, o.flow_threshold);
+  res.flow_ratio = std::move(flow.ratio);
+  res.flowing = std::move(flow.flowing);
+  res.plastic_rate = std::move(flow.plastic_rate);
+  res.stagnant_area = flow.stagnant_area;
+}
 
 double jenike_mass_flow_limit(double delta, double phi_w, bool plane) {
   const double cone =
