@@ -270,6 +270,38 @@ DischargeOptions discharge_options(const Scene& s) {
   return d;
 }
 
+bool dynamic_discharge_requested(const Scene& s) {
+  return discharge_requested(s) && s.string("fem.discharge.mode") == "dynamic";
+}
+
+DynamicDischargeOptions dynamic_discharge_options(const Scene& s) {
+  DynamicDischargeOptions d;
+  d.dt = s.number("fem.discharge.dynamic.dt");
+  d.end_time = s.number("fem.discharge.dynamic.end_time");
+  d.t_open = s.number("fem.discharge.dynamic.t_open");
+  d.report_times = s.number_list("fem.discharge.dynamic.report_times");
+  d.max_outlet_drop = s.number("fem.discharge.dynamic.max_outlet_drop");
+  d.stop_on_large_drop = s.boolean("fem.discharge.dynamic.stop_on_large_drop");
+  d.integrator.alpha = s.number("fem.discharge.dynamic.alpha");
+  d.integrator.rayleigh_mass = s.number("fem.discharge.dynamic.rayleigh_mass");
+  d.integrator.rayleigh_stiffness = s.number("fem.discharge.dynamic.rayleigh_stiffness");
+  if (s.string("fem.discharge.mode") != "dynamic") return d;
+  if (!discharge_requested(s))
+    throw s.error("fem.discharge.mode",
+                  "\"quasi_static\" unless fem.analysis = \"fill_discharge\" (a dynamic "
+                  "discharge follows a filling)");
+  if (d.dt > d.end_time)
+    throw s.error("fem.discharge.dynamic.dt", "0 < dt <= fem.discharge.dynamic.end_time = " + num(d.end_time) + " s");
+  if (d.t_open > d.end_time)
+    throw s.error("fem.discharge.dynamic.t_open",
+                  "0 <= t_open <= fem.discharge.dynamic.end_time = " + num(d.end_time) + " s");
+  if (s.string("fem.discharge.gate") != "held")
+    throw s.error("fem.discharge.gate",
+                  "\"held\" with fem.discharge.mode = \"dynamic\" (the dynamic discharge releases the gate's "
+                  "supports; there is no gate to lower)");
+  return d;
+}
+
 void check_fill_test_source(const Scene& s, const FillOptions& o) {
   if (s.string("fem.loading.agitated_depth_from") == "fill_test" && !o.agitated_depth_from_fill_test)
     throw s.error("fem.loading.agitated_depth_from",

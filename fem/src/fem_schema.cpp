@@ -165,6 +165,36 @@ void add_fem_schema(Schema& s) {
                  "length of the wall windows over which the discharge outputs average the wall pressure (typical "
                  "1 m, about 0.2 W: mesh-objective, where a pointwise peak next to a singularity is not; "
                  "fem/wall_windows.hpp)"),
+      string_key("fem.discharge.mode", "quasi_static", {"quasi_static", "dynamic"},
+                 "quasi_static: the gate lowered under displacement control to flow initiation "
+                 "(fem/silo_discharge.hpp); dynamic: the gate's force released over fem.discharge.dynamic.t_open and "
+                 "the solid's motion with its inertia integrated in time by HHT-alpha (fem/dynamic_discharge.hpp)"),
+      number_key("fem.discharge.dynamic.dt", 0.005, D::kTime, "(0, 1]",
+                 "time step of the dynamic discharge (typical 5 ms: omega dt = 0.1 on the fill's first vertical "
+                 "mode on exercise 2; halved where Newton does not converge); at most end_time"),
+      number_key("fem.discharge.dynamic.end_time", 2.0, D::kTime, "(0, 1000]",
+                 "end of the dynamic discharge after the outlet opens at t = 0"),
+      number_key("fem.discharge.dynamic.alpha", -0.05, "[-0.3333333333333333, 0]",
+                 "HHT alpha: 0 the trapezoidal rule (conserves energy), below 0 damps the modes with omega dt >> 1 "
+                 "while keeping second order (Hilber, Hughes & Taylor 1977); typical -0.05"),
+      number_key("fem.discharge.dynamic.t_open", 0.05, D::kTime, "[0, 1000]",
+                 "opening time: the gate's force on the solid falls linearly to zero over it (0: sudden, which "
+                 "excites every mode of the mesh); at most end_time"),
+      number_list_key("fem.discharge.dynamic.report_times", std::vector<double>{0.0, 0.2, 1.0, 2.0, 4.0, 8.0}, D::kTime,
+                      "[0, inf)",
+                      "instants after the opening whose wall pressures are written (/profiles/t_<t>; the one at 1 s "
+                      "also as /profiles/discharge); those after end_time are dropped"),
+      number_key("fem.discharge.dynamic.rayleigh_mass", 0.0, "[0, inf)",
+                 "Rayleigh damping a_M (1/s) of C = a_M M + b_K K_0; 0: none"),
+      number_key("fem.discharge.dynamic.rayleigh_stiffness", 0.0, D::kTime, "[0, inf)",
+                 "Rayleigh damping b_K of C = a_M M + b_K K_0 (K_0 the elastic stiffness of the filled state); 0: "
+                 "none"),
+      number_key("fem.discharge.dynamic.max_outlet_drop", 0.1, "(0, 1]",
+                 "flag (dynamic_small_strain_exceeded) the first instant the outlet's mean drop exceeds this "
+                 "fraction of the fill height: beyond it the small-strain answer near the outlet is no longer the "
+                 "material's motion"),
+      boolean_key("fem.discharge.dynamic.stop_on_large_drop", false,
+                  "end the dynamic discharge at that instant (reported) instead of flagging it only"),
   });
 
   s.add_kind({"fem",

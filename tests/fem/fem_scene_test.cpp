@@ -47,6 +47,17 @@ TEST(FemScene, EveryShippedSceneParsesAndMeshes) {
       small.mesh.nx = 10;
       small.mesh.ny = 30;
       DischargeOptions d = discharge_options(scene);
+      if (dynamic_discharge_requested(scene)) {
+        // A dynamic scene for its first 50 ms: the gate opened and the solid set in motion.
+        DynamicDischargeOptions dd = dynamic_discharge_options(scene);
+        dd.end_time = 0.05;
+        dd.t_open = std::min(dd.t_open, dd.end_time);
+        const DynamicDischargeResult r = run_dynamic_discharge(small, d, dd);
+        EXPECT_TRUE(r.discharge.converged) << name << ": " << r.discharge.message;
+        EXPECT_NEAR(r.time_reached, 0.05, 1e-12) << name;
+        ++count;
+        continue;
+      }
       d.outlet_displacement = 0.02;
       const DischargeResult r = run_discharge(small, d);
       EXPECT_TRUE(r.converged) << name << ": " << r.message;

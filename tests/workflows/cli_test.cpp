@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "silo/core/result_store.hpp"
 #include "silo_process.hpp"
 
 namespace fs = std::filesystem;
@@ -111,6 +112,31 @@ TEST(Cli, ADischargeWhoseFillingFailsEndsWithExitOneAndSaysSo) {
   const auto j = nlohmann::json::parse(shown.output);
   EXPECT_EQ(j["scalars"]["converged"].get<double>(), 0.0);
   EXPECT_EQ(j["scalars"]["discharge_converged"].get<double>(), 0.0);
+}
+
+// A dynamic discharge (fem.discharge.mode = "dynamic") writes the quasi-static discharge's
+// datasets, which the report and consistency stages read, and its own instants and series.
+TEST(Cli, DynamicFemDischargeWritesTheQuasiStaticProfilesAndItsInstants) {
+  const fs::path out = scratch("dynamic_discharge") / "fem.h5";
+  fs::remove_all(out.parent_path());
+  const Outcome r = run_silo("run " + (source_dir() / "data/exercises/ex2_discharge_fem_dynamic.toml").string() +
+                             " --set fem.mesh.nx=10 --set fem.mesh.ny=30 --set fem.discharge.dynamic.dt=0.01"
+                             " --set fem.discharge.dynamic.end_time=0.2 --no-plot -o " +
+                             out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  silo::ResultReader f(out);
+  for (const std::string g : {"/profiles/discharge/fem_right", "/profiles/discharge/fem_right_windows",
+                              "/profiles/discharge/fem_right_change", "/profiles/t_0/fem_right",
+                              "/profiles/t_0.2/fem_right", "/profiles/t_0.2/fem_right_windows_change"})
+    EXPECT_TRUE(f.exists(g + "/z")) << g;
+  EXPECT_FALSE(f.exists("/profiles/t_1/fem_right/z"));  // beyond the end time
+  const std::vector<double> t = f.read_vector("/series/dynamic/t");
+  ASSERT_EQ(t.size(), 21u);  // 20 steps of 10 ms and the filled state
+  EXPECT_NEAR(t.back(), 0.2, 1e-12);
+  EXPECT_EQ(f.read_vector("/series/dynamic/energy_error").size(), t.size());
+  // The discharge instant is the last report time within the run, 0.2 s.
+  const std::vector<double> at_discharge = f.read_vector("/profiles/discharge/fem_right/normal");
+  EXPECT_EQ(at_discharge, f.read_vector("/profiles/t_0.2/fem_right/normal"));
 }
 
 TEST(Cli, EnsembleOfIdenticalMembersHasZeroBand) {

@@ -1,5 +1,6 @@
 // `silo run` for scenes of kind "fem": plane-strain filling (fem/silo_fill.hpp), and with
-// fem.analysis = "fill_discharge" the discharge (fem/silo_discharge.hpp), written as wall
+// fem.analysis = "fill_discharge" the discharge (fem/silo_discharge.hpp, or with
+// fem.discharge.mode = "dynamic" fem/dynamic_discharge.hpp), written as wall
 // pressure profiles with a Janssen fit, the figures of fem/fill_figures.hpp and
 // fem/discharge_pressures.hpp, the vertical-equilibrium check, solver statistics and the mesh
 // fields (with an XDMF file beside the result for ParaView). Every number comes from fem/ or
@@ -17,7 +18,9 @@
 #include "silo/core/provenance.hpp"
 #include "silo/core/result_store.hpp"
 #include "silo/core/wall_profile.hpp"
+#include "silo/dem/discharge_record.hpp"
 #include "silo/fem/discharge_pressures.hpp"
+#include "silo/fem/dynamic_discharge.hpp"
 #include "silo/fem/fem_scene.hpp"
 #include "silo/fem/fill_figures.hpp"
 #include "silo/fem/silo_discharge.hpp"
@@ -81,19 +84,27 @@ fem::FillOptions fill_options_of(const Scene& scene, const RunContext& ctx) {
 // filling itself and keeps its model.
 struct FemRun {
   bool discharge = false;
-  fem::DischargeResult discharged;  ///< with discharge
-  fem::FillResult filled_only;      ///< without
+  bool dynamic = false;               ///< the discharge integrated in time (fem.discharge.mode)
+  fem::DischargeResult discharged;    ///< with discharge (dynamic: the instant at 1 s, or the last)
+  fem::DynamicDischargeResult timed;  ///< with a dynamic discharge: instants and series (its .discharge moved out)
+  fem::FillResult filled_only;        ///< without
   const fem::FillResult& filled() const { return discharge ? discharged.filled : filled_only; }
 };
 
 FemRun run_fem(const Scene& scene, const fem::FillOptions& o, std::ostream& log) {
   FemRun run;
   run.discharge = fem::discharge_requested(scene);
+  run.dynamic = fem::dynamic_discharge_requested(scene);
   const fem::DischargeOptions dopt = fem::discharge_options(scene);
-  if (run.discharge)
+  const fem::DynamicDischargeOptions ddopt = fem::dynamic_discharge_options(scene);
+  if (run.dynamic) {
+    run.timed = fem::run_dynamic_discharge(o, dopt, ddopt, &log);
+    run.discharged = std::move(run.timed.discharge);
+  } else if (run.discharge) {
     run.discharged = fem::run_discharge(o, dopt, &log);
-  else
+  } else {
     run.filled_only = fem::run_fill(o, &log);
+  }
   return run;
 }
 
@@ -397,8 +408,9 @@ void write_resultants(ResultWriter& out, const std::vector<fem::WallResultant>& 
 }
 
 // Gate reaction against the imposed gate displacement. The abscissa is named "t" for the
-// ensemble and report tools; it is the displacement (a pseudo-time), not a time.
-void write_gate_series(ResultWriter& out, const fem::DischargeResult& dr) {
+// ensemble and report tools; it is the displacement (a pseudo-time), not a time. A dynamic
+// discharge's steps are time steps, each with the outlet's mean drop and the opening gate's force.
+void write_gate_series(ResultWriter& out, const fem::DischargeResult& dr, bool dynamic) {
   std::vector<double> t, reaction, eq, iters;
   for (const auto& s : dr.steps) {
     t.push_back(s.displacement);
@@ -411,9 +423,11 @@ void write_gate_series(ResultWriter& out, const fem::DischargeResult& dr) {
   out.write_vector("/series/outlet/reaction", reaction, fem::force_unit(dr.filled.section));
   out.write_vector("/series/outlet/equilibrium_error", eq);
   out.write_vector("/series/outlet/iterations", iters);
-  out.set_attribute(
-      "/series/outlet", "abscissa",
-      "t is the downward gate displacement in m (a pseudo-time of the quasi-static analysis), not a time");
+  out.set_attribute("/series/outlet", "abscissa",
+                    dynamic ? "t is the mean downward displacement of the outlet's nodes in m at each time step of the "
+                              "dynamic discharge (the times are /series/dynamic/t)"
+                            : "t is the downward gate displacement in m (a pseudo-time of the quasi-static analysis), "
+                              "not a time");
 }
 
 // The flow field of the last increment (fem/discharge_flow.hpp): the channel boundary, the
@@ -462,7 +476,7 @@ void write_left_wall_discharge(ResultWriter& out, const fem::FillOptions& o, con
 // Discharge outputs (fem/silo_discharge.hpp): profiles at flow initiation and their change from
 // the filled state, the gate reaction series, the flow field, the channel boundary and the
 // effective transition; for a hopper the transition peak and the pressure drop near the outlet.
-void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr) {
+void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr, bool dynamic) {
   if (dr.steps.empty()) {
     // The filling did not converge, so the gate was never lowered: nothing of a discharge to write
     // but that (the filling's own outputs say where it failed).
@@ -478,8 +492,91 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
   write_resultants(out, dp.resultants_filled, "filled");
   write_resultants(out, dp.resultants_discharge, "discharge");
   if (!o.mesh.half) write_left_wall_discharge(out, o, dr);
-  write_gate_series(out, dr);
+  write_gate_series(out, dr, dynamic);
   write_flow_field(out, dr);
+}
+
+// ---- the dynamic discharge ----------------------------------------------------------------
+
+// The time series of a dynamic discharge (fem/dynamic_discharge.hpp), one entry per time step.
+void write_dynamic_series(ResultWriter& out, const fem::DynamicSeries& s, const char* force) {
+  const std::string g = "/series/dynamic";
+  out.write_vector(g + "/t", s.time, "s");
+  out.write_vector(g + "/gate_force", s.gate_force, force);
+  out.write_vector(g + "/outlet_drop", s.outlet_drop, "m");
+  out.write_vector(g + "/outlet_speed", s.outlet_speed, "m/s");
+  out.write_vector(g + "/kinetic_energy", s.kinetic, "J/m");
+  out.write_vector(g + "/internal_work", s.internal_work, "J/m");
+  out.write_vector(g + "/gravity_work", s.body_work, "J/m");
+  out.write_vector(g + "/gate_work", s.gate_work, "J/m");
+  out.write_vector(g + "/damping_work", s.damping_work, "J/m");
+  out.write_vector(g + "/energy_error", s.energy_error, "J/m");
+  out.write_vector(g + "/energy_error_bound", s.energy_error_bound, "J/m");
+  out.write_vector(g + "/wall_normal_force", s.wall_normal_force, force);
+  out.write_vector(g + "/wall_shear_force", s.wall_shear_force, force);
+  out.write_vector(g + "/inertia_share", s.inertia_share);
+  out.write_vector(g + "/iterations", std::vector<double>(s.iterations.begin(), s.iterations.end()));
+  out.set_attribute(g, "energy_balance",
+                    "energy_error = kinetic - kinetic(0) + internal_work + damping_work - gravity_work - gate_work "
+                    "(trapezoidal works); 0 with alpha = 0 up to energy_error_bound, what the Newton tolerance "
+                    "allows; negative with alpha < 0 (HHT's numerical dissipation)");
+}
+
+// The wall pressures at one report time under /profiles/t_<t>/ (the DEM's instants' layout):
+// the right wall's profile, its window means and their changes from the filled state, and the
+// left wall's on a full model.
+void write_dynamic_instant(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr,
+                           const fem::DynamicInstant& ins) {
+  const std::string g = "/profiles/" + dem::instant_label(ins.time);
+  const std::string when = fmt::format("t = {:g} s", ins.time);
+  for (int side : o.mesh.half ? std::vector<int>{1} : std::vector<int>{1, -1}) {
+    const std::string wall = side == 1 ? "right" : "left";
+    const auto pf = fem::wall_profile(dr.filled, side), pt = fem::wall_profile(ins.state, side);
+    profile_of(pt, ins.state, "FEM " + wall + " wall, dynamic discharge, " + when).write(out, g + "/fem_" + wall);
+    if (pf.size() == pt.size())
+      write_pressure_change(out, g + "/fem_" + wall + "_change", fem::wall_pressure_change(pf, pt),
+                            when + " - filled, " + wall + " wall");
+    const fem::DischargePressures dp = fem::discharge_pressures(dr.filled, ins.state, o.mesh, dr.pressure_window, side);
+    write_windows(out, g + "/fem_" + wall + "_windows", dp.windows_discharge,
+                  fmt::format("FEM {} wall, {:g} m window means, {}", wall, dp.window, when));
+    if (dp.windows_filled.size() == dp.windows_discharge.size())
+      write_pressure_change(out, g + "/fem_" + wall + "_windows_change",
+                            fem::window_pressure_change(dp.windows_filled, dp.windows_discharge),
+                            when + " - filled, " + wall + " wall, window means");
+  }
+  out.set_attribute(g, "outlet_drop_m", fmt::format("{:g}", ins.outlet_drop));
+}
+
+void write_dynamic_scalars(ResultWriter& out, const fem::DynamicDischargeResult& t) {
+  out.write_scalar("dynamic_discharge", {1.0, "", "1: the discharge was integrated in time (fem.discharge.mode)"});
+  out.write_scalar("dynamic_time_reached", {t.time_reached, "s", "time the dynamic discharge reached"});
+  out.write_scalar("dynamic_discharge_instant",
+                   {t.discharged_time, "s", "time of the state written as /profiles/discharge (1 s, or the last)"});
+  out.write_scalar("dynamic_time_steps", {static_cast<double>(t.time_steps), "", "converged time steps"});
+  out.write_scalar("dynamic_cutbacks", {static_cast<double>(t.cutbacks), "", "halvings of time steps"});
+  out.write_scalar("dynamic_alpha", {t.alpha, "", "HHT alpha (0: trapezoidal rule)"});
+  out.write_scalar("dynamic_energy_error", {t.energy.error, "J/m", "energy balance error at the end"});
+  out.write_scalar("dynamic_energy_error_bound",
+                   {t.energy.error_bound, "J/m", "what the Newton tolerance allows it with alpha = 0"});
+  out.write_scalar("dynamic_energy_error_relative",
+                   {t.energy.body_work > 0.0 ? t.energy.error / t.energy.body_work : 0.0, "",
+                    "energy balance error / work of gravity, at the end"});
+  out.write_scalar("dynamic_small_strain_exceeded",
+                   {t.small_strain_exceeded ? 1.0 : 0.0, "",
+                    "1: the outlet's mean drop passed fem.discharge.dynamic.max_outlet_drop times the fill height"});
+  out.write_scalar("dynamic_small_strain_exceeded_time", {t.small_strain_exceeded_time, "s", "when (NaN: never)"});
+  out.write_scalar("dynamic_outlet_drop_limit", {t.drop_limit, "m", "that drop, m"});
+  out.write_scalar("dynamic_stopped_on_drop",
+                   {t.stopped_on_drop ? 1.0 : 0.0, "", "1: fem.discharge.dynamic.stop_on_large_drop ended the run"});
+}
+
+// A dynamic discharge's own outputs beside the quasi-static layout write_discharge wrote.
+void write_dynamic_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr,
+                             const fem::DynamicDischargeResult& t) {
+  if (dr.steps.empty()) return;  // the filling failed
+  write_dynamic_scalars(out, t);
+  write_dynamic_series(out, t.series, fem::force_unit(dr.filled.section));
+  for (const auto& ins : t.instants) write_dynamic_instant(out, o, dr, ins);
 }
 
 // ---- the run's end ------------------------------------------------------------------------
@@ -515,6 +612,12 @@ int exit_status(const Scene& scene, const fem::FillOptions& o, const FemRun& run
         << "of fem/silo_discharge.hpp is not valid for this solid\n";
     return 1;
   }
+  if (run.dynamic && !dr.converged) {
+    log << "fem: the dynamic discharge did not converge: " << dr.message
+        << " (result written with discharge_converged = 0); limit: lower fem.discharge.dynamic.dt = "
+        << scene.number("fem.discharge.dynamic.dt") << " s (allowed (0, 1]) or fem.discharge.dynamic.end_time\n";
+    return 1;
+  }
   if (run.discharge && !dr.converged) {
     // The gate increments grow as k^2 (fem/silo_discharge.hpp): the last ones, and the first of
     // a run with few steps, are the largest; smaller ones are the usual cure.
@@ -533,7 +636,8 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
   std::ostream& log = ctx.log ? *ctx.log : null_log;
   const fem::FillOptions o = fill_options_of(scene, ctx);
   if (ctx.check_only) {
-    fem::make_silo_mesh(o.mesh);  // mesh errors are input errors too
+    fem::dynamic_discharge_options(scene);  // cross-key checks of a dynamic discharge
+    fem::make_silo_mesh(o.mesh);            // mesh errors are input errors too
     return 0;
   }
   fem::check_fill_test_source(scene, o);
@@ -552,7 +656,8 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
   write_fill_figures(out, figures);
   write_janssen_fit(out, o, figures, log);
   write_fields(out, r);
-  if (run.discharge) write_discharge(out, o, run.discharged);
+  if (run.discharge) write_discharge(out, o, run.discharged, run.dynamic);
+  if (run.dynamic) write_dynamic_discharge(out, o, run.discharged, run.timed);
 
   prov.wall_time_s = clock.seconds();
   prov.write(out);

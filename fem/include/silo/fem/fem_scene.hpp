@@ -2,6 +2,7 @@
 /// A validated "fem" scene turned into the solver's plain options (parsed at the edge, once).
 #include "silo/core/macro_material.hpp"
 #include "silo/core/scene.hpp"
+#include "silo/fem/dynamic_discharge.hpp"
 #include "silo/fem/silo_discharge.hpp"
 #include "silo/fem/silo_fill.hpp"
 
@@ -19,6 +20,11 @@ void check_fill_test_source(const Scene& scene, const FillOptions& o);
 bool discharge_requested(const Scene& scene);
 /// The fem.discharge.* keys.
 DischargeOptions discharge_options(const Scene& scene);
+/// fem.analysis = "fill_discharge" with fem.discharge.mode = "dynamic".
+bool dynamic_discharge_requested(const Scene& scene);
+/// The fem.discharge.dynamic.* keys and the solver's, checked across keys (dt and t_open at
+/// most end_time; a dynamic mode needs fem.analysis = "fill_discharge" and the held gate).
+DynamicDischargeOptions dynamic_discharge_options(const Scene& scene);
 
 /// Puts a calibrated macro material (what calibration/ writes) into the options unchanged:
 /// gamma = density g, phi, psi, c, wall friction, repose (heap slope), Janbu N, n, p_a, nu.
