@@ -180,6 +180,31 @@ TEST(Newmark, HhtAlphaDissipatesTheModesEnergy) {
   }
 }
 
+// Rayleigh damping C = a_M M + b_K K on one mode: its damping ratio is zeta = a_M / (2 omega) +
+// b_K omega / 2, so the mode's energy decays as exp(-2 zeta omega t) = exp(-(a_M + b_K omega^2) t)
+// (Clough & Penzien 1993, Dynamics of Structures, sec. 12-4), up to a ripple within each cycle of
+// relative size about zeta (the damping force's work is not uniform over the cycle). The
+// trapezoidal rule keeps the balance with the damping's work to the Newton bound.
+TEST(Newmark, RayleighDampingDecaysTheModesEnergyAtItsClosedFormRate) {
+  Bar bar;
+  NewmarkOptions o = options(0.0);
+  o.rayleigh_mass = 0.5;        // 1/s
+  o.rayleigh_stiffness = 1e-3;  // s
+  const double rate = o.rayleigh_mass + o.rayleigh_stiffness * kOmegaH * kOmegaH;
+  const double zeta = 0.5 * rate / kOmegaH;
+  NewmarkIntegrator in(bar.model, bar.lin, kRho, Eigen::Vector2d::Zero(), o, {}, 0.0, mode_velocity(bar.model));
+  const double e0 = mode_energy(bar, in);
+  const double dt = 0.1 / kOmegaH, period = 2.0 * std::numbers::pi / kOmegaH;
+  for (int cycle = 1; cycle <= 4; ++cycle) {
+    while (in.time() < cycle * period - 1e-12)
+      ASSERT_TRUE(in.advance(std::min(dt, cycle * period - in.time())).converged);
+    const double e = mode_energy(bar, in);
+    EXPECT_NEAR(e / e0, std::exp(-rate * in.time()), 2.0 * zeta * std::exp(-rate * in.time())) << "cycle " << cycle;
+    EXPECT_NEAR(in.energy().error, 0.0, in.energy().error_bound + 1e-12 * e0);
+    EXPECT_NEAR(in.energy().damping_work, e0 - e, in.energy().error_bound + 1e-12 * e0);
+  }
+}
+
 // Observed order of the tip displacement's error at t = 1 s against the exact motion of the
 // discrete mode, A sin(omega_h t): p = log2(e(dt) / e(dt / 2)). Second order for every alpha in
 // [-1/3, 0] (Hilber et al. 1977); observed within 0.2 of 2 once omega dt <= 0.2.
