@@ -3,7 +3,8 @@
 # default 20 x 60 half mesh) to t = 2 s beside the quasi-static discharge of the same filling
 # (ex2_discharge_fem.toml): wall time, CPU time, load average, time steps, Newton iterations,
 # the energy balance error, and the right wall's pressure at the benchmark's instants 0, 0.2, 1
-# and 2 s (pointwise, interpolated at a few heights, and the 1 m window means) beside the filled
+# and 2 s (each the mean over the 0.1 s after it; pointwise, interpolated at a few heights, and
+# the 1 m window means) beside the filled
 # and the flow-initiated quasi-static profiles. Runs: HHT alpha = -0.05 (the scene's) at dt = 5 ms,
 # the trapezoidal rule (alpha = 0, energy conserved to the Newton bound), and dt = 10 and 2.5 ms
 # (the time step's effect on the pressures). An optional DEM discharge result (silo run
@@ -54,9 +55,15 @@ def at(f, group, z):
     g = f[group]
     return float(np.interp(z, g["z"][()], g["normal"][()]))
 
+def at_time(f, name, t):
+    ts = f["/series/dynamic/t"][()]
+    k = int(np.argmin(np.abs(ts - t)))
+    return float(f["/series/dynamic/" + name][()][k]) if abs(ts[k] - t) < 1e-6 else float("nan")
+
 print("| run | wall s | CPU s | load before/after | steps | halvings | Newton it. (discharge) | "
-      "discharge s | energy error J/m | Newton bound J/m | error / gravity work | small strain flagged at |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "discharge s | t reached s | energy error J/m (at 1 s) | Newton bound J/m (at 1 s) | error / gravity work | "
+      "small strain flagged at |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for name in ["quasi_static", "dynamic", "trapezoidal", "dt10", "dt2p5"]:
     wall, cpu, l0, l1 = log_figures(name)
     with h5py.File(f"{work}/{name}.h5") as f:
@@ -66,11 +73,13 @@ for name in ["quasi_static", "dynamic", "trapezoidal", "dt10", "dt2p5"]:
                  f"{scalar(f, 'dynamic_cutbacks'):.0f}" if dyn else "-",
                  f"{scalar(f, 'discharge_newton_iterations'):.0f}", f"{scalar(f, 'discharge_time_s'):.1f}"]
         if dyn:
-            cells += [f"{scalar(f, 'dynamic_energy_error'):.4g}", f"{scalar(f, 'dynamic_energy_error_bound'):.3g}",
+            cells += [f"{scalar(f, 'dynamic_time_reached'):.3g}",
+                      f"{scalar(f, 'dynamic_energy_error'):.4g} ({at_time(f, 'energy_error', 1.0):.3g})",
+                      f"{scalar(f, 'dynamic_energy_error_bound'):.3g} ({at_time(f, 'energy_error_bound', 1.0):.3g})",
                       f"{scalar(f, 'dynamic_energy_error_relative'):.2e}",
                       f"{scalar(f, 'dynamic_small_strain_exceeded_time'):.3g} s"]
         else:
-            cells += ["-"] * 4
+            cells += ["-"] * 5
         print("| " + " | ".join(cells) + " |")
 print()
 print("Right wall normal pressure, kPa (pointwise, interpolated between wall nodes), at heights z above the base:")

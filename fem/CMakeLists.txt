@@ -24,6 +24,7 @@ silo_add_module(fem SOURCES
   src/gate_stepper.cpp
   src/newmark.cpp
   src/dynamic_discharge.cpp
+  src/dynamic_instants.cpp
   src/discharge_flow.cpp
   src/discharge_pressures.cpp
   src/wall_windows.cpp

@@ -8,6 +8,7 @@
 
 #include "discharge_checks.hpp"
 #include "discharge_stage.hpp"
+#include "dynamic_instants.hpp"
 #include "fill_session.hpp"
 #include "outlet_gate.hpp"
 #include "silo/core/error.hpp"
@@ -33,6 +34,8 @@ void check_dynamic_options(const DynamicDischargeOptions& d) {
                      ": allowed [-1/3, 0] (HHT's unconditionally stable, second-order range)");
   for (double t : d.report_times)
     if (!(t >= 0.0)) throw InputError("fem.discharge.dynamic.report_times: " + num(t) + " s: every time must be >= 0");
+  if (!(d.profile_window >= 0.0))
+    throw InputError("fem.discharge.dynamic.profile_window = " + num(d.profile_window) + " s: must be >= 0");
   if (!(d.max_outlet_drop > 0.0 && d.max_outlet_drop <= 1.0))
     throw InputError("fem.discharge.dynamic.max_outlet_drop = " + num(d.max_outlet_drop) + ": allowed (0, 1]");
 }
@@ -137,65 +140,38 @@ void record_step(const DischargeClock& c, int iterations, DynamicSeries& s) {
   s.iterations.push_back(iterations);
 }
 
-// The times the steps must land on: the report times within the run, the end of the opening
-// and the end, sorted, each once.
-std::vector<double> landing_times(const DynamicDischargeOptions& d) {
-  std::vector<double> t;
-  for (double r : d.report_times)
-    if (r > 0.0 && r <= d.end_time * (1.0 + 1e-12)) t.push_back(std::min(r, d.end_time));
-  if (d.t_open > 0.0 && d.t_open < d.end_time) t.push_back(d.t_open);
-  t.push_back(d.end_time);
-  std::sort(t.begin(), t.end());
-  t.erase(std::unique(t.begin(), t.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * (1.0 + b); }),
-          t.end());
-  return t;
+// The state of the model now, as a report instant reads it.
+FillResult current_state(SolidModel& model, const FillResult& filled) {
+  FillResult s;
+  collect_state(model, s);
+  s.converged = true;
+  s.half = filled.half;
+  s.section = filled.section;
+  s.weight = model.active_weight();
+  s.mesh = model.mesh();  // the profiles' mean vertical stress reads the element columns
+  return s;
 }
 
-bool is_report_time(const DynamicDischargeOptions& d, double t) {
-  return std::any_of(d.report_times.begin(), d.report_times.end(),
-                     [&](double r) { return std::abs(r - t) <= 1e-9 * (1.0 + r); });
+// The flow of the current state into res (the velocity per unit outlet speed, as the
+// quasi-static flow is per unit gate displacement).
+void read_flow(const SolidModel& model, const NewmarkIntegrator& in, const DischargeClock& c, const FillOptions& fill,
+               const DischargeOptions& o, DynamicDischargeResult& res, std::ostream* log) {
+  const double speed = outlet_motion(model, c.u_fill, in.velocity(), c.gate.nodes).second;
+  const Eigen::VectorXd v =
+      std::abs(speed) > 0.0 ? Eigen::VectorXd(in.velocity() / speed) : Eigen::VectorXd(in.velocity());
+  classify_flow(model, v, fill.mesh, o, res.discharge, log);
 }
 
-// The instant the quasi-static readers take as "the discharge": t = 1 s if the run reports it,
-// else the last report time within the run.
-double discharged_instant(const DynamicDischargeOptions& d) {
-  double last = 0.0;
-  for (double r : d.report_times) {
-    if (std::abs(r - 1.0) < 1e-9 && r <= d.end_time) return 1.0;
-    if (r <= d.end_time) last = std::max(last, r);
-  }
-  return last;
-}
-
-// The state at a report time, and when it is the discharge instant, the flow fields of res
-// (the velocity per unit outlet speed, as the quasi-static flow per unit gate displacement).
-void take_instant(SolidModel& model, const NewmarkIntegrator& in, const DischargeClock& c, const FillOptions& fill,
-                  const DischargeOptions& o, bool discharge_instant, DynamicDischargeResult& res, std::ostream* log) {
-  DynamicInstant ins;
-  ins.time = in.time();
-  ins.outlet_drop = outlet_motion(model, c.u_fill, in.velocity(), c.gate.nodes).first;
-  collect_state(model, ins.state);
-  ins.state.converged = true;
-  ins.state.half = res.discharge.filled.half;
-  ins.state.section = res.discharge.filled.section;
-  ins.state.weight = model.active_weight();
-  ins.state.mesh = model.mesh();  // the profiles' mean vertical stress reads the element columns
-  if (log) {
-    const auto [normal, shear] = right_wall_resultants(model);
-    *log << "fem dynamic discharge: t = " << ins.time << " s: outlet drop " << ins.outlet_drop
-         << " m, right wall normal force " << normal << " N/m, shear " << shear << " N/m, kinetic energy "
-         << in.energy().kinetic << " J/m, energy error " << in.energy().error << " J/m (bound "
-         << in.energy().error_bound << ")\n";
-  }
-  if (discharge_instant) {
-    res.discharge.discharged = ins.state;
-    res.discharged_time = ins.time;
-    const double speed = outlet_motion(model, c.u_fill, in.velocity(), c.gate.nodes).second;
-    const Eigen::VectorXd v =
-        std::abs(speed) > 0.0 ? Eigen::VectorXd(in.velocity() / speed) : Eigen::VectorXd(in.velocity());
-    classify_flow(model, v, fill.mesh, o, res.discharge, log);
-  }
-  res.instants.push_back(std::move(ins));
+void log_instant(const DynamicInstant& ins, std::ostream& log) {
+  double normal = 0.0, shear = 0.0;
+  for (const WallSample& w : ins.state.wall)
+    if (w.kind == WallKind::kVertical && w.side == 1) {
+      normal += w.pressure * w.length;
+      shear += w.shear * w.length;
+    }
+  log << "fem dynamic discharge: t = " << ins.time << " s (mean of " << ins.samples << " steps over " << ins.window
+      << " s): outlet drop " << ins.outlet_drop << " m, right wall normal force " << normal << " N/m, shear " << shear
+      << " N/m\n";
 }
 
 // Flags (and with stop_on_large_drop, stops at) the first step whose outlet drop passes the limit.
@@ -225,13 +201,18 @@ void integrate(FillSession& session, const FillOptions& fill, const DischargeOpt
   const double density = fill.unit_weight / kGravity;
   NewmarkIntegrator in(model, *session.lin, density, {0.0, -fill.unit_weight}, d.integrator, gate_load(gate, d.t_open));
   const DischargeClock clock{model, in, gate, u_fill, d.t_open, model.active_weight()};
-  const double t_discharge = discharged_instant(d);
+  InstantRecorder instants(d);
+  const auto sample = [&] {
+    const double drop = outlet_motion(model, u_fill, in.velocity(), nodes).first;
+    if (instants.sample(in.time(), drop, [&] { return current_state(model, res.discharge.filled); }))
+      read_flow(model, in, clock, fill, o, res, log);
+  };
   record_step(clock, 0, res.series);
   res.discharge.steps.push_back({0.0, gate_force_at(gate, d.t_open, 0.0), 0.0, 0, 0});
-  if (is_report_time(d, 0.0)) take_instant(model, in, clock, fill, o, t_discharge == 0.0, res, log);
+  sample();
   bool ok = true;
-  for (double stop : landing_times(d)) {
-    while (ok && in.time() < stop - 1e-12 * (1.0 + stop)) {
+  for (double stop : instants.landing_times()) {
+    while (ok && !res.stopped_on_drop && in.time() < stop - 1e-12 * (1.0 + stop)) {
       const NewmarkStep st = in.advance(std::min(d.dt, stop - in.time()));
       res.discharge.newton_iterations += st.iterations;
       res.cutbacks += st.cutbacks;
@@ -244,18 +225,26 @@ void integrate(FillSession& session, const FillOptions& fill, const DischargeOpt
       record_step(clock, st.iterations, res.series);
       res.discharge.steps.push_back({res.series.outlet_drop.back(), res.series.gate_force.back(),
                                      res.series.inertia_share.back(), st.iterations, st.cutbacks});
-      if (!drop_within_limit(res.series.outlet_drop.back(), in.time(), d, res, log)) {
-        res.stopped_on_drop = true;
-        break;
-      }
+      sample();
+      res.stopped_on_drop = !drop_within_limit(res.series.outlet_drop.back(), in.time(), d, res, log);
     }
     if (!ok || res.stopped_on_drop) break;
-    if (is_report_time(d, stop)) take_instant(model, in, clock, fill, o, std::abs(stop - t_discharge) < 1e-9, res, log);
   }
   res.time_reached = in.time();
   res.energy = in.energy();
   res.discharge.converged = ok;
-  if (std::isnan(res.discharged_time)) take_instant(model, in, clock, fill, o, true, res, log);  // ended early
+  instants.close_all(in.time());
+  res.instants = std::move(instants.instants());
+  if (log)
+    for (const auto& ins : res.instants) log_instant(ins, *log);
+  if (instants.discharge_index() >= 0) {
+    res.discharge.discharged = res.instants[instants.discharge_index()].state;
+    res.discharged_time = res.instants[instants.discharge_index()].time;
+  } else {  // the run ended before the discharge instant: its last state stands for it
+    res.discharge.discharged = current_state(model, res.discharge.filled);
+    res.discharged_time = in.time();
+    read_flow(model, in, clock, fill, o, res, log);
+  }
   res.discharge.flow_initiated = ok && res.time_reached >= d.t_open && res.series.outlet_speed.back() > 0.0;
 }
 

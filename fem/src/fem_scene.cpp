@@ -280,6 +280,7 @@ DynamicDischargeOptions dynamic_discharge_options(const Scene& s) {
   d.end_time = s.number("fem.discharge.dynamic.end_time");
   d.t_open = s.number("fem.discharge.dynamic.t_open");
   d.report_times = s.number_list("fem.discharge.dynamic.report_times");
+  d.profile_window = s.number("fem.discharge.dynamic.profile_window");
   d.max_outlet_drop = s.number("fem.discharge.dynamic.max_outlet_drop");
   d.stop_on_large_drop = s.boolean("fem.discharge.dynamic.stop_on_large_drop");
   d.integrator.alpha = s.number("fem.discharge.dynamic.alpha");

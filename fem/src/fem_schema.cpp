@@ -184,6 +184,9 @@ void add_fem_schema(Schema& s) {
                       "[0, inf)",
                       "instants after the opening whose wall pressures are written (/profiles/t_<t>; the one at 1 s "
                       "also as /profiles/discharge); those after end_time are dropped"),
+      number_key("fem.discharge.dynamic.profile_window", 0.1, D::kTime, "[0, 100]",
+                 "an instant t > 0 is the mean of the states at the time steps in [t, t + window), as the DEM's "
+                 "instants (dem.discharge.profile_window): the fill rings in its elastic modes; 0: the state at t"),
       number_key("fem.discharge.dynamic.rayleigh_mass", 0.0, "[0, inf)",
                  "Rayleigh damping a_M (1/s) of C = a_M M + b_K K_0; 0: none"),
       number_key("fem.discharge.dynamic.rayleigh_stiffness", 0.0, D::kTime, "[0, inf)",

@@ -51,6 +51,28 @@ TEST(DynamicDischarge, StartsFromTheFilledStateAndReportsItsInstants) {
   EXPECT_EQ(r.series.time.size(), static_cast<std::size_t>(r.time_steps + 1));
 }
 
+// An instant is the mean of the states at the steps of [t, t + window): the same as the mean of
+// the single-step instants at those steps (to the rounding of the step times).
+TEST(DynamicDischarge, AnInstantIsTheMeanOfTheStatesInItsWindow) {
+  const DynamicDischargeResult& r = trapezoidal_run();
+  ASSERT_TRUE(r.discharge.converged) << r.discharge.message;
+  const DynamicInstant& windowed = r.instants[1];
+  EXPECT_EQ(windowed.samples, 10);  // 0.05, 0.06, ..., 0.14 s
+  EXPECT_NEAR(windowed.window, 0.1, 1e-12);
+  EXPECT_EQ(r.instants[2].samples, 1);  // 0.15 s is the end: its window holds that state alone
+  DynamicDischargeOptions single = short_run(0.0);
+  single.profile_window = 0.0;
+  single.report_times.clear();
+  for (int k = 5; k < 15; ++k) single.report_times.push_back(0.01 * k);
+  const DynamicDischargeResult s = run_dynamic_discharge(tiny_silo(), DischargeOptions{}, single);
+  ASSERT_EQ(s.instants.size(), 10u);
+  for (std::size_t w = 0; w < windowed.state.wall.size(); ++w) {
+    double mean = 0.0;
+    for (const auto& ins : s.instants) mean += ins.state.wall[w].pressure / 10.0;
+    EXPECT_NEAR(windowed.state.wall[w].pressure, mean, 1e-9 * (1.0 + std::abs(mean))) << "wall node " << w;
+  }
+}
+
 TEST(DynamicDischarge, GateForceFallsToZeroAndTheOutletAccelerates) {
   const DynamicDischargeResult& r = trapezoidal_run();
   ASSERT_TRUE(r.discharge.converged) << r.discharge.message;

@@ -545,6 +545,8 @@ void write_dynamic_instant(ResultWriter& out, const fem::FillOptions& o, const f
                             when + " - filled, " + wall + " wall, window means");
   }
   out.set_attribute(g, "outlet_drop_m", fmt::format("{:g}", ins.outlet_drop));
+  out.set_attribute(g, "window_s", fmt::format("{:g}", ins.window));
+  out.set_attribute(g, "samples", std::to_string(ins.samples));
 }
 
 void write_dynamic_scalars(ResultWriter& out, const fem::DynamicDischargeResult& t) {
@@ -615,7 +617,10 @@ int exit_status(const Scene& scene, const fem::FillOptions& o, const FemRun& run
   if (run.dynamic && !dr.converged) {
     log << "fem: the dynamic discharge did not converge: " << dr.message
         << " (result written with discharge_converged = 0); limit: lower fem.discharge.dynamic.dt = "
-        << scene.number("fem.discharge.dynamic.dt") << " s (allowed (0, 1]) or fem.discharge.dynamic.end_time\n";
+        << scene.number("fem.discharge.dynamic.dt") << " s (allowed (0, 1]) or fem.discharge.dynamic.end_time; with "
+        << "fem.discharge.dynamic.alpha = " << scene.number("fem.discharge.dynamic.alpha")
+        << " (0 has no numerical damping: measured on exercise 2, its kinetic energy grows without bound from about "
+           "1.1 s, bench/fem_dynamic_results.md) a negative alpha such as -0.05\n";
     return 1;
   }
   if (run.discharge && !dr.converged) {

@@ -28,7 +28,7 @@
 /// is predicted: compare pressures, not mass flow, with the DEM.
 ///
 /// Outputs: the state at each report time (the benchmark's 0, 0.2, 1, 2, 4, 8 s, clipped to
-/// the end time), with the instant at t = 1 s (the benchmark's discharge instant, as the DEM
+/// the end time; each averaged over the time steps of a window after it, as the DEM's), with the instant at t = 1 s (the benchmark's discharge instant, as the DEM
 /// result's /profiles/discharge) or else the last as `discharge.discharged`, so that the
 /// quasi-static discharge's readers find the same datasets; and per time step the gate force,
 /// the outlet's drop and speed, the energy terms and the wall resultants.
@@ -46,6 +46,12 @@ struct DynamicDischargeOptions {
   double end_time = 2.0;  ///< s
   double t_open = 0.05;   ///< the gate's reaction falls linearly to zero over this time, s (0: sudden)
   std::vector<double> report_times{0.0, 0.2, 1.0, 2.0, 4.0, 8.0};  ///< s; those beyond end_time are dropped
+  /// An instant t > 0 is the mean of the states at the time steps in [t, t + window), s, as the
+  /// DEM's instants (dem.discharge.profile_window, typical 0.1 s): the fill rings in its
+  /// elastic modes (first vertical period about 0.3 s on exercise 2), so a single step's wall
+  /// pressure depends on where in a cycle it falls (bench/fem_dynamic_results.md). 0: the
+  /// state at t alone.
+  double profile_window = 0.1;
   double max_outlet_drop = 0.1;     ///< flag when the outlet's mean drop exceeds this fraction of the fill height
   bool stop_on_large_drop = false;  ///< end the run there (reported), instead of flagging only
   NewmarkOptions integrator;        ///< alpha (typical -0.05), Rayleigh damping (off), cut-backs
@@ -54,8 +60,10 @@ struct DynamicDischargeOptions {
 /// The state at one report time.
 struct DynamicInstant {
   double time = 0.0;         ///< s
+  double window = 0.0;       ///< the states averaged lie in [time, time + window), s (shorter at the run's end)
+  int samples = 0;           ///< how many
   double outlet_drop = 0.0;  ///< mean downward displacement of the gate nodes since the filled state, m
-  FillResult state;          ///< stresses, wall tractions, displacement (mesh not copied)
+  FillResult state;          ///< mean wall tractions, element stresses and displacement over the window
 };
 
 /// Per converged time step (index 0: the filled state at t = 0).
