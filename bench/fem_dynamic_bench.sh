@@ -117,6 +117,20 @@ print("| profile | " + " | ".join(f"z0 = {z0[k]:.1f}" for k in pick) + " |")
 print("|---|" + "---|" * len(pick))
 for label, p in rows:
     print(f"| {label} | " + " | ".join(f"{p[k] / 1e3:.2f}" for k in pick) + " |")
+print()
+print("Energy terms against time, J/m (kinetic T, internal work W_int, work of gravity W_g, balance error and its "
+      "Newton bound):")
+print()
+print("| run | t s | T | W_int | W_g | error | bound |")
+print("|---|---|---|---|---|---|---|")
+for name in ["dynamic", "trapezoidal"]:
+    with h5py.File(f"{work}/{name}.h5") as f:
+        for t in [0.2, 0.6, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 2.0]:
+            if t > f["/series/dynamic/t"][()][-1] + 1e-9:
+                break
+            row = [at_time(f, k, t) for k in ["kinetic_energy", "internal_work", "gravity_work", "energy_error",
+                                               "energy_error_bound"]]
+            print(f"| {name} | {t:g} | " + " | ".join(f"{x:.4g}" for x in row) + " |")
 if dem:
     print()
     print(f"DEM ({dem}), right wall, kPa:")

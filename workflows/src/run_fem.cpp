@@ -620,7 +620,7 @@ int exit_status(const Scene& scene, const fem::FillOptions& o, const FemRun& run
         << scene.number("fem.discharge.dynamic.dt") << " s (allowed (0, 1]) or fem.discharge.dynamic.end_time; with "
         << "fem.discharge.dynamic.alpha = " << scene.number("fem.discharge.dynamic.alpha")
         << " (0 has no numerical damping: measured on exercise 2, its kinetic energy grows without bound from about "
-           "1.1 s, bench/fem_dynamic_results.md) a negative alpha such as -0.05\n";
+           "1.4 s, bench/fem_dynamic_results.md) a negative alpha such as -0.05\n";
     return 1;
   }
   if (run.discharge && !dr.converged) {
