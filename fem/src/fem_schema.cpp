@@ -175,8 +175,9 @@ void add_fem_schema(Schema& s) {
       number_key("fem.discharge.dynamic.end_time", 2.0, D::kTime, "(0, 1000]",
                  "end of the dynamic discharge after the outlet opens at t = 0"),
       number_key("fem.discharge.dynamic.alpha", -0.05, "[-0.3333333333333333, 0]",
-                 "HHT alpha: 0 the trapezoidal rule (conserves energy), below 0 damps the modes with omega dt >> 1 "
-                 "while keeping second order (Hilber, Hughes & Taylor 1977); typical -0.05"),
+                 "HHT alpha: 0 the trapezoidal rule (conserves energy, but its kinetic energy ran away after 1.4 s on "
+                 "exercise 2: bench/fem_dynamic_results.md), below 0 damps the modes with omega dt >> 1 while keeping "
+                 "second order (Hilber, Hughes & Taylor 1977); typical -0.05"),
       number_key("fem.discharge.dynamic.t_open", 0.05, D::kTime, "[0, 1000]",
                  "opening time: the gate's force on the solid falls linearly to zero over it (0: sudden, which "
                  "excites every mode of the mesh); at most end_time"),

@@ -42,7 +42,8 @@ namespace silo::fem {
 class SparseDirectSolver;
 
 struct NewmarkOptions {
-  /// HHT alpha, in [-1/3, 0]; 0: trapezoidal rule (conserves energy). Typical -0.05: the modes
+  /// HHT alpha, in [-1/3, 0]; 0: trapezoidal rule (conserves energy; stable for a linear system,
+  /// not always for a plastic one, docs/models.md "Dynamic discharge"). Typical -0.05: the modes
   /// with omega dt >> 1, which the mesh resolves badly, are damped (spectral radius at infinity
   /// (1 + alpha) / (1 - alpha) = 0.90 a step), while the damping of the resolved ones vanishes
   /// faster than omega dt (second order is kept; tests/fem/newmark_test.cpp measures both).
