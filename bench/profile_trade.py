@@ -266,6 +266,9 @@ def main():
     ap.add_argument("--toml", help="write the headline figures to this TOML file")
     ap.add_argument("--silo", help="silo binary: also re-run the FEM filling with one quick choice at a time")
     ap.add_argument("--work", default=".", help="folder of those re-runs (default: .)")
+    ap.add_argument("--full-cost", action="append", default=[], metavar="STAGE=SECONDS:WHERE",
+                    help="the full run's cost of a stage that took its work from a cache (e.g. the calibration's "
+                         "DEM lab points), measured elsewhere; WHERE says by which run (repeatable)")
     a = ap.parse_args()
 
     head = {}
@@ -280,6 +283,13 @@ def main():
     stages = ("calibration", "dem_fill", "dem_discharge", "analytic", "fem_fill", "fem_discharge")
     tq = {s: stage_time(a.quick, s) for s in stages}
     tf = {s: stage_time(a.full, s) for s in stages}
+    cost_notes = []
+    for spec in a.full_cost:
+        stage, rest = spec.split("=", 1)
+        seconds, where = rest.split(":", 1)
+        cost_notes.append(f"full {stage}: {tf[stage]:.3g} s in this run (its work from the cache), "
+                          f"{float(seconds):.4g} s from scratch ({where}), which the totals use")
+        tf[stage] = float(seconds)
     total_q = sum(v for v in tq.values() if math.isfinite(v))
     total_f = sum(v for v in tf.values() if math.isfinite(v))
     head["time_ratio"] = total_f / total_q
@@ -296,7 +306,9 @@ def main():
     lines += [f"| {label} | {err} | {cost} |" for label, err, cost in knobs]
     lines += ["", "### Cost", "", "| stage | quick wall s | full wall s |", "|---|---|---|"]
     lines += [f"| {s} | {fmt(tq[s])} | {fmt(tf[s])} |" for s in stages]
-    lines += [f"| total | {fmt(total_q)} | {fmt(total_f)} (x{head['time_ratio']:.3g}) |", "",
+    lines += [f"| total | {fmt(total_q)} | {fmt(total_f)} (x{head['time_ratio']:.3g}) |", ""]
+    lines += [f"- {n}" for n in cost_notes] + ([""] if cost_notes else [])
+    lines += [
               "| consistency check | quick verdict | full verdict |", "|---|---|---|"]
     lines += [f"| {k} | {vq.get(k, '-')} | {vf.get(k, '-')} |" for k in sorted(set(vq) | set(vf))]
     text = "\n".join(lines) + "\n\n"

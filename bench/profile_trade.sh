@@ -8,6 +8,8 @@
 # Usage: bench/profile_trade.sh [build/bin/silo] [QUICK_DIR FULL_DIR]
 #   With two folders: take those runs (each a `silo pipeline --profile P -o DIR` of one commit)
 #   instead of running both profiles (the full one takes 45-60 min on 2 cores).
+#   FULL_COST=STAGE=SECONDS:WHERE (environment): the from-scratch cost of a full stage that took
+#   its work from a cache in the given run (profile_trade.py --full-cost).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/timed_run.sh"
@@ -27,5 +29,5 @@ if [ -z "$quick" ]; then
   done
 fi
 /usr/bin/python3 "$here/profile_trade.py" "$quick" "$full" --silo "$silo" --work "$work" -o "$results" \
-  --toml "$here/../data/pipelines/accuracy/default_quick.toml"
+  --toml "$here/../data/pipelines/accuracy/default_quick.toml" ${FULL_COST:+--full-cost "$FULL_COST"}
 echo "appended to $results; data/pipelines/accuracy/default_quick.toml written; re-runs in $work"

@@ -794,13 +794,13 @@ ACCURACY_ROWS = (  # key in the [profile_accuracy] table (bench/profile_trade.py
     ("dem_t1_rms_relative", "DEM wall pressure at t = 1 s: RMS difference", "%"),
     ("flow_rate_relative", "DEM flow rate: relative difference", "%"),
     ("flow_rate_se_relative", "DEM flow rate: standard error of that difference", "%"),
-    ("jammed_fraction_quick", "DEM discharge members that jammed, this profile", ""),
-    ("jammed_fraction_full", "DEM discharge members that jammed, full profile", ""),
+    ("jammed_fraction_quick", "DEM discharge members that jammed, this profile", "%"),
+    ("jammed_fraction_full", "DEM discharge members that jammed, full profile", "%"),
     ("phi_i_difference_deg", "calibrated phi_i: difference", "deg"),
     ("members_rms_relative", "alone: fewer DEM members (subsets of the full ensemble)", "%"),
     ("fem_fill_numerics_rms_relative", "alone: the FEM filling's mesh and layers", "%"),
     ("fem_fill_material_rms_relative", "alone: the calibration's material, in the full FEM filling", "%"),
-    ("filled_verdict_agrees", "filled verdict the same as the full profile's (1 yes, 0 no)", ""),
+    ("filled_verdict_agrees", "filled verdict the same as the full profile's", "yes/no"),
     ("time_ratio", "full profile's wall time / this profile's", ""),
 )
 
@@ -812,12 +812,24 @@ def accuracy_section(path, profile):
         t = tomllib.load(f)["profile_accuracy"]
     rows = []
     for key, label, unit in ACCURACY_ROWS:
-        if key in t:
+        if key not in t:
+            continue
+        if unit == "yes/no":
+            rows.append((label, "yes" if t[key] == 1 else "no"))
+        else:
             v = t[key] * 100 if unit == "%" else t[key]
             rows.append((label, f"{v:.3g}{' ' + unit if unit else ''}"))
     source = t.get("name", "")
-    intro = (f"What the {profile} profile costs against the full one, as measured ({source}); a measurement "
-             "of one pair of runs, not of this run. Pressures are compared against the depth below the surface.")
+    headline = [f"{what} within {100 * t[key]:.2g} % RMS of the full profile's"
+                for key, what in (("fem_filled_rms_relative", "FEM filled wall pressure"),
+                                  ("dem_filled_rms_relative", "DEM filled wall pressure")) if key in t]
+    if "time_ratio" in t:
+        headline.append(f"at 1/{t['time_ratio']:.2g} of its time")
+    if t.get("filled_verdict_agrees") == 0:
+        headline.append("and its filled verdict differs from the full profile's")
+    intro = (f"{profile}: " + ", ".join(headline) + ". " if headline else "") + (
+        f"A measurement of one pair of runs ({source}), not of this run; pressures are compared against the "
+        "depth below the surface.")
     cols = ["quantity (this profile against the full profile)", "measured"]
     return (f"What the {profile} profile costs in accuracy", f"<p>{html.escape(intro)}</p>" + html_table(cols, rows),
             [intro, ""] + md_table(cols, rows))
