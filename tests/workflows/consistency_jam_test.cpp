@@ -76,5 +76,52 @@ TEST(ConsistencyJam, MembersJammedBeforeAnInstantAreLeftOutOfItsComparison) {
   fs::remove_all(dir);
 }
 
+// A dynamic FEM discharge has a state at each instant (/profiles/t_<t>): it is compared with
+// the DEM at that instant, not its t = 1 s state (/profiles/discharge) with every instant. Here
+// the FEM's t = 0.2 s state matches the DEM's at 0.2 s while its discharge state lies 30 % off:
+// consistent only if the instant's own state is the one compared.
+TEST(ConsistencyJam, ADynamicDischargeIsComparedAtEachInstant) {
+  const fs::path dir = silo::test::scratch_folder("consistency_dynamic");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    ResultWriter fem(dir / "fem_fill.h5");
+    write_profile(fem, "/profiles/filled/fem_right", 1.0);
+    fem.commit();
+    ResultWriter fd(dir / "fem_discharge.h5");
+    write_profile(fd, "/profiles/filled/fem_right", 1.0);
+    write_profile(fd, "/profiles/discharge/fem_right", 1.3);
+    write_profile(fd, "/profiles/t_0.2/fem_right", 1.0);
+    fd.commit();
+    ResultWriter df(dir / "dem_fill.h5");
+    df.write_scalar("surface_height_mean", {20.0, "m", ""});
+    df.write_scalar("bulk_unit_weight", {15e3, "N/m^3", ""});
+    df.write_scalar("repose_angle_deg", {0.0, "deg", ""});
+    ResultWriter dd(dir / "dem_discharge.h5");
+    for (int k = 0; k < 5; ++k) {
+      const std::string m = "/members/" + std::to_string(k);
+      write_profile(df, m + "/profiles/filled/dem_mean_cg", 1.0 + 0.02 * (k - 2));
+      write_profile(dd, m + "/profiles/filled/dem_mean_cg", 1.0 + 0.02 * (k - 2));
+      write_profile(dd, m + "/profiles/t_0.2/dem_mean_cg", 1.0 + 0.02 * (k - 2));
+      write_profile(dd, m + "/profiles/t_1/dem_mean_cg", 1.0 + 0.02 * (k - 2));
+      dd.write_vector(m + "/scalars/jammed", {0.0});
+      dd.write_vector(m + "/scalars/jam_time", {-1.0}, "s");
+    }
+    df.commit();
+    dd.commit();
+  }
+  std::ostringstream log;
+  write_consistency({dir / "fem_fill.h5", dir / "fem_discharge.h5", dir / "dem_fill.h5", dir / "dem_discharge.h5"},
+                    dir / "consistency.h5", log);
+  const ResultReader r(dir / "consistency.h5");
+  EXPECT_EQ(r.string_attribute("/consistency/discharge_t0p2", "verdict"), "consistent") << log.str();
+  EXPECT_NE(r.string_attribute("/consistency/discharge_t0p2", "what").find("FEM (dynamic) at t = 0.2 s"),
+            std::string::npos);
+  // No t = 1 s state: the discharge state stands for it, 30 % above the DEM, and says so.
+  EXPECT_EQ(r.string_attribute("/consistency/discharge_t1", "verdict"), "inconsistent") << log.str();
+  EXPECT_NE(r.string_attribute("/consistency/discharge_t1", "what").find("FEM at flow initiation"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace silo::cli

@@ -208,7 +208,7 @@ std::string write_consistency(const ConsistencyInputs& in, const fs::path& out, 
                        member_curves(dem, "/profiles/filled/dem_mean_cg"));
     if (!in.fem_discharge.empty() && !in.dem_discharge.empty()) {
       const ResultReader fd(in.fem_discharge), dd(in.dem_discharge);
-      const auto fem_flow = curve(fd, "/profiles/discharge/fem_right");
+      const auto flow_initiation = curve(fd, "/profiles/discharge/fem_right");
       struct Instant {
         std::string group, key, label;
         double t;
@@ -228,12 +228,16 @@ std::string write_consistency(const ConsistencyInputs& in, const fs::path& out, 
                              label);
           continue;
         }
-        compare("discharge_" + key, "FEM at flow initiation against the DEM at t = " + label + " s" + flowing, fem_flow,
-                members);
+        // A dynamic FEM discharge (fem/dynamic_discharge.hpp) has a state at the instant itself,
+        // compared like with like; the quasi-static one has its flow initiation only.
+        const auto at_instant = curve(fd, "/profiles/" + t + "/fem_right");
+        const auto& fem_flow = at_instant ? at_instant : flow_initiation;
+        const std::string fem_state = at_instant ? "FEM (dynamic) at t = " + label + " s" : "FEM at flow initiation";
+        compare("discharge_" + key, fem_state + " against the DEM at t = " + label + " s" + flowing, fem_flow, members);
         std::optional<ProfileSamples> fem_ratio;
         if (const auto ff = curve(fd, "/profiles/filled/fem_right"); fem_flow && ff) fem_ratio = ratio(*fem_flow, *ff);
         compare("discharge_ratio_" + key,
-                "discharge / filled pressure: FEM at flow initiation, DEM at t = " + label + " s" + flowing, fem_ratio,
+                "discharge / filled pressure: " + fem_state + ", DEM at t = " + label + " s" + flowing, fem_ratio,
                 member_ratios);
       }
     }
