@@ -8,6 +8,7 @@
 //   build/bench/fem_bench --single 50 200 100  # one layered run (nx ny layers), stage log on stderr
 //   build/bench/fem_bench --cohesion 0 --single 20 60 20   # the same with another cohesion, Pa
 //   build/bench/fem_bench --watchdog 0 --single 20 60 20   # the same with another watchdog length
+//   build/bench/fem_bench --whole-system --single 50 200 100   # factorising the whole pattern
 // Times are wall-clock seconds of run_fill on this machine with the threads OpenMP gives it;
 // the machine load at the time is printed with the table (other jobs share the cores).
 #include <malloc.h>
@@ -137,10 +138,13 @@ int run_single(const FillOptions& base, const int single[3], double cohesion, in
   const FillResult r = run_fill(o, &std::cerr);
   std::cout << fmt::format(
       "{} x {}, {} layers: {} iterations, {} factorisations, wall {:.2f} s, cpu {:.2f} s, "
-      "equilibrium {:.1e}, converged {}\n",
+      "equilibrium {:.1e}, converged {}\n"
+      "  assembly {:.2f} s, factorisation {:.2f} s ({} symbolic analyses, {:.0f} dofs on average of {}), "
+      "solves {:.2f} s\n",
       single[0], single[1], single[2], r.newton_iterations, r.factorizations,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), cpu_now() - c0, r.equilibrium_error,
-      r.converged);
+      r.converged, r.assembly_seconds, r.factorization_seconds, r.symbolic_analyses, r.mean_factorized_dofs,
+      r.degrees_of_freedom, r.solve_seconds);
   return r.converged ? 0 : 1;
 }
 
@@ -303,6 +307,7 @@ int main(int argc, char** argv) {
   int single[3] = {0, 0, 0};
   double cohesion = -1.0;
   int watchdog = -1;
+  bool whole_system = false;  // factorise the whole pattern (held dofs as identity rows)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick")
@@ -311,6 +316,8 @@ int main(int argc, char** argv) {
       cohesion = std::stod(argv[++i]);
     else if (a == "--watchdog" && i + 1 < argc)
       watchdog = std::stoi(argv[++i]);
+    else if (a == "--whole-system")
+      whole_system = true;
     else if (a == "--single" && i + 3 < argc) {
       for (int k = 0; k < 3; ++k) single[k] = std::stoi(argv[++i]);
     } else
@@ -322,7 +329,8 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   const Scene scene =
       Scene::from_file(std::string(SILO_SOURCE_DIR) + "/data/exercises/ex2_fill_fem.toml", cli::full_schema());
-  const FillOptions base = fill_options(scene);
+  FillOptions base = fill_options(scene);
+  base.solver.free_block_only = !whole_system;
   if (single[0] > 0) return run_single(base, single, cohesion, watchdog);
   std::ostringstream md;
   write_intro(md, argv[0], quick);

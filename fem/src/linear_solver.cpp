@@ -11,6 +11,7 @@
 #include <Eigen/KLUSupport>
 #endif
 
+#include "silo/core/assert.hpp"
 #include "silo/core/enum_names.hpp"
 
 namespace silo::fem {
@@ -73,21 +74,83 @@ struct EigenFactorization final : Factorization {
 struct SparseDirectSolver::Impl {
   const CscPattern* pattern = nullptr;
   LinearBackend backend = LinearBackend::kSparseLu;
-  SpMat a;
+  SpMat a;  // the factorised system: the free block of the pattern (all of it without a mask)
   std::unique_ptr<Factorization> f;
   bool analysed = false;
+  int analyses = 0;
+  bool built = false;  // `a` has the pattern of the current free set
+  bool masked = false;
+  std::vector<char> free;   // with `masked`: 1 for a dof in the factorised system
+  std::vector<int> kept;    // with `masked`: factorised dof k is the pattern's dof kept[k]
+  std::vector<int> source;  // with `masked`: value k of `a` is the pattern's value source[k]
+  Eigen::VectorXd b_kept, x_kept;
+
+  // The pattern of `a` for this free set (nullptr: every dof); a new one needs a new analysis.
+  void set_free(const std::vector<char>* mask) {
+    const bool same = built && (mask ? masked && *mask == free : !masked);
+    if (same) return;
+    built = true;
+    masked = mask != nullptr;
+    const CscPattern& p = *pattern;
+    std::vector<int> index(p.size, -1);
+    kept.clear();
+    for (int d = 0; d < p.size; ++d)
+      if (!masked || (*mask)[d]) {
+        index[d] = static_cast<int>(kept.size());
+        kept.push_back(d);
+      }
+    if (masked) free = *mask;
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(p.inner.size());
+    source.clear();
+    for (int c = 0; c < p.size; ++c) {
+      if (index[c] < 0) continue;
+      for (int k = p.outer[c]; k < p.outer[c + 1]; ++k)
+        if (index[p.inner[k]] >= 0) {
+          t.emplace_back(index[p.inner[k]], index[c], 1.0);
+          source.push_back(k);
+        }
+    }
+    const int n = static_cast<int>(kept.size());
+    a = SpMat(n, n);
+    // Columns in order and rows sorted within each (CscPattern), index increasing: the
+    // compressed matrix stores its values in the order `source` lists them.
+    a.setFromTriplets(t.begin(), t.end());
+    a.makeCompressed();
+    SILO_ASSERT(static_cast<std::size_t>(a.nonZeros()) == source.size(), "reduced pattern has duplicate entries");
+    analysed = false;
+  }
+
+  // The held part must be the identity for the free block's solution to be the whole one's.
+  void check_identity_outside(const std::vector<double>& values) const {
+    const CscPattern& p = *pattern;
+    for (int c = 0; c < p.size; ++c)
+      for (int k = p.outer[c]; k < p.outer[c + 1]; ++k) {
+        const int r = p.inner[k];
+        if (free[c] && free[r]) continue;
+        SILO_ASSERT(values[k] == (r == c ? 1.0 : 0.0),
+                    "a held dof's row or column is not the identity's (SparseDirectSolver::factorize with a mask)");
+      }
+  }
 
   void load(const std::vector<double>& values) {
-    if (a.rows() == 0) {
-      a.resize(pattern->size, pattern->size);
-      std::vector<Eigen::Triplet<double>> t;
-      t.reserve(pattern->inner.size());
-      for (int c = 0; c < pattern->size; ++c)
-        for (int k = pattern->outer[c]; k < pattern->outer[c + 1]; ++k) t.emplace_back(pattern->inner[k], c, 1.0);
-      a.setFromTriplets(t.begin(), t.end());
-      a.makeCompressed();
+    if (!masked) {
+      std::copy(values.begin(), values.end(), a.valuePtr());
+      return;
     }
-    std::copy(values.begin(), values.end(), a.valuePtr());
+    check_identity_outside(values);
+    double* v = a.valuePtr();
+    for (std::size_t k = 0; k < source.size(); ++k) v[k] = values[source[k]];
+  }
+
+  bool factorize_loaded() {
+    if (a.rows() == 0) return true;  // every dof held: the identity
+    if (!analysed) {
+      f->analyze(a);
+      analysed = true;
+      ++analyses;
+    }
+    return f->factorize(a);
   }
 };
 
@@ -114,16 +177,40 @@ SparseDirectSolver::SparseDirectSolver(const CscPattern& pattern, LinearBackend 
 SparseDirectSolver::~SparseDirectSolver() = default;
 
 bool SparseDirectSolver::factorize(const std::vector<double>& values) {
+  impl_->set_free(nullptr);
   impl_->load(values);
-  if (!impl_->analysed) {
-    impl_->f->analyze(impl_->a);
-    impl_->analysed = true;
-  }
   ++factorizations_;
-  return impl_->f->factorize(impl_->a);
+  return impl_->factorize_loaded();
 }
 
-void SparseDirectSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) { impl_->f->solve(b, x); }
+bool SparseDirectSolver::factorize(const std::vector<double>& values, const std::vector<char>& free) {
+  SILO_ASSERT(static_cast<int>(free.size()) == impl_->pattern->size, "free mask of the wrong size");
+  impl_->set_free(&free);
+  impl_->load(values);
+  ++factorizations_;
+  return impl_->factorize_loaded();
+}
+
+void SparseDirectSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  Impl& m = *impl_;
+  if (!m.masked) {
+    m.f->solve(b, x);
+    return;
+  }
+  const int n = static_cast<int>(m.kept.size());
+  if (n == 0) {
+    x = b;
+    return;
+  }
+  m.b_kept.resize(n);
+  for (int k = 0; k < n; ++k) m.b_kept(k) = b(m.kept[k]);
+  m.f->solve(m.b_kept, m.x_kept);
+  x = b;  // identity rows: x_d = b_d at a held dof
+  for (int k = 0; k < n; ++k) x(m.kept[k]) = m.x_kept(k);
+}
+
+int SparseDirectSolver::analyses() const { return impl_->analyses; }
+int SparseDirectSolver::factorized_size() const { return static_cast<int>(impl_->a.rows()); }
 
 void SparseDirectSolver::multiply(const std::vector<double>& values, const Eigen::VectorXd& x,
                                   Eigen::VectorXd& y) const {

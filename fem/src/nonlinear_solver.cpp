@@ -1,6 +1,7 @@
 #include "silo/fem/nonlinear_solver.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -16,6 +17,39 @@ namespace silo::fem {
 std::string method_name(NonlinearMethod m) { return m == NonlinearMethod::kNewton ? "newton" : "kinsol"; }
 
 namespace {
+
+// The step's calls into the model and the linear solver, their time added to the summary.
+class TimedSystem {
+ public:
+  TimedSystem(SolidModel& model, SparseDirectSolver& lin, const NonlinearOptions& o, SolveSummary& s)
+      : model_(model), lin_(lin), free_block_only_(o.free_block_only), s_(s) {}
+  void evaluate(const Eigen::VectorXd& u, Eigen::VectorXd& r, bool tangent) {
+    const auto t0 = Clock::now();
+    model_.evaluate(u, r, tangent);
+    s_.assembly_seconds += seconds_since(t0);
+  }
+  bool factorize(const std::vector<double>& values) {
+    const auto t0 = Clock::now();
+    const bool ok = free_block_only_ ? lin_.factorize(values, model_.free_dofs()) : lin_.factorize(values);
+    s_.factorization_seconds += seconds_since(t0);
+    return ok;
+  }
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    const auto t0 = Clock::now();
+    lin_.solve(b, x);
+    s_.solve_seconds += seconds_since(t0);
+  }
+  SolidModel& model() { return model_; }
+  SparseDirectSolver& lin() { return lin_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+  SolidModel& model_;
+  SparseDirectSolver& lin_;
+  bool free_block_only_;
+  SolveSummary& s_;
+};
 
 // The end of an iteration: converged if the last residual is within the target; if not, and
 // `back_to_best`, the iterate goes back to the best point known (its trial states re-evaluated),
@@ -44,8 +78,9 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
   // full steps are tried first and the line search is applied, from the point where the watch
   // began, only if they fail to reduce ||r|| within o.watchdog iterations.
   SolveSummary s;
+  TimedSystem sys(model, lin, o, s);
   Eigen::VectorXd r, r_try, du;
-  model.evaluate(u, r, true);
+  sys.evaluate(u, r, true);
   double norm = r.norm();
   s.initial_residual = norm;
   s.force_scale = model.force_scale();
@@ -60,7 +95,7 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
     double alpha = 1.0, best_alpha = 1.0, best_norm = INFINITY;
     bool last_is_best = false;
     for (int k = 0; k <= o.max_backtracks; ++k) {
-      model.evaluate(from + alpha * dir, r_try, true);
+      sys.evaluate(from + alpha * dir, r_try, true);
       const double n_try = r_try.norm();
       last_is_best = n_try < best_norm;
       if (last_is_best) {
@@ -70,7 +105,7 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
       if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4 * alpha) * from_norm) break;
       alpha *= 0.5;
     }
-    if (!last_is_best) model.evaluate(from + best_alpha * dir, r_try, true);
+    if (!last_is_best) sys.evaluate(from + best_alpha * dir, r_try, true);
     u = from + best_alpha * dir;
     r = r_try;
     norm = best_norm;
@@ -80,11 +115,11 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
       s.converged = true;
       break;
     }
-    if (!lin.factorize(model.tangent_values())) {
+    if (!sys.factorize(model.tangent_values())) {
       s.message = "singular tangent at iteration " + std::to_string(it);
       break;
     }
-    lin.solve(-r, du);
+    sys.solve(-r, du);
     if (o.watchdog <= 0) {
       backtrack(u, norm, du);
     } else {
@@ -93,7 +128,7 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
         du_watch = du;
         norm_watch = norm;
       }
-      model.evaluate(u + du, r_try, true);
+      sys.evaluate(u + du, r_try, true);
       const double n_try = r_try.norm();
       if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4) * norm_watch) {
         u += du;  // sufficient decrease against the watch point: a new watch begins
@@ -124,8 +159,7 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
 }
 
 struct KinsolData {
-  SolidModel* model;
-  SparseDirectSolver* lin;
+  TimedSystem* sys;
   Eigen::VectorXd r, x;
   bool factor_ok = true;
 };
@@ -137,7 +171,7 @@ Eigen::Map<Eigen::VectorXd> view(N_Vector v) {
 int kin_residual(N_Vector u, N_Vector f, void* data) {
   auto* d = static_cast<KinsolData*>(data);
   d->x = view(u);
-  d->model->evaluate(d->x, d->r, false);
+  d->sys->evaluate(d->x, d->r, false);
   if (!d->r.allFinite()) return 1;  // recoverable: KINSOL shortens the step
   view(f) = d->r;
   return 0;
@@ -146,15 +180,15 @@ int kin_residual(N_Vector u, N_Vector f, void* data) {
 int kin_setup(N_Vector u, N_Vector, N_Vector, N_Vector, void* data) {
   auto* d = static_cast<KinsolData*>(data);
   d->x = view(u);
-  d->model->evaluate(d->x, d->r, true);
-  d->factor_ok = d->lin->factorize(d->model->tangent_values());
+  d->sys->evaluate(d->x, d->r, true);
+  d->factor_ok = d->sys->factorize(d->sys->model().tangent_values());
   return d->factor_ok ? 0 : -1;
 }
 
 int kin_psolve(N_Vector, N_Vector, N_Vector, N_Vector, N_Vector v, void* data) {
   auto* d = static_cast<KinsolData*>(data);
   Eigen::VectorXd rhs = view(v);
-  d->lin->solve(rhs, d->x);
+  d->sys->solve(rhs, d->x);
   view(v) = d->x;
   return 0;
 }
@@ -162,7 +196,7 @@ int kin_psolve(N_Vector, N_Vector, N_Vector, N_Vector, N_Vector v, void* data) {
 int kin_jtimes(N_Vector v, N_Vector jv, N_Vector, sunbooleantype*, void* data) {
   auto* d = static_cast<KinsolData*>(data);
   Eigen::VectorXd y;
-  d->lin->multiply(d->model->tangent_values(), view(v), y);
+  d->sys->lin().multiply(d->sys->model().tangent_values(), view(v), y);
   view(jv) = y;
   return 0;
 }
@@ -172,8 +206,9 @@ SolveSummary kinsol(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
   // product is the assembled consistent tangent and the right preconditioner its LU
   // factorisation at the same iterate (setup every iteration), so GMRES is exact in one step.
   SolveSummary s;
+  TimedSystem sys(model, lin, o, s);
   Eigen::VectorXd r;
-  model.evaluate(u, r, false);
+  sys.evaluate(u, r, false);
   s.initial_residual = r.norm();
   s.force_scale = model.force_scale();
   s.history.push_back(s.initial_residual);
@@ -186,7 +221,7 @@ SolveSummary kinsol(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
   N_Vector scale = N_VNew_Serial(n, ctx);
   view(y) = u;
   N_VConst(1.0, scale);
-  KinsolData data{&model, &lin, {}, {}};
+  KinsolData data{&sys, {}, {}};
   void* mem = KINCreate(ctx);
   KINInit(mem, kin_residual, y);
   KINSetUserData(mem, &data);
@@ -205,7 +240,7 @@ SolveSummary kinsol(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
   long iters = 0;
   KINGetNumNonlinSolvIters(mem, &iters);
   u = view(y);
-  model.evaluate(u, r, false);
+  sys.evaluate(u, r, false);
   s.final_residual = r.norm();
   s.history.push_back(s.final_residual);
   s.iterations = static_cast<int>(iters);
@@ -232,6 +267,7 @@ SolveSummary solve_step_pseudo_transient(SolidModel& model, SparseDirectSolver& 
   // the solid). As dt grows the steps become Newton's, so the end point is a static solution,
   // ||r|| <= tolerance * force scale, reached along the damped motion instead of a jump.
   SolveSummary s;
+  TimedSystem sys(model, lin, o, s);
   const int n = model.dof_count();
   const CscPattern& pat = model.pattern();
   std::vector<int> diag(n);
@@ -243,7 +279,7 @@ SolveSummary solve_step_pseudo_transient(SolidModel& model, SparseDirectSolver& 
   for (int c = 0; c < n; ++c) d(c) = std::abs(model.tangent_values()[diag[c]]);
   const int start = lin.factorizations();
   Eigen::VectorXd r, du, u_best = u;
-  model.evaluate(u, r, true);
+  sys.evaluate(u, r, true);
   double norm = r.norm(), prev = norm, best = norm, dt = 1.0;
   s.initial_residual = norm;
   s.force_scale = model.force_scale();
@@ -258,13 +294,13 @@ SolveSummary solve_step_pseudo_transient(SolidModel& model, SparseDirectSolver& 
     values = model.tangent_values();
     for (int c = 0; c < n; ++c)
       if (!model.is_held(c)) values[diag[c]] += d(c) / dt;
-    if (!lin.factorize(values)) {
+    if (!sys.factorize(values)) {
       s.message = "singular pseudo-transient matrix at iteration " + std::to_string(it);
       break;
     }
-    lin.solve(-r, du);
+    sys.solve(-r, du);
     u += du;
-    model.evaluate(u, r, true);
+    sys.evaluate(u, r, true);
     prev = norm;
     norm = r.norm();
     s.iterations = it + 1;

@@ -193,6 +193,11 @@ class StageRunner {
       st.summary = solve_step(model_, lin_, u, o_.solver);
       iterations += st.summary.iterations;
       res_.factorizations += st.summary.factorizations;
+      res_.assembly_seconds += st.summary.assembly_seconds;
+      res_.factorization_seconds += st.summary.factorization_seconds;
+      res_.solve_seconds += st.summary.solve_seconds;
+      st.factorized_dofs = lin_.factorized_size();
+      factorized_dofs_sum_ += static_cast<double>(st.factorized_dofs) * st.summary.factorizations;
       if (st.summary.converged) {
         model_.commit(u);
         done = target;
@@ -211,6 +216,8 @@ class StageRunner {
     if (ok) previous_increment_ = model_.displacement() - start;
     st.weight = model_.active_weight();
     res_.newton_iterations += iterations;
+    res_.symbolic_analyses = lin_.analyses();
+    if (res_.factorizations > 0) res_.mean_factorized_dofs = factorized_dofs_sum_ / res_.factorizations;
     if (log_) log_stage(st, ok);
     if (!ok) st.summary.message = "after " + std::to_string(st.cutbacks) + " cut-backs: " + st.summary.message;
     res_.stages.push_back(std::move(st));
@@ -220,7 +227,7 @@ class StageRunner {
  private:
   void log_stage(const StageReport& st, bool ok) const {
     *log_ << "  " << st.name << ": " << (ok ? "converged" : "NOT converged") << ", " << st.summary.iterations
-          << " iterations";
+          << " iterations, " << st.factorized_dofs << " dofs factorised";
     if (st.cutbacks > 0) *log_ << " (" << st.substeps << " sub-steps, " << st.cutbacks << " cut-backs)";
     *log_ << ", residual " << st.summary.final_residual << " / " << st.summary.force_scale << " "
           << force_unit(model_.section()) << "\n";
@@ -232,6 +239,7 @@ class StageRunner {
   FillResult& res_;
   std::ostream* log_;
   Eigen::VectorXd previous_increment_;
+  double factorized_dofs_sum_ = 0.0;  // order times count of the factorisations so far
 };
 
 // Incremented gravity: the whole fill is active and its weight grows in gravity_steps stages.

@@ -79,6 +79,12 @@ void SolidModel::build_pattern() {
   for (int d = 0; d < n; ++d) diag_pos_[d] = pos(d, d);
 }
 
+std::vector<char> SolidModel::free_dofs() const {
+  std::vector<char> free(dof_count());
+  for (int d = 0; d < dof_count(); ++d) free[d] = is_held(d) ? 0 : 1;
+  return free;
+}
+
 void SolidModel::add_contact(const WallContact& c) {
   contacts_.push_back(c);
   contact_states_.emplace_back();

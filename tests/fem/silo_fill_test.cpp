@@ -299,6 +299,39 @@ TEST(SiloFill, WatchdogAndBacktrackingReachTheSameState) {
   }
 }
 
+TEST(SiloFill, FreeBlockAndWholeSystemGiveTheSameFill) {
+  // Factorising only the free dofs' block (NonlinearOptions::free_block_only) solves the same
+  // linear systems as the whole pattern with identity rows at the held dofs, so the iterates
+  // differ by rounding only and both end within the Newton tolerance of the same solution of
+  // every stage: as for Newton against KINSOL, wall pressures and shears agree to 1e-6 of the
+  // largest pressure at a tolerance of 1e-11. Layers: the case where the unfilled layers' dofs
+  // are held and the factorised block grows layer by layer.
+  for (FillMethod method : {FillMethod::kGravity, FillMethod::kLayers}) {
+    FillOptions part = sand_silo();
+    part.method = method;
+    part.layers = 6;
+    part.cohesion = 1000.0;
+    part.solver.tolerance = 1e-11;
+    FillOptions whole = part;
+    whole.solver.free_block_only = false;
+    const FillResult a = run_fill(part), b = run_fill(whole);
+    ASSERT_TRUE(a.converged) << a.message;
+    ASSERT_TRUE(b.converged) << b.message;
+    ASSERT_EQ(a.wall.size(), b.wall.size());
+    double pmax = 0.0;
+    for (const auto& s : a.wall) pmax = std::max(pmax, s.pressure);
+    for (std::size_t i = 0; i < a.wall.size(); ++i) {
+      EXPECT_NEAR(a.wall[i].pressure, b.wall[i].pressure, 1e-6 * pmax) << "z = " << a.wall[i].z;
+      EXPECT_NEAR(a.wall[i].shear, b.wall[i].shear, 1e-6 * pmax) << "z = " << a.wall[i].z;
+    }
+    // The block is smaller than the pattern: the base's held dofs always, the unfilled layers too.
+    EXPECT_LT(a.mean_factorized_dofs, b.mean_factorized_dofs);
+    EXPECT_EQ(b.mean_factorized_dofs, b.degrees_of_freedom);
+    std::printf("  %s: free block %.0f dofs on average, whole system %d\n",
+                method == FillMethod::kLayers ? "layers" : "gravity", a.mean_factorized_dofs, b.degrees_of_freedom);
+  }
+}
+
 TEST(SiloFill, NewtonConvergesQuadraticallyAtTheEnd) {
   // With the consistent tangent (material and wall contact) Newton converges q-quadratically
   // once the active sets (yielding points, slipping contacts) have settled: in relative

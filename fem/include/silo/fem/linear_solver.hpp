@@ -1,6 +1,7 @@
 #pragma once
 /// Sparse direct solver on a fixed pattern: the symbolic analysis (ordering, elimination
-/// structure) is done once on the first factorisation and reused for every later one. Backends:
+/// structure) is done once on the first factorisation and reused for every later one, until the
+/// set of free degrees of freedom changes (factorize with a free mask). Backends:
 /// KLU or UMFPACK (SuiteSparse, through Eigen) when the build found them, and Eigen's SparseLU
 /// always; bench/fem_bench compares them. The tangent is
 /// unsymmetric in general (frictional slip, non-associated flow), hence LU. Eigen's sparse
@@ -26,6 +27,13 @@ class SparseDirectSolver {
 
   /// Numeric factorisation of the matrix with these values (same pattern). False if singular.
   bool factorize(const std::vector<double>& values);
+  /// The same, for a matrix whose dofs with free[d] == 0 have identity rows and columns (held
+  /// dofs, SolidModel::evaluate): only the free block is factorised, and solve() returns
+  /// x_d = b_d at the others, the same solution. A layered fill holds every dof of its unfilled
+  /// layers, so the factorised system grows with the fill instead of being the whole mesh's. A
+  /// new free set means a new symbolic analysis (once per layer); the same set reuses it. An
+  /// entry of a held row or column that is not the identity's is an invariant error.
+  bool factorize(const std::vector<double>& values, const std::vector<char>& free);
   /// x = A^-1 b with the last factorisation.
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   /// y = A x with the given values (same pattern).
@@ -35,6 +43,10 @@ class SparseDirectSolver {
   /// The backend kAuto resolves to in this build.
   static std::string default_backend();
   int factorizations() const { return factorizations_; }
+  /// Symbolic analyses so far (1 for a fixed pattern; one per new free set).
+  int analyses() const;
+  /// Order of the last factorised system (the free dofs' count after a masked factorize).
+  int factorized_size() const;
 
  private:
   struct Impl;

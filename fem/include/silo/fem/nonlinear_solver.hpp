@@ -31,6 +31,11 @@ struct NonlinearOptions {
   /// hopper of bench/extremes_report.md needs 315 in its hardest increment; 0: the discharge
   /// has no such fallback (scene key fem.solver.fallback_iterations).
   int fallback_iterations = 400;
+  /// Factorise only the block of the free dofs (SparseDirectSolver::factorize with a mask): the
+  /// same solution to round-off, a smaller system where many dofs are held (the unfilled
+  /// layers of a layered fill). false: the whole pattern, held dofs as identity rows (the
+  /// solver before; bench/fem_bench --speed compares the two).
+  bool free_block_only = true;
 };
 
 struct SolveSummary {
@@ -42,6 +47,12 @@ struct SolveSummary {
   double force_scale = 0.0;       ///< N/m
   std::vector<double> history;    ///< residual norm per iteration
   std::string message;
+  /// Where the step's time went, s (steady clock): residual and tangent assembly (element
+  /// loop, material updates, contacts), numeric factorisation (with the symbolic analysis
+  /// when the free set changed), triangular solves.
+  double assembly_seconds = 0.0;
+  double factorization_seconds = 0.0;
+  double solve_seconds = 0.0;
 };
 
 class SparseDirectSolver;

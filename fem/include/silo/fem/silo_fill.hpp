@@ -89,10 +89,11 @@ struct WallSample {
 
 struct StageReport {
   std::string name;
-  double weight = 0.0;   ///< weight in place after the stage, N/m
-  int substeps = 0;      ///< solves that converged (1 without cut-back)
-  int cutbacks = 0;      ///< halvings of the step after a solve that did not converge
-  SolveSummary summary;  ///< of the last solve; iterations summed over all solves of the stage
+  double weight = 0.0;      ///< weight in place after the stage, N/m
+  int substeps = 0;         ///< solves that converged (1 without cut-back)
+  int cutbacks = 0;         ///< halvings of the step after a solve that did not converge
+  int factorized_dofs = 0;  ///< order of the stage's last factorised system
+  SolveSummary summary;     ///< of the last solve; iterations summed over all solves of the stage
 };
 
 struct FillResult {
@@ -102,6 +103,12 @@ struct FillResult {
   Section section = Section::kPlaneStrain;  ///< axisymmetric: the forces below are in N, not N/m
   int newton_iterations = 0;
   int factorizations = 0;
+  int symbolic_analyses = 0;  ///< of the linear solver: one per new set of free dofs
+  /// Where the solves' time went, s, summed over every solve (SolveSummary)
+  double assembly_seconds = 0.0, factorization_seconds = 0.0, solve_seconds = 0.0;
+  /// Order of the factorised systems, averaged over the factorisations (free dofs only with
+  /// NonlinearOptions::free_block_only, else degrees_of_freedom)
+  double mean_factorized_dofs = 0.0;
   double weight = 0.0;             ///< of the modelled part, N/m
   double base_force = 0.0;         ///< vertical support from the base, N/m
   double wall_force = 0.0;         ///< vertical support from the walls (friction + hopper), N/m

@@ -50,6 +50,9 @@ class SolidModel {
   /// node's current displacement (the converged pressure is kept).
   void set_contact_friction(std::size_t c, double mu);
   bool is_held(int dof) const { return held_[dof] != 0 || !node_active_[dof / 2]; }
+  /// 1 for each dof that is not held (the dofs of the system that evaluate's tangent couples;
+  /// the others have identity rows and columns there).
+  std::vector<char> free_dofs() const;
   void add_contact(const WallContact& c);
   const std::vector<WallContact>& contacts() const { return contacts_; }
   /// Elements that carry stiffness and weight; nodes of no active element are held. Contacts
