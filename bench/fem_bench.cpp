@@ -9,6 +9,8 @@
 //   build/bench/fem_bench --cohesion 0 --single 20 60 20   # the same with another cohesion, Pa
 //   build/bench/fem_bench --watchdog 0 --single 20 60 20   # the same with another watchdog length
 //   build/bench/fem_bench --whole-system --single 50 200 100   # factorising the whole pattern
+//   build/bench/fem_bench --speed              # 100 layers on 50 x 200: whole system against the free
+//                                              # block, its section of bench/fem_bench_results.md
 // Times are wall-clock seconds of run_fill on this machine with the threads OpenMP gives it;
 // the machine load at the time is printed with the table (other jobs share the cores).
 #include <malloc.h>
@@ -22,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -146,6 +149,81 @@ int run_single(const FillOptions& base, const int single[3], double cohesion, in
       r.converged, r.assembly_seconds, r.factorization_seconds, r.symbolic_analyses, r.mean_factorized_dofs,
       r.degrees_of_freedom, r.solve_seconds);
   return r.converged ? 0 : 1;
+}
+
+double load_average() {
+  double load = -1.0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = -1.0;
+    std::fclose(f);
+  }
+  return load;
+}
+
+// One row of the speed table: the time split of the solves (FillResult) and the error of the
+// wall pressure against `before` (nullptr: the reference row).
+std::string speed_row(const std::string& label, const Run& a, const FillResult* before) {
+  std::string err = "-";
+  if (before) {
+    const Errors e = error_vs(a.r, *before);
+    err = fmt::format("{:.1e} / {:.1e} / {:.1e}", e.max, e.rms, e.max_mid);
+  }
+  const double rest = a.seconds - a.r.assembly_seconds - a.r.factorization_seconds - a.r.solve_seconds;
+  return fmt::format(
+             "| {} | {:.2f} | {:.2f} | {} | {} | {} | {:.0f} of {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} | {:.1e} "
+             "|\n",
+             label, a.seconds, a.cpu_seconds, a.r.newton_iterations, a.r.factorizations, a.r.symbolic_analyses,
+             a.r.mean_factorized_dofs, a.r.degrees_of_freedom, a.r.assembly_seconds, a.r.factorization_seconds,
+             a.r.solve_seconds, rest, err, a.r.equilibrium_error) +
+         (a.r.converged ? "" : "|  (did not converge: " + a.r.message + ") |\n");
+}
+
+// --speed: the target of 100 layers on 50 x 200 elements, the whole system factorised at every
+// iteration (the solver before the free-block factorisation) against the free block, in one run;
+// the section replaces the one between the markers in the results file (appended if absent).
+int run_speed(const FillOptions& base, const std::filesystem::path& out_path) {
+  const double load0 = load_average();
+  FillOptions o = base;
+  o.mesh.nx = 50;
+  o.mesh.ny = 200;
+  o.method = FillMethod::kLayers;
+  o.layers = 100;
+  o.solver.free_block_only = false;
+  const Run before = run(o);
+  std::cerr << "whole system: " << before.seconds << " s\n";
+  o.solver.free_block_only = true;
+  const Run after = run(o);
+  std::cerr << "free block: " << after.seconds << " s\n";
+  const double load1 = load_average();
+  std::ostringstream md;
+  md << "<!-- fem_bench --speed -->\n## Speed of the layered fill: 100 layers on 50 x 200 elements (issue: 15 s)\n\n";
+  md << fmt::format(
+      "Command: `build/bench/fem_bench --speed`, OpenMP threads {}, OMP_WAIT_POLICY={}, load average {:.2f} at the "
+      "start and {:.2f} at the end (another job shared the 2 cores when above about 1: the wall times are upper "
+      "bounds, the CPU times the better measure). Time split from steady-clock timers around the solver's calls "
+      "(FillResult): assembly = residual and tangent (element loop with the material updates, contacts), "
+      "factorisation = UMFPACK numeric (and symbolic when the free set changed), solves = triangular solves, rest = "
+      "wall minus those (layer set-up, commits, the result). Error: the vertical wall's pressure against the first "
+      "row, relative to its maximum (max / rms / max over the middle 80%).\n\n",
+      omp_get_max_threads(), std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset", load0, load1);
+  md << "| case | wall s | cpu s | iterations | LU | analyses | dofs factorised (mean) | assembly s | factorisation s "
+        "| "
+        "solves s | rest s | error vs whole system | equilibrium |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << speed_row("whole system (before)", before, nullptr);
+  md << speed_row("free block (after)", after, &before.r);
+  md << "<!-- /fem_bench --speed -->\n";
+  std::string text;
+  if (std::ifstream in(out_path); in) text.assign(std::istreambuf_iterator<char>(in), {});
+  const std::string open = "<!-- fem_bench --speed -->", close = "<!-- /fem_bench --speed -->\n";
+  const auto a = text.find(open), b = text.find(close);
+  if (a != std::string::npos && b != std::string::npos && b > a)
+    text.replace(a, b + close.size() - a, md.str());
+  else
+    text += "\n" + md.str();
+  std::ofstream(out_path) << text;
+  std::cout << md.str();
+  return before.r.converged && after.r.converged ? 0 : 1;
 }
 
 void write_intro(std::ostream& md, const char* command, bool quick) {
@@ -308,6 +386,7 @@ int main(int argc, char** argv) {
   double cohesion = -1.0;
   int watchdog = -1;
   bool whole_system = false;  // factorise the whole pattern (held dofs as identity rows)
+  bool speed = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick")
@@ -318,6 +397,9 @@ int main(int argc, char** argv) {
       watchdog = std::stoi(argv[++i]);
     else if (a == "--whole-system")
       whole_system = true;
+    else if (a == "--speed")
+      speed = true;
+
     else if (a == "--single" && i + 3 < argc) {
       for (int k = 0; k < 3; ++k) single[k] = std::stoi(argv[++i]);
     } else
@@ -332,6 +414,7 @@ int main(int argc, char** argv) {
   FillOptions base = fill_options(scene);
   base.solver.free_block_only = !whole_system;
   if (single[0] > 0) return run_single(base, single, cohesion, watchdog);
+  if (speed) return run_speed(base, out_path);
   std::ostringstream md;
   write_intro(md, argv[0], quick);
   mesh_size_section(md, base, quick);
