@@ -154,9 +154,11 @@ void SolidModel::evaluate(const Eigen::VectorXd& u, Eigen::VectorXd& r, bool tan
           // patch of them makes the matrix singular. A stiffness 1e-6 of the elastic one keeps
           // it invertible; the residual is exact, so only the convergence rate is touched.
           const Mat4 d = mat.elastic().matrix_at(states_[k].stress);
-          ke.noalias() += elem_weight_[k] * (b.transpose() * (up.tangent + 1e-6 * d) * b);
+          ke.noalias() += elem_weight_[k] * (b.transpose() * (up.tangent + 1e-6 * d)).lazyProduct(b);
         } else {
-          ke.noalias() += elem_weight_[k] * (b.transpose() * up.tangent * b);
+          // Coefficient-wise (lazy) products: at 8 x 4 x 8, Eigen's default takes its blocked
+          // matrix-product kernel, whose packing costs more than the product here (perf).
+          ke.noalias() += elem_weight_[k] * (b.transpose() * up.tangent).lazyProduct(b);
         }
       }
     }

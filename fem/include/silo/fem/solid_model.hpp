@@ -3,7 +3,8 @@
 /// material, held degrees of freedom, wall contacts, gravity. Axisymmetric, every volume and
 /// force is that of the whole ring (element_q4.hpp), so "N/m" below reads "N". Residual and
 /// consistent tangent are assembled into a sparsity pattern built once (compressed columns, all
-/// elements and contacts included, so that activating layers never changes it); the element loop
+/// elements and contacts included, so that activating layers never changes it; the linear solver
+/// factorises the block of the free dofs, SparseDirectSolver::factorize with free_dofs()); the element loop
 /// runs in parallel (OpenMP) into per-element buffers that are then scattered serially (no
 /// atomics).
 #include <memory>
