@@ -9,8 +9,8 @@
 //   build/bench/fem_bench --cohesion 0 --single 20 60 20   # the same with another cohesion, Pa
 //   build/bench/fem_bench --watchdog 0 --single 20 60 20   # the same with another watchdog length
 //   build/bench/fem_bench --whole-system --single 50 200 100   # factorising the whole pattern
-//   build/bench/fem_bench --speed              # 100 layers on 50 x 200: whole system against the free
-//                                              # block, its section of bench/fem_bench_results.md
+//   build/bench/fem_bench --speed              # 100 layers on 50 x 200: before against after, its
+//                                              # section of bench/fem_bench_results.md
 // Times are wall-clock seconds of run_fill on this machine with the threads OpenMP gives it;
 // the machine load at the time is printed with the table (other jobs share the cores).
 #include <malloc.h>
@@ -179,7 +179,8 @@ std::string speed_row(const std::string& label, const Run& a, const FillResult* 
 }
 
 // --speed: the target of 100 layers on 50 x 200 elements, the whole system factorised at every
-// iteration (the solver before the free-block factorisation) against the free block, in one run;
+// iteration with each node's own increment as predictor (the solver before) against the free
+// block, then with the predictor from the surface (FillOptions::predict_from_surface), in one run;
 // the section replaces the one between the markers in the results file (appended if absent).
 int run_speed(const FillOptions& base, const std::filesystem::path& out_path) {
   const double load0 = load_average();
@@ -189,11 +190,15 @@ int run_speed(const FillOptions& base, const std::filesystem::path& out_path) {
   o.method = FillMethod::kLayers;
   o.layers = 100;
   o.solver.free_block_only = false;
+  o.predict_from_surface = false;
   const Run before = run(o);
   std::cerr << "whole system: " << before.seconds << " s\n";
   o.solver.free_block_only = true;
+  const Run block = run(o);
+  std::cerr << "free block: " << block.seconds << " s\n";
+  o.predict_from_surface = true;
   const Run after = run(o);
-  std::cerr << "free block: " << after.seconds << " s\n";
+  std::cerr << "free block, predictor from the surface: " << after.seconds << " s\n";
   const double load1 = load_average();
   std::ostringstream md;
   md << "<!-- fem_bench --speed -->\n## Speed of the layered fill: 100 layers on 50 x 200 elements (issue: 15 s)\n\n";
@@ -210,8 +215,21 @@ int run_speed(const FillOptions& base, const std::filesystem::path& out_path) {
         "| "
         "solves s | rest s | error vs whole system | equilibrium |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  md << speed_row("whole system (before)", before, nullptr);
-  md << speed_row("free block (after)", after, &before.r);
+  md << speed_row("whole system, own-node predictor (before)", before, nullptr);
+  md << speed_row("free block, own-node predictor", block, &before.r);
+  md << speed_row("free block, predictor from the surface (after)", after, &before.r);
+  // Whether a symmetric factorisation could serve: a slipping contact's tangent has the
+  // coupling mu k_n t n^T without its transpose (fem/src/wall_interface.cpp).
+  int slipping = 0, touching = 0;
+  for (const WallSample& w : after.r.wall)
+    if (w.pressure > 0.0) {
+      ++touching;
+      slipping += w.slipping ? 1 : 0;
+    }
+  md << fmt::format(
+      "\nAt the end of the fill {} of the {} wall contacts in compression slip; each adds mu k_n t n^T to the "
+      "tangent without its transpose (fem/src/wall_interface.cpp), so the tangent is unsymmetric and LU stays.\n",
+      slipping, touching);
   md << "<!-- /fem_bench --speed -->\n";
   std::string text;
   if (std::ifstream in(out_path); in) text.assign(std::istreambuf_iterator<char>(in), {});
@@ -223,7 +241,7 @@ int run_speed(const FillOptions& base, const std::filesystem::path& out_path) {
     text += "\n" + md.str();
   std::ofstream(out_path) << text;
   std::cout << md.str();
-  return before.r.converged && after.r.converged ? 0 : 1;
+  return before.r.converged && block.r.converged && after.r.converged ? 0 : 1;
 }
 
 void write_intro(std::ostream& md, const char* command, bool quick) {

@@ -161,7 +161,8 @@ void warn_if_layer_steps_may_fall(const FillOptions& o, std::ostream& log) {
 // A stage applies its load as lambda goes from 0 to 1: in one solve if it converges, else in
 // halved sub-steps (cut-back); a converged sub-step is committed and the step grows again.
 // Predictor: the previous stage's displacement increment on the dofs that were free then
-// (extrapolation; stages add similar loads), tried only on the first solve of a stage.
+// (extrapolation; stages add similar loads), of the same node or of the node set_predictor_source
+// names, tried only on the first solve of a stage.
 class StageRunner {
  public:
   StageRunner(SolidModel& model, SparseDirectSolver& lin, const FillOptions& o, FillResult& res, std::ostream* log)
@@ -171,6 +172,9 @@ class StageRunner {
         res_(res),
         log_(log),
         previous_increment_(Eigen::VectorXd::Zero(model.dof_count())) {}
+
+  // The node whose increment in the previous stage predicts node n's in the next (empty: n itself).
+  void set_predictor_source(std::vector<int> source) { predictor_source_ = std::move(source); }
 
   // Runs one stage, `apply(lambda)` setting its load at the fraction lambda; appends its report
   // to the result and returns whether it converged (else the load is left at the last converged lambda).
@@ -187,8 +191,10 @@ class StageRunner {
       apply(target);
       Eigen::VectorXd u = model_.displacement();
       if (done == 0.0 && st.cutbacks == 0) {
-        for (int d = 0; d < model_.dof_count(); ++d)
-          if (!model_.is_held(d)) u(d) += previous_increment_(d);
+        for (int d = 0; d < model_.dof_count(); ++d) {
+          const int from = predictor_source_.empty() ? d : 2 * predictor_source_[d / 2] + d % 2;
+          if (!model_.is_held(d)) u(d) += previous_increment_(from);
+        }
       }
       st.summary = solve_step(model_, lin_, u, o_.solver);
       iterations += st.summary.iterations;
@@ -239,6 +245,7 @@ class StageRunner {
   FillResult& res_;
   std::ostream* log_;
   Eigen::VectorXd previous_increment_;
+  std::vector<int> predictor_source_;
   double factorized_dofs_sum_ = 0.0;  // order times count of the factorisations so far
 };
 
@@ -285,6 +292,30 @@ void place_new_nodes(SolidModel& model, const Mesh& mesh) {
   }
 }
 
+// The fill seen from its surface changes little from one layer to the next (in a Janssen fill the
+// settlement a layer causes decays with the depth below it): node (i, j) is predicted by node
+// (i, j - m_i) of the previous stage, m_i the nodes column i gains with the layer, so that the new
+// layer's nodes start as the previous layer's deformed under their own weight and every node
+// below takes the increment of the node m_i rows lower (its own where j < m_i). Structured mesh
+// (Mesh::node). Measured: 724 -> 595 Newton iterations for 100 layers on 50 x 200
+// (bench/fem_bench_results.md).
+std::vector<int> shifted_by_new_nodes(const SolidModel& model, const Mesh& mesh, const std::vector<char>& next) {
+  std::vector<char> will(mesh.nodes.size(), 0);
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e)
+    if (next[e])
+      for (int nd : mesh.elements[e]) will[nd] = 1;
+  std::vector<int> source(mesh.nodes.size());
+  for (int i = 0; i < mesh.node_columns; ++i) {
+    int gained = 0;
+    for (int j = 0; j < mesh.node_rows; ++j) {
+      const int nd = mesh.node(i, j);
+      if (will[nd] && !model.node_active(nd)) ++gained;
+    }
+    for (int j = 0; j < mesh.node_rows; ++j) source[mesh.node(i, j)] = mesh.node(i, j >= gained ? j - gained : j);
+  }
+  return source;
+}
+
 // The silo walls' friction during a layered fill: none within `depth` below the surface of
 // layer k (its height at the node's x), the wall's own friction below it (depth 0: everywhere).
 void set_agitated_wall_friction(SolidModel& model, const Mesh& mesh, const FillOptions& o, int k, double depth,
@@ -314,6 +345,7 @@ bool load_by_layers(StageRunner& stages, SolidModel& model, const Mesh& mesh, co
     const std::vector<int> added = elements_of_layer(mesh, o, k, next);
     if (added.empty()) continue;
     if (!first) place_new_nodes(model, mesh);
+    if (!first && o.predict_from_surface) stages.set_predictor_source(shifted_by_new_nodes(model, mesh, next));
     first = false;
     model.set_active(next);
     active = next;

@@ -332,6 +332,33 @@ TEST(SiloFill, FreeBlockAndWholeSystemGiveTheSameFill) {
   }
 }
 
+TEST(SiloFill, PredictorFromTheSurfaceReachesTheSameFillInFewerIterations) {
+  // The predictor only moves Newton's first iterate (FillOptions::predict_from_surface): both
+  // runs end every layer within the Newton tolerance of the same solution, so, as for Newton
+  // against KINSOL, wall pressures and shears agree to 1e-6 of the largest pressure at a
+  // tolerance of 1e-11. One element row per layer, as the scenes' layered fills.
+  FillOptions shifted = sand_silo();
+  shifted.method = FillMethod::kLayers;
+  shifted.layers = shifted.mesh.ny;
+  shifted.cohesion = 1000.0;
+  shifted.solver.tolerance = 1e-11;
+  FillOptions own = shifted;
+  own.predict_from_surface = false;
+  const FillResult a = run_fill(shifted), b = run_fill(own);
+  ASSERT_TRUE(a.converged) << a.message;
+  ASSERT_TRUE(b.converged) << b.message;
+  ASSERT_EQ(a.wall.size(), b.wall.size());
+  double pmax = 0.0;
+  for (const auto& s : a.wall) pmax = std::max(pmax, s.pressure);
+  for (std::size_t i = 0; i < a.wall.size(); ++i) {
+    EXPECT_NEAR(a.wall[i].pressure, b.wall[i].pressure, 1e-6 * pmax) << "z = " << a.wall[i].z;
+    EXPECT_NEAR(a.wall[i].shear, b.wall[i].shear, 1e-6 * pmax) << "z = " << a.wall[i].z;
+  }
+  // What it is for: a better start. Deterministic counts (one thread count, one build).
+  EXPECT_LT(a.newton_iterations, b.newton_iterations);
+  std::printf("  predictor from the surface %d iterations, own node %d\n", a.newton_iterations, b.newton_iterations);
+}
+
 TEST(SiloFill, NewtonConvergesQuadraticallyAtTheEnd) {
   // With the consistent tangent (material and wall contact) Newton converges q-quadratically
   // once the active sets (yielding points, slipping contacts) have settled: in relative

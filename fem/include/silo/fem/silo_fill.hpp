@@ -67,6 +67,11 @@ struct FillOptions {
   /// When set, wall_agitated_depth is identified from this fill test before the fill
   /// (identify_agitated_depth, fem/include/silo/fem/agitated_depth.hpp).
   std::optional<FillTestColumn> agitated_depth_from_fill_test;
+  /// Layered fill: the first iterate of a layer is the previous layer's increment shifted up by
+  /// the nodes each element column gains (silo_fill.cpp, shifted_by_new_nodes); false: each
+  /// node's own increment of the previous layer. Only the start of Newton changes, not its
+  /// convergence test.
+  bool predict_from_surface = true;
   int max_cutbacks = 8;  ///< halvings of a load step that does not converge
   bool bbar = true;
   int threads = 0;  ///< OpenMP threads of the element loop (0: default)
