@@ -35,7 +35,7 @@ class DruckerPrager final : public Material {
     // The predictor takes the law's matrix, deposition coupling included; the corrector below
     // works in principal stresses with the isotropic (E, nu), exact when deposition_ratio = 0
     // (with it, the return is to the same yield surface along the isotropic metric).
-    const Mat4 d = law_.matrix_at(state.stress);
+    const Mat4 d = law_.matrix_with(e, nu);
     const Vec4 trial = state.stress + d * dstrain;
     const double g = ElasticLaw::shear_modulus(e, nu), k = ElasticLaw::bulk_modulus(e, nu);
     const bool was_plastic = state.status == MaterialStatus::kPlastic;

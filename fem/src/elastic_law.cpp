@@ -23,8 +23,10 @@ double ElasticLaw::poisson_at(const Vec4& stress) const {
   return sigma1 >= poisson_transition_stress ? poisson_loaded : poisson;
 }
 
-Mat4 ElasticLaw::matrix_at(const Vec4& stress) const {
-  Mat4 d = matrix(modulus(stress), poisson_at(stress));
+Mat4 ElasticLaw::matrix_at(const Vec4& stress) const { return matrix_with(modulus(stress), poisson_at(stress)); }
+
+Mat4 ElasticLaw::matrix_with(double e, double nu) const {
+  Mat4 d = matrix(e, nu);
   // Both horizontal directions (x and the out-of-plane z) take the coupling, so uniaxial vertical
   // strain gives sigma_xx = sigma_zz = K_d sigma_yy; z's column meets no strain in plane strain.
   if (deposition_ratio > 0.0) d(0, 1) = d(1, 0) = d(2, 1) = d(1, 2) = deposition_ratio * d(1, 1);

@@ -80,6 +80,9 @@ struct ElasticLaw {
   static Mat4 matrix(double e, double nu);
   /// The elasticity matrix of a state with this stress (with the deposition coupling).
   Mat4 matrix_at(const Vec4& stress) const;
+  /// The same for (E, nu) already taken from that stress (modulus, poisson_at): a material
+  /// update that needs both saves the second principal-stress solve and power.
+  Mat4 matrix_with(double e, double nu) const;
 };
 
 /// One material law. Implementations are stateless apart from their parameters; all history
