@@ -67,6 +67,11 @@ struct FillOptions {
   /// When set, wall_agitated_depth is identified from this fill test before the fill
   /// (identify_agitated_depth, fem/include/silo/fem/agitated_depth.hpp).
   std::optional<FillTestColumn> agitated_depth_from_fill_test;
+  /// Layered fill: the first iterate of a layer is the previous layer's increment shifted up by
+  /// the nodes each element column gains (silo_fill.cpp, shifted_by_new_nodes); false: each
+  /// node's own increment of the previous layer. Only the start of Newton changes, not its
+  /// convergence test.
+  bool predict_from_surface = true;
   int max_cutbacks = 8;  ///< halvings of a load step that does not converge
   bool bbar = true;
   int threads = 0;  ///< OpenMP threads of the element loop (0: default)
@@ -89,10 +94,11 @@ struct WallSample {
 
 struct StageReport {
   std::string name;
-  double weight = 0.0;   ///< weight in place after the stage, N/m
-  int substeps = 0;      ///< solves that converged (1 without cut-back)
-  int cutbacks = 0;      ///< halvings of the step after a solve that did not converge
-  SolveSummary summary;  ///< of the last solve; iterations summed over all solves of the stage
+  double weight = 0.0;      ///< weight in place after the stage, N/m
+  int substeps = 0;         ///< solves that converged (1 without cut-back)
+  int cutbacks = 0;         ///< halvings of the step after a solve that did not converge
+  int factorized_dofs = 0;  ///< order of the stage's last factorised system
+  SolveSummary summary;     ///< of the last solve; iterations summed over all solves of the stage
 };
 
 struct FillResult {
@@ -102,6 +108,12 @@ struct FillResult {
   Section section = Section::kPlaneStrain;  ///< axisymmetric: the forces below are in N, not N/m
   int newton_iterations = 0;
   int factorizations = 0;
+  int symbolic_analyses = 0;  ///< of the linear solver: one per new set of free dofs
+  /// Where the solves' time went, s, summed over every solve (SolveSummary)
+  double assembly_seconds = 0.0, factorization_seconds = 0.0, solve_seconds = 0.0;
+  /// Order of the factorised systems, averaged over the factorisations (free dofs only with
+  /// NonlinearOptions::free_block_only, else degrees_of_freedom)
+  double mean_factorized_dofs = 0.0;
   double weight = 0.0;             ///< of the modelled part, N/m
   double base_force = 0.0;         ///< vertical support from the base, N/m
   double wall_force = 0.0;         ///< vertical support from the walls (friction + hopper), N/m

@@ -3,7 +3,8 @@
 /// material, held degrees of freedom, wall contacts, gravity. Axisymmetric, every volume and
 /// force is that of the whole ring (element_q4.hpp), so "N/m" below reads "N". Residual and
 /// consistent tangent are assembled into a sparsity pattern built once (compressed columns, all
-/// elements and contacts included, so that activating layers never changes it); the element loop
+/// elements and contacts included, so that activating layers never changes it; the linear solver
+/// factorises the block of the free dofs, SparseDirectSolver::factorize with free_dofs()); the element loop
 /// runs in parallel (OpenMP) into per-element buffers that are then scattered serially (no
 /// atomics).
 #include <memory>
@@ -50,6 +51,9 @@ class SolidModel {
   /// node's current displacement (the converged pressure is kept).
   void set_contact_friction(std::size_t c, double mu);
   bool is_held(int dof) const { return held_[dof] != 0 || !node_active_[dof / 2]; }
+  /// 1 for each dof that is not held (the dofs of the system that evaluate's tangent couples;
+  /// the others have identity rows and columns there).
+  std::vector<char> free_dofs() const;
   void add_contact(const WallContact& c);
   const std::vector<WallContact>& contacts() const { return contacts_; }
   /// Elements that carry stiffness and weight; nodes of no active element are held. Contacts
