@@ -96,7 +96,7 @@ load_after=$(cut -d' ' -f1-3 /proc/loadavg)
   printf "%-28s %12s %14.1f %12.2f\n" "silo (1 thread)" "$s1" "$(echo "$m1/1024" | bc -l)" "$(echo "$lmp_ns/$s1" | bc -l)"
   printf "%-28s %12s %14.1f %12.2f\n" "silo (2 threads)" "$s2" "$(echo "$m2/1024" | bc -l)" "$(echo "$lmp_ns/$s2" | bc -l)"
   printf "silo speed-up 1 -> 2 threads: %.2f\n" "$(echo "$s1/$s2" | bc -l)"
-  echo "targets: >= 4x LAMMPS on 1 thread, >= 1.7x from 1 to 2 threads"
+  echo "targets: <= 20 ns per particle-step and >= 6x LAMMPS on 1 thread, >= 1.9x from 1 to 2 threads"
 } | tee "$report"
 
 if [ "${FILL:-0}" = 1 ]; then
