@@ -418,9 +418,14 @@ int main(int argc, char** argv) {
       whole_system = true;
     else if (a == "--speed")
       speed = true;
-
     else if (a == "--single" && i + 3 < argc) {
       for (int k = 0; k < 3; ++k) single[k] = std::stoi(argv[++i]);
+    } else if (a.rfind("-", 0) == 0) {
+      // An option it does not know (or one short of its values) is not an output file name.
+      std::cerr << argv[0] << ": unknown option or missing value: " << a
+                << " (allowed: --quick, --cohesion PA, --watchdog N, --whole-system, --speed, --single NX NY LAYERS, "
+                   "and an output file; see the header of bench/fem_bench.cpp)\n";
+      return 2;
     } else
       out_path = a;
   }
