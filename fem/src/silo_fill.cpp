@@ -196,12 +196,21 @@ class StageRunner {
           if (!model_.is_held(d)) u(d) += previous_increment_(from);
         }
       }
+      const Eigen::VectorXd guess = u;
       st.summary = solve_step(model_, lin_, u, o_.solver);
-      iterations += st.summary.iterations;
-      res_.factorizations += st.summary.factorizations;
-      res_.assembly_seconds += st.summary.assembly_seconds;
-      res_.factorization_seconds += st.summary.factorization_seconds;
-      res_.solve_seconds += st.summary.solve_seconds;
+      account(st, iterations);
+      if (!st.summary.converged && o_.solver.watchdog > 0) {
+        // The same sub-step with backtracking at every iteration before it is cut back, as the
+        // discharge's gate increments do (gate_stepper.cpp): measured, the first gravity step of
+        // a squat eccentric hopper (tests/fem/eccentric_outlet_test.cpp) wanders under the
+        // watchdog's full steps through every cut-back and converges with backtracking.
+        NonlinearOptions backtracking = o_.solver;
+        backtracking.watchdog = 0;
+        u = guess;
+        st.summary = solve_step(model_, lin_, u, backtracking);
+        account(st, iterations);
+        if (st.summary.converged) ++st.backtracking_fallbacks;
+      }
       st.factorized_dofs = lin_.factorized_size();
       factorized_dofs_sum_ += static_cast<double>(st.factorized_dofs) * st.summary.factorizations;
       if (st.summary.converged) {
@@ -231,10 +240,21 @@ class StageRunner {
   }
 
  private:
+  // One solve's iterations and times added to the stage's and the result's.
+  void account(StageReport& st, int& iterations) {
+    iterations += st.summary.iterations;
+    res_.factorizations += st.summary.factorizations;
+    res_.assembly_seconds += st.summary.assembly_seconds;
+    res_.factorization_seconds += st.summary.factorization_seconds;
+    res_.solve_seconds += st.summary.solve_seconds;
+  }
+
   void log_stage(const StageReport& st, bool ok) const {
     *log_ << "  " << st.name << ": " << (ok ? "converged" : "NOT converged") << ", " << st.summary.iterations
           << " iterations, " << st.factorized_dofs << " dofs factorised";
     if (st.cutbacks > 0) *log_ << " (" << st.substeps << " sub-steps, " << st.cutbacks << " cut-backs)";
+    if (st.backtracking_fallbacks > 0)
+      *log_ << " (" << st.backtracking_fallbacks << " sub-step(s) converged by the fallback Newton with backtracking)";
     *log_ << ", residual " << st.summary.final_residual << " / " << st.summary.force_scale << " "
           << force_unit(model_.section()) << "\n";
   }

@@ -251,10 +251,8 @@ TEST(EccentricOutlet, AShallowWallPastJenikesLimitMakesTheEccentricHopperFunnelF
   o.mesh.hopper_height = 2.0;
   o.mesh.mean_fill_height = 10.0;
   o.mesh.outlet_offset = 1.5;
-  // Backtracking at every iteration: under the watchdog the first gravity step of this squat
-  // eccentric hopper does not converge (the filling has no watchdog-to-backtracking fallback;
-  // silo design sets the same for eccentric cases, docs/design.md).
-  o.solver.watchdog = 0;
+  // The default watchdog: the first gravity step of this squat eccentric hopper does not
+  // converge under it and is converged by the filling's fallback to backtracking.
   const double limit = jenike_mass_flow_limit(o.phi, std::atan(o.wall_mu), true);
   EXPECT_LT(std::atan(0.5 / 2.0), limit);
   EXPECT_GT(std::atan(3.5 / 2.0), limit);
@@ -262,6 +260,9 @@ TEST(EccentricOutlet, AShallowWallPastJenikesLimitMakesTheEccentricHopperFunnelF
   d.psi = 5.0 * kDeg;  // the exercise hopper's choice (ex3_discharge_fem.toml): at psi = 0 the rate problem cycles
   const DischargeResult r = run_discharge(o, d);
   ASSERT_TRUE(r.converged) << r.message;
+  int fallbacks = 0;
+  for (const auto& st : r.filled.stages) fallbacks += st.backtracking_fallbacks;
+  EXPECT_GT(fallbacks, 0) << "the filling no longer needs its fallback: the test no longer exercises it";
   EXPECT_FALSE(r.mass_flow);
   ASSERT_FALSE(r.left_wall_flow.empty());
   bool left_stands = false;

@@ -4,6 +4,6 @@
 /// (workflows/src/run_fem.cpp) derives from them.
 namespace silo::fem {
 
-inline constexpr const char* kModelVersion = "fem/6";
+inline constexpr const char* kModelVersion = "fem/7";
 
 }  // namespace silo::fem

@@ -94,9 +94,12 @@ struct WallSample {
 
 struct StageReport {
   std::string name;
-  double weight = 0.0;      ///< weight in place after the stage, N/m
-  int substeps = 0;         ///< solves that converged (1 without cut-back)
-  int cutbacks = 0;         ///< halvings of the step after a solve that did not converge
+  double weight = 0.0;  ///< weight in place after the stage, N/m
+  int substeps = 0;     ///< solves that converged (1 without cut-back)
+  int cutbacks = 0;     ///< halvings of the step after a solve that did not converge
+  /// Sub-steps the watchdog Newton did not converge and Newton with backtracking at every
+  /// iteration did, before any cut-back (fem/src/silo_fill.cpp).
+  int backtracking_fallbacks = 0;
   int factorized_dofs = 0;  ///< order of the stage's last factorised system
   SolveSummary summary;     ///< of the last solve; iterations summed over all solves of the stage
 };
