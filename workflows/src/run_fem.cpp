@@ -299,10 +299,11 @@ void write_pressure_change(ResultWriter& out, const std::string& g, const fem::W
   out.set_attribute(g, "label", label);
 }
 
-// The right wall's profile at flow initiation and its change from the filled state.
-void write_discharge_profiles(ResultWriter& out, const fem::DischargeResult& dr) {
+// The right wall's profile in the discharge state (`state` names it in the labels: flow
+// initiation, or a dynamic discharge's instant) and its change from the filled state.
+void write_discharge_profiles(ResultWriter& out, const fem::DischargeResult& dr, const std::string& state) {
   const auto pf = fem::wall_profile(dr.filled, 1), pd = fem::wall_profile(dr.discharged, 1);
-  profile_of(pd, dr.discharged, "FEM right wall, flow initiated").write(out, "/profiles/discharge/fem_right");
+  profile_of(pd, dr.discharged, "FEM right wall, " + state).write(out, "/profiles/discharge/fem_right");
   if (pf.size() == pd.size())
     write_pressure_change(out, "/profiles/discharge/fem_right_change", fem::wall_pressure_change(pf, pd),
                           "discharge - filled, right wall");
@@ -393,12 +394,13 @@ void write_hopper_windows(ResultWriter& out, const fem::DischargePressures& dp, 
 
 // Mesh-objective figures (fem/wall_windows.hpp): window means of the wall pressure, filled and
 // at flow initiation, and their change.
-void write_window_pressures(ResultWriter& out, const fem::DischargePressures& dp, bool hopper) {
+void write_window_pressures(ResultWriter& out, const fem::DischargePressures& dp, bool hopper,
+                            const std::string& state) {
   out.write_scalar("pressure_window",
                    {dp.window, "m", "length of the wall windows of the window means (fem.discharge.pressure_window)"});
   const std::string wl = fmt::format("FEM right wall, {:g} m window means", dp.window);
   write_windows(out, "/profiles/filled/fem_right_windows", dp.windows_filled, wl);
-  write_windows(out, "/profiles/discharge/fem_right_windows", dp.windows_discharge, wl + ", flow initiated");
+  write_windows(out, "/profiles/discharge/fem_right_windows", dp.windows_discharge, wl + ", " + state);
   if (dp.windows_filled.size() == dp.windows_discharge.size())
     write_pressure_change(out, "/profiles/discharge/fem_right_windows_change",
                           fem::window_pressure_change(dp.windows_filled, dp.windows_discharge),
@@ -474,16 +476,17 @@ void write_flow_field(ResultWriter& out, const fem::DischargeResult& dr) {
 
 // The left wall of a full model (two walls that differ when the outlet is off-centre): its
 // profile at flow initiation and the change, its window means and resultants.
-void write_left_wall_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr) {
+void write_left_wall_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr,
+                               const std::string& state) {
   const auto pf = fem::wall_profile(dr.filled, -1), pd = fem::wall_profile(dr.discharged, -1);
-  profile_of(pd, dr.discharged, "FEM left wall, flow initiated").write(out, "/profiles/discharge/fem_left");
+  profile_of(pd, dr.discharged, "FEM left wall, " + state).write(out, "/profiles/discharge/fem_left");
   if (pf.size() == pd.size())
     write_pressure_change(out, "/profiles/discharge/fem_left_change", fem::wall_pressure_change(pf, pd),
                           "discharge - filled, left wall");
   const fem::DischargePressures dp = fem::discharge_pressures(dr, o.mesh, -1);
   const std::string wl = fmt::format("FEM left wall, {:g} m window means", dp.window);
   write_windows(out, "/profiles/filled/fem_left_windows", dp.windows_filled, wl);
-  write_windows(out, "/profiles/discharge/fem_left_windows", dp.windows_discharge, wl + ", flow initiated");
+  write_windows(out, "/profiles/discharge/fem_left_windows", dp.windows_discharge, wl + ", " + state);
   write_resultants(out, dp.resultants_filled, "filled", true);
   write_resultants(out, dp.resultants_discharge, "discharge", true);
   write_window_extremes(out, dp, "left_", "left ");
@@ -496,7 +499,10 @@ void write_left_wall_discharge(ResultWriter& out, const fem::FillOptions& o, con
 // Discharge outputs (fem/silo_discharge.hpp): profiles at flow initiation and their change from
 // the filled state, the gate reaction series, the flow field, the channel boundary and the
 // effective transition; for a hopper the transition peak and the pressure drop near the outlet.
-void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr, bool dynamic) {
+void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::DischargeResult& dr, bool dynamic,
+                     double dynamic_instant) {
+  const std::string state =
+      dynamic ? fmt::format("dynamic discharge, t = {:g} s", dynamic_instant) : std::string("flow initiated");
   if (dr.steps.empty()) {
     // The filling did not converge, so the gate was never lowered: nothing of a discharge to write
     // but that (the filling's own outputs say where it failed).
@@ -505,13 +511,13 @@ void write_discharge(ResultWriter& out, const fem::FillOptions& o, const fem::Di
     return;
   }
   write_discharge_scalars(out, dr);
-  write_discharge_profiles(out, dr);
+  write_discharge_profiles(out, dr, state);
   const fem::DischargePressures dp = fem::discharge_pressures(dr, o.mesh);
   write_pointwise_pressures(out, dp, o.mesh.hopper);
-  write_window_pressures(out, dp, o.mesh.hopper);
+  write_window_pressures(out, dp, o.mesh.hopper, state);
   write_resultants(out, dp.resultants_filled, "filled");
   write_resultants(out, dp.resultants_discharge, "discharge");
-  if (!o.mesh.half) write_left_wall_discharge(out, o, dr);
+  if (!o.mesh.half) write_left_wall_discharge(out, o, dr, state);
   write_gate_series(out, dr, dynamic);
   write_flow_field(out, dr);
 }
@@ -681,7 +687,7 @@ int run_fem_scene(const Scene& scene, const RunContext& ctx) {
   write_fill_figures(out, figures);
   write_janssen_fit(out, o, figures, log);
   write_fields(out, r);
-  if (run.discharge) write_discharge(out, o, run.discharged, run.dynamic);
+  if (run.discharge) write_discharge(out, o, run.discharged, run.dynamic, run.timed.discharged_time);
   if (run.dynamic) write_dynamic_discharge(out, o, run.discharged, run.timed);
 
   prov.wall_time_s = clock.seconds();
