@@ -170,6 +170,10 @@ def rerun_fem_fill(silo, full, quick, out, which):
     return path, time.monotonic() - t0
 
 
+def folder_name(folder):
+    return os.path.basename(os.path.normpath(folder))
+
+
 def verdicts(folder):
     out = {}
     path = os.path.join(folder, "consistency.h5")
@@ -298,7 +302,9 @@ def main():
     now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     lines = [f"## Quick against full ({now}; load average at the end {load})", "",
-             f"Quick: `{a.quick}` (commit {commit_of(a.quick)}); full: `{a.full}` (commit {commit_of(a.full)}).", "",
+             # The folders by name only: a result file names no path of the machine it ran on.
+             f"Quick: `{folder_name(a.quick)}/` (commit {commit_of(a.quick)}); full: `{folder_name(a.full)}/` "
+             f"(commit {commit_of(a.full)}).", "",
              "### The two profiles' answers", "",
              "| quantity | quick | full | quick - full | unit | note |", "|---|---|---|---|---|---|"]
     lines += [f"| {label} | {fmt(q)} | {fmt(f)} | {fmt(d)} | {unit} | {note} |" for label, q, f, d, unit, note in rows]

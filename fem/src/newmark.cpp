@@ -8,6 +8,7 @@
 #include "silo/core/error.hpp"
 #include "silo/fem/element_q4.hpp"
 #include "silo/fem/linear_solver.hpp"
+#include "silo/fem/nonlinear_solver.hpp"
 
 namespace silo::fem {
 namespace {
@@ -175,34 +176,23 @@ NewmarkStep NewmarkIntegrator::substep(double dt) {
       break;
     }
     lin_.solve(-R, du);
-    // Backtracking on ||R|| (Armijo), keeping the best trial when none decreases enough.
+    // Backtracking on ||R|| (backtracking_line_search), keeping the best trial when none
+    // decreases enough.
     Trial trial = tr;
-    double best_norm = INFINITY, best_lam = 1.0, lam = 1.0;
-    bool last_is_best = false;
-    for (int k = 0; k <= o_.solver.max_backtracks; ++k, lam *= 0.5) {
+    const auto norm_at = [&](double lam) {
       trial.u = tr.u + lam * du;
       kinematics(trial);
       model_.evaluate(trial.u, r_try, true);
       dynamic_residual(trial, r_try, R_try);
-      const double n_try = R_try.norm();
-      last_is_best = std::isfinite(n_try) && n_try < best_norm;
-      if (last_is_best) {
-        best_norm = n_try;
-        best_lam = lam;
-      }
-      if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4 * lam) * norm) break;
-    }
+      return R_try.norm();
+    };
+    const LineSearchStep ls = backtracking_line_search(norm_at, norm, o_.solver.max_backtracks);
     s.iterations = it + 1;
-    if (!std::isfinite(best_norm)) {
+    if (!std::isfinite(ls.norm)) {
       s.message = "residual not finite";
       break;
     }
-    if (!last_is_best) {  // the trial states of the best point
-      trial.u = tr.u + best_lam * du;
-      kinematics(trial);
-      model_.evaluate(trial.u, r_try, true);
-      dynamic_residual(trial, r_try, R_try);
-    }
+    if (!ls.last_is_best) norm_at(ls.alpha);  // the trial states of the best point
     tr = trial;
     r_s = r_try;
     R = R_try;

@@ -92,23 +92,16 @@ SolveSummary newton(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd&
   double norm_watch = 0.0;
   int watched = 0;  // full steps taken since the watch began (0: no watch)
   auto backtrack = [&](const Eigen::VectorXd& from, double from_norm, const Eigen::VectorXd& dir) {
-    double alpha = 1.0, best_alpha = 1.0, best_norm = INFINITY;
-    bool last_is_best = false;
-    for (int k = 0; k <= o.max_backtracks; ++k) {
-      sys.evaluate(from + alpha * dir, r_try, true);
-      const double n_try = r_try.norm();
-      last_is_best = n_try < best_norm;
-      if (last_is_best) {
-        best_norm = n_try;
-        best_alpha = alpha;
-      }
-      if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4 * alpha) * from_norm) break;
-      alpha *= 0.5;
-    }
-    if (!last_is_best) sys.evaluate(from + best_alpha * dir, r_try, true);
-    u = from + best_alpha * dir;
+    const LineSearchStep ls = backtracking_line_search(
+        [&](double alpha) {
+          sys.evaluate(from + alpha * dir, r_try, true);
+          return r_try.norm();
+        },
+        from_norm, o.max_backtracks);
+    if (!ls.last_is_best) sys.evaluate(from + ls.alpha * dir, r_try, true);
+    u = from + ls.alpha * dir;
     r = r_try;
-    norm = best_norm;
+    norm = ls.norm;
   };
   for (int it = 0; it < o.max_iterations; ++it) {
     if (norm <= target) {
@@ -318,6 +311,22 @@ SolveSummary solve_step_pseudo_transient(SolidModel& model, SparseDirectSolver& 
   end_iteration(model, lin, start, u, r, norm, target, !(norm <= best), u_best, best,
                 "pseudo-transient continuation: ", o.fallback_iterations, s);
   return s;
+}
+
+LineSearchStep backtracking_line_search(const std::function<double(double)>& norm_at, double from_norm,
+                                        int max_backtracks) {
+  LineSearchStep best;
+  double alpha = 1.0;
+  for (int k = 0; k <= max_backtracks; ++k, alpha *= 0.5) {
+    const double n_try = norm_at(alpha);
+    best.last_is_best = n_try < best.norm;  // false for a NaN or infinite residual
+    if (best.last_is_best) {
+      best.norm = n_try;
+      best.alpha = alpha;
+    }
+    if (std::isfinite(n_try) && n_try <= (1.0 - 1e-4 * alpha) * from_norm) break;
+  }
+  return best;
 }
 
 SolveSummary solve_step(SolidModel& model, SparseDirectSolver& lin, Eigen::VectorXd& u,

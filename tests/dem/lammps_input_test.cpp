@@ -160,6 +160,15 @@ TEST(LammpsInput, DischargePlanSamplesAsTheBuiltInRecorderNeeds) {
   EXPECT_EQ(p.windows[1], (std::pair<std::int64_t, std::int64_t>{80, 110}));
 }
 
+// The 1 m x 1 m silo with a 0.4 m outlet that the dump tests' rows are written for.
+SiloGeometry dump_test_silo() {
+  SiloGeometry g;
+  g.width = 1.0;
+  g.height = 1.0;
+  g.outlet_width = 0.4;
+  return g;
+}
+
 // A dump row's wall columns are the wall's force on the disc; the probes want the disc's on the
 // wall, attached to the gate inside |x| < B/2 and to the base outside.
 TEST(LammpsDump, ContactsAreTheDiscsForceOnTheRightSegment) {
@@ -172,10 +181,7 @@ TEST(LammpsDump, ContactsAreTheDiscsForceOnTheRightSegment) {
         << "1 0.1 0.05 0 0 0 0 0 0.05 7.85 0 0 0 0 0 0 0 0 0 0 1 0.5 77 0.1 0\n"
         << "2 -0.45 0.05 0 0 0 0 0 0.05 7.85 1 30 2 -0.5 0.05 0 0 0 0 0 1 0 70 -0.45 0\n";
   }
-  SiloGeometry g;
-  g.width = 1.0;
-  g.height = 1.0;
-  g.outlet_width = 0.4;
+  const SiloGeometry g = dump_test_silo();
   const auto walls = build_silo_walls(g);
   const LammpsSnapshot s = read_lammps_dump(f, walls, g.outlet_width);
   std::filesystem::remove(f);
@@ -202,10 +208,7 @@ TEST(LammpsDump, ADumpWithFewerRowsThanItDeclaresIsAnError) {
         << "1 0.1 0.05 0 0 0 0 0 0.05 7.85\n"
         << "2 -0.2 0.05 0 0 0 0 0 0.05 7.85\n";
   }
-  SiloGeometry g;
-  g.width = 1.0;
-  g.height = 1.0;
-  g.outlet_width = 0.4;
+  const SiloGeometry g = dump_test_silo();
   const auto walls = build_silo_walls(g);
   try {
     read_lammps_dump(f, walls, g.outlet_width);

@@ -271,6 +271,19 @@ TEST(SiloFill, NewtonAndKinsolAgree) {
   std::printf("  Newton %d iterations, KINSOL %d iterations\n", a.newton_iterations, b.newton_iterations);
 }
 
+// Two fills that must end on the same solution of every stage (only the solver's path differs,
+// at a tolerance of 1e-11): wall pressures and shears agree to 1e-6 of the largest pressure, the
+// bound of Newton against KINSOL (SiloFill.NewtonAndKinsolAgree).
+void expect_same_wall(const FillResult& a, const FillResult& b) {
+  ASSERT_EQ(a.wall.size(), b.wall.size());
+  double pmax = 0.0;
+  for (const auto& s : a.wall) pmax = std::max(pmax, s.pressure);
+  for (std::size_t i = 0; i < a.wall.size(); ++i) {
+    EXPECT_NEAR(a.wall[i].pressure, b.wall[i].pressure, 1e-6 * pmax) << "z = " << a.wall[i].z;
+    EXPECT_NEAR(a.wall[i].shear, b.wall[i].shear, 1e-6 * pmax) << "z = " << a.wall[i].z;
+  }
+}
+
 TEST(SiloFill, WatchdogAndBacktrackingReachTheSameState) {
   // The watchdog changes only the path of the iterates, not the equations: with a tight
   // tolerance, both end on the same solution of every stage, so the wall pressures agree to
@@ -287,13 +300,7 @@ TEST(SiloFill, WatchdogAndBacktrackingReachTheSameState) {
     const FillResult a = run_fill(w), c = run_fill(b);
     ASSERT_TRUE(a.converged) << a.message;
     ASSERT_TRUE(c.converged) << c.message;
-    ASSERT_EQ(a.wall.size(), c.wall.size());
-    double pmax = 0.0;
-    for (const auto& s : a.wall) pmax = std::max(pmax, s.pressure);
-    for (std::size_t i = 0; i < a.wall.size(); ++i) {
-      EXPECT_NEAR(a.wall[i].pressure, c.wall[i].pressure, 1e-6 * pmax) << "z = " << a.wall[i].z;
-      EXPECT_NEAR(a.wall[i].shear, c.wall[i].shear, 1e-6 * pmax) << "z = " << a.wall[i].z;
-    }
+    expect_same_wall(a, c);
     std::printf("  watchdog %d iterations, backtracking only %d iterations\n", a.newton_iterations,
                 c.newton_iterations);
   }
@@ -317,13 +324,7 @@ TEST(SiloFill, FreeBlockAndWholeSystemGiveTheSameFill) {
     const FillResult a = run_fill(part), b = run_fill(whole);
     ASSERT_TRUE(a.converged) << a.message;
     ASSERT_TRUE(b.converged) << b.message;
-    ASSERT_EQ(a.wall.size(), b.wall.size());
-    double pmax = 0.0;
-    for (const auto& s : a.wall) pmax = std::max(pmax, s.pressure);
-    for (std::size_t i = 0; i < a.wall.size(); ++i) {
-      EXPECT_NEAR(a.wall[i].pressure, b.wall[i].pressure, 1e-6 * pmax) << "z = " << a.wall[i].z;
-      EXPECT_NEAR(a.wall[i].shear, b.wall[i].shear, 1e-6 * pmax) << "z = " << a.wall[i].z;
-    }
+    expect_same_wall(a, b);
     // The block is smaller than the pattern: the base's held dofs always, the unfilled layers too.
     EXPECT_LT(a.mean_factorized_dofs, b.mean_factorized_dofs);
     EXPECT_EQ(b.mean_factorized_dofs, b.degrees_of_freedom);
@@ -347,13 +348,7 @@ TEST(SiloFill, PredictorFromTheSurfaceReachesTheSameFillInFewerIterations) {
   const FillResult a = run_fill(shifted), b = run_fill(own);
   ASSERT_TRUE(a.converged) << a.message;
   ASSERT_TRUE(b.converged) << b.message;
-  ASSERT_EQ(a.wall.size(), b.wall.size());
-  double pmax = 0.0;
-  for (const auto& s : a.wall) pmax = std::max(pmax, s.pressure);
-  for (std::size_t i = 0; i < a.wall.size(); ++i) {
-    EXPECT_NEAR(a.wall[i].pressure, b.wall[i].pressure, 1e-6 * pmax) << "z = " << a.wall[i].z;
-    EXPECT_NEAR(a.wall[i].shear, b.wall[i].shear, 1e-6 * pmax) << "z = " << a.wall[i].z;
-  }
+  expect_same_wall(a, b);
   // What it is for: a better start. Deterministic counts (one thread count, one build).
   EXPECT_LT(a.newton_iterations, b.newton_iterations);
   std::printf("  predictor from the surface %d iterations, own node %d\n", a.newton_iterations, b.newton_iterations);

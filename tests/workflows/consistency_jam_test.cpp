@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "pipeline_links.hpp"
 #include "silo/core/result_store.hpp"
@@ -26,23 +29,34 @@ void write_profile(ResultWriter& w, const std::string& group, double scale) {
   w.write_vector(group + "/normal", p, "Pa");
 }
 
+// The FEM filling (its wall at `scale` 1) and a discharge file holding the filled profile and
+// `discharge` (group -> scale) states.
+void write_fem_results(const fs::path& dir, const std::vector<std::pair<std::string, double>>& discharge) {
+  ResultWriter fem(dir / "fem_fill.h5");
+  write_profile(fem, "/profiles/filled/fem_right", 1.0);
+  fem.commit();
+  ResultWriter fd(dir / "fem_discharge.h5");
+  write_profile(fd, "/profiles/filled/fem_right", 1.0);
+  for (const auto& [group, scale] : discharge) write_profile(fd, group, scale);
+  fd.commit();
+}
+
+// The DEM fill's solid as read_dem_solid wants it: a 20 m surface, no repose.
+void write_dem_solid(ResultWriter& df) {
+  df.write_scalar("surface_height_mean", {20.0, "m", ""});
+  df.write_scalar("bulk_unit_weight", {15e3, "N/m^3", ""});
+  df.write_scalar("repose_angle_deg", {0.0, "deg", ""});
+}
+
 TEST(ConsistencyJam, MembersJammedBeforeAnInstantAreLeftOutOfItsComparison) {
   const fs::path dir = silo::test::scratch_folder("consistency_jam");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const int members = 7;
   {
-    ResultWriter fem(dir / "fem_fill.h5");
-    write_profile(fem, "/profiles/filled/fem_right", 1.0);
-    fem.commit();
-    ResultWriter fd(dir / "fem_discharge.h5");
-    write_profile(fd, "/profiles/filled/fem_right", 1.0);
-    write_profile(fd, "/profiles/discharge/fem_right", 1.0);
-    fd.commit();
+    write_fem_results(dir, {{"/profiles/discharge/fem_right", 1.0}});
     ResultWriter df(dir / "dem_fill.h5");
-    df.write_scalar("surface_height_mean", {20.0, "m", ""});
-    df.write_scalar("bulk_unit_weight", {15e3, "N/m^3", ""});
-    df.write_scalar("repose_angle_deg", {0.0, "deg", ""});
+    write_dem_solid(df);
     ResultWriter dd(dir / "dem_discharge.h5");
     for (int k = 0; k < members; ++k) {
       const std::string m = "/members/" + std::to_string(k);
@@ -85,18 +99,9 @@ TEST(ConsistencyJam, ADynamicDischargeIsComparedAtEachInstant) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   {
-    ResultWriter fem(dir / "fem_fill.h5");
-    write_profile(fem, "/profiles/filled/fem_right", 1.0);
-    fem.commit();
-    ResultWriter fd(dir / "fem_discharge.h5");
-    write_profile(fd, "/profiles/filled/fem_right", 1.0);
-    write_profile(fd, "/profiles/discharge/fem_right", 1.3);
-    write_profile(fd, "/profiles/t_0.2/fem_right", 1.0);
-    fd.commit();
+    write_fem_results(dir, {{"/profiles/discharge/fem_right", 1.3}, {"/profiles/t_0.2/fem_right", 1.0}});
     ResultWriter df(dir / "dem_fill.h5");
-    df.write_scalar("surface_height_mean", {20.0, "m", ""});
-    df.write_scalar("bulk_unit_weight", {15e3, "N/m^3", ""});
-    df.write_scalar("repose_angle_deg", {0.0, "deg", ""});
+    write_dem_solid(df);
     ResultWriter dd(dir / "dem_discharge.h5");
     for (int k = 0; k < 5; ++k) {
       const std::string m = "/members/" + std::to_string(k);

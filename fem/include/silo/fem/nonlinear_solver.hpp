@@ -4,6 +4,8 @@
 /// SUNDIALS KINSOL (Newton with its line search, the tangent factorised in KINSOL's
 /// preconditioner setup so that its GMRES converges in one iteration). Non-convergence is
 /// returned in the summary, never thrown.
+#include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,6 +58,21 @@ struct SolveSummary {
 };
 
 class SparseDirectSolver;
+
+/// One backtracking line search (Armijo's sufficient decrease with c = 1e-4, the step halved up
+/// to `max_backtracks` times; Wriggers 2008, sec. 5.1.4) along a direction from a point whose
+/// residual norm is `from_norm`: `norm_at(alpha)` evaluates the residual at step alpha and
+/// returns its norm. The answer is the first step that decreases enough, else the best tried;
+/// `last_is_best` false means the last evaluation was elsewhere, so a caller whose evaluation
+/// sets trial states evaluates `alpha` once more. Newton (solve_step) and the Newmark steps
+/// (newmark.hpp) search with it.
+struct LineSearchStep {
+  double alpha = 1.0;
+  double norm = INFINITY;  ///< not finite when no step tried gave a finite residual
+  bool last_is_best = false;
+};
+LineSearchStep backtracking_line_search(const std::function<double(double)>& norm_at, double from_norm,
+                                        int max_backtracks);
 
 /// Solve r(u) = 0 from u (in: the converged displacement, out: the solution or last iterate).
 /// The trial states of `model` correspond to the returned u. `lin` keeps the symbolic
